@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.22)
+project(cablesim VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(NLopt REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark QUIET)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# the Debian mujoco config names a qhull include folder that is not installed:
+# import the library directly.
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+add_library(cablesim_mujoco INTERFACE)
+target_link_libraries(cablesim_mujoco INTERFACE ${MUJOCO_LIBRARY})
+target_include_directories(cablesim_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+
+# every library includes headers as "folder/header.h" from the top level.
+set(CABLESIM_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+set(CABLESIM_PYTHON /usr/bin/python3 CACHE FILEPATH "python with matplotlib for plots")
+
+enable_testing()
+foreach(dir scenarios models controller bridge sim render campaign app bench tests)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,17 @@
+# cablesim_test(name SOURCES a.cc b.cc LIBS lib1 lib2 [LABELS slow])
+function(cablesim_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CABLESIM_ROOT})
+  target_compile_definitions(${name} PRIVATE CABLESIM_SOURCE_DIR="${CABLESIM_ROOT}")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                       DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
+endfunction()
+include(GoogleTest)
+
+foreach(dir scenarios models controller bridge sim render campaign app)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# install every build, test and run dependency of cablesim from Debian's archive.
+# safe to run more than once: apt-get skips what is already installed.
+set -euo pipefail
+packages=(
+  build-essential cmake pkg-config
+  libmujoco-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev
+  libosmesa6-dev ffmpeg libgtest-dev libbenchmark-dev
+  python3 python3-matplotlib python3-numpy
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "cablesim dependencies installed"
