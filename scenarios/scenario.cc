@@ -1,0 +1,403 @@
+#include "scenarios/scenario.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "scenarios/yaml_reader.h"
+
+namespace cablesim::scenario {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+
+double norm3(const Arr3& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+
+// a unit quaternion check with a tolerance for hand-typed digits; returns it normalised
+Arr4 unit_quaternion(MapReader& r, const std::string& key, const Arr4& def) {
+  Arr4 q = r.vec4(key, def, -1.5, 1.5);
+  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (std::abs(n - 1.0) > 1e-3) {
+    std::ostringstream o;
+    o << "quaternion must have unit norm (w x y z), its norm is " << n;
+    r.fail_at(key, o.str());
+  }
+  for (double& c : q) c /= n;
+  return q;
+}
+
+void read_uav_fields(MapReader& r, UavSpec& u) {
+  u.mass = r.number("mass", u.mass, 0.05, 100);
+  u.inertia = r.vec3("inertia", u.inertia, 1e-6, 100);
+  u.arm_length = r.number("arm_length", u.arm_length, 0.02, 5);
+  u.rotor_max_thrust = r.number("rotor_max_thrust", u.rotor_max_thrust, 0.1, 1e4);
+  u.rotor_time_constant = r.number("rotor_time_constant", u.rotor_time_constant, 0, 1);
+  u.yaw_moment_coefficient = r.number("yaw_moment_coefficient", u.yaw_moment_coefficient, 0, 1);
+  u.heading = r.number("heading", u.heading, -2 * kPi, 2 * kPi);
+  // triangle inequality on principal moments: a physical rigid body
+  const auto& j = u.inertia;
+  if (j[0] + j[1] < j[2] || j[1] + j[2] < j[0] || j[0] + j[2] < j[1]) {
+    r.fail_at("inertia", "principal moments violate the triangle inequality");
+  }
+}
+
+LoadSpec read_load(MapReader& r) {
+  LoadSpec l;
+  l.mass = r.number("mass", l.mass, 0.01, 1e4);
+  {
+    MapReader s(r.source(), r.take("shape"), r.path_of("shape"));
+    const std::string type = s.choice("type", "box", {"box", "cylinder", "sphere"});
+    l.shape = type == "box" ? LoadShape::box : type == "cylinder" ? LoadShape::cylinder : LoadShape::sphere;
+    l.size = s.vec3("size", l.size, 1e-3, 100);
+    if (l.shape == LoadShape::cylinder && l.size[0] != l.size[1]) {
+      s.fail_at("size", "a cylinder needs size [diameter, diameter, height]");
+    }
+    if (l.shape == LoadShape::sphere && (l.size[0] != l.size[1] || l.size[0] != l.size[2])) {
+      s.fail_at("size", "a sphere needs size [diameter, diameter, diameter]");
+    }
+    s.finish();
+  }
+  // default inertia of a solid body of that shape
+  const double m = l.mass, x = l.size[0], y = l.size[1], z = l.size[2];
+  Arr3 def{};
+  if (l.shape == LoadShape::box) {
+    def = {m * (y * y + z * z) / 12, m * (x * x + z * z) / 12, m * (x * x + y * y) / 12};
+  } else if (l.shape == LoadShape::cylinder) {
+    const double rr = x * x / 4;
+    def = {m * (3 * rr + z * z) / 12, m * (3 * rr + z * z) / 12, m * rr / 2};
+  } else {
+    def = {0.1 * m * x * x, 0.1 * m * x * x, 0.1 * m * x * x};
+  }
+  l.inertia = r.vec3("inertia", def, 1e-6, 1e5);
+  const auto& j = l.inertia;
+  if (j[0] + j[1] < j[2] - 1e-12 || j[1] + j[2] < j[0] - 1e-12 || j[0] + j[2] < j[1] - 1e-12) {
+    r.fail_at("inertia", "principal moments violate the triangle inequality");
+  }
+  l.com_offset = r.vec3("com_offset", l.com_offset, -50, 50);
+  l.position = r.vec3("position", l.position, -1e4, 1e4);
+  l.quaternion = unit_quaternion(r, "quaternion", l.quaternion);
+  r.finish();
+  return l;
+}
+
+// is a point of the load frame inside the load's shape (shrunk by margin)?
+bool inside_load(const LoadSpec& l, const Arr3& p, double margin) {
+  const double hx = l.size[0] / 2 - margin, hy = l.size[1] / 2 - margin, hz = l.size[2] / 2 - margin;
+  if (hx <= 0 || hy <= 0 || hz <= 0) return false;
+  switch (l.shape) {
+    case LoadShape::box:
+      return std::abs(p[0]) < hx && std::abs(p[1]) < hy && std::abs(p[2]) < hz;
+    case LoadShape::cylinder:
+      return p[0] * p[0] + p[1] * p[1] < hx * hx && std::abs(p[2]) < hz;
+    case LoadShape::sphere:
+      return norm3(p) < hx;
+  }
+  return false;
+}
+
+Arr3 rotate(const Arr4& q, const Arr3& v) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  return {(1 - 2 * (y * y + z * z)) * v[0] + 2 * (x * y - w * z) * v[1] + 2 * (x * z + w * y) * v[2],
+          2 * (x * y + w * z) * v[0] + (1 - 2 * (x * x + z * z)) * v[1] + 2 * (y * z - w * x) * v[2],
+          2 * (x * z - w * y) * v[0] + 2 * (y * z + w * x) * v[1] + (1 - 2 * (x * x + y * y)) * v[2]};
+}
+
+Arr3 rotate_inverse(const Arr4& q, const Arr3& v) { return rotate({q[0], -q[1], -q[2], -q[3]}, v); }
+
+void read_uavs(MapReader& top, Scenario& s) {
+  // defaults shared by every UAV
+  UavSpec defaults;
+  {
+    MapReader r(top.source(), top.take("uav"), "uav");
+    read_uav_fields(r, defaults);
+    defaults.cable_length = r.number("cable_length", defaults.cable_length, 0.05, 100);
+    r.finish();
+  }
+  if (!top.has("uavs")) top.fail_at("uavs", "required key is missing (a list of 2 to 10 UAVs, or {ring: ...})");
+  const YAML::Node list = top.take("uavs");
+  const Source& src = top.source();
+  if (list.IsMap()) {
+    MapReader outer(src, list, "uavs");
+    if (!outer.has("ring")) outer.fail_at("ring", "expected a list of UAVs or {ring: {count, radius, cable_length}}");
+    MapReader ring(src, outer.take("ring"), "uavs.ring");
+    const int count = ring.integer("count", 4, 2, 10);
+    const double radius = ring.required_number("radius", 0.0, 100);
+    const double length = ring.number("cable_length", defaults.cable_length, 0.05, 100);
+    const double height = ring.number("height", 0.0, -100, 100);
+    const double offset = ring.number("angle_offset", 180.0 / count, -360, 360) * kPi / 180;
+    ring.finish();
+    outer.finish();
+    for (int i = 0; i < count; ++i) {
+      UavSpec u = defaults;
+      const double a = offset + 2 * kPi * i / count;
+      u.attach = {radius * std::cos(a), radius * std::sin(a), height};
+      u.cable_length = length;
+      s.uavs.push_back(u);
+    }
+    return;
+  }
+  if (!list.IsSequence()) fail(src, list, "uavs", "expected a list of UAVs or {ring: ...}");
+  if (list.size() < 2 || list.size() > 10) {
+    fail(src, list, "uavs", "needs 2 to 10 UAVs, got " + std::to_string(list.size()));
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string path = "uavs[" + std::to_string(i) + "]";
+    MapReader r(src, list[i], path);
+    UavSpec u = defaults;
+    read_uav_fields(r, u);
+    if (!r.has("attach")) r.fail_at("attach", "required key is missing");
+    u.attach = r.vec3("attach", u.attach, -100, 100);
+    u.cable_length = r.number("cable_length", defaults.cable_length, 0.05, 100);
+    r.finish();
+    s.uavs.push_back(u);
+  }
+}
+
+CableSpec read_cable(MapReader& r) {
+  CableSpec c;
+  const std::string model = r.choice("model", "rigid", {"rigid", "elastic", "rope"});
+  c.model = model == "rigid" ? CableModel::rigid : model == "elastic" ? CableModel::elastic : CableModel::rope;
+  const bool springy = c.model != CableModel::rigid;
+  if (!springy && (r.has("stiffness") || r.has("damping"))) {
+    r.fail_at(r.has("stiffness") ? "stiffness" : "damping", "only elastic and rope cables take stiffness and damping");
+  }
+  if (c.model != CableModel::rope && (r.has("mass") || r.has("segments"))) {
+    r.fail_at(r.has("mass") ? "mass" : "segments", "only rope cables take mass and segments");
+  }
+  c.stiffness = r.number("stiffness", c.stiffness, 1.0, 1e8);
+  c.damping = r.number("damping", c.damping, 0.0, 1e6);
+  c.mass = r.number("mass", c.mass, 0.0, 100);
+  c.segments = r.integer("segments", c.segments, 2, 50);
+  if (c.model == CableModel::rope && c.mass <= 0) r.fail_at("mass", "a rope needs a positive mass per cable");
+  r.finish();
+  return c;
+}
+
+void check_geometry(const Source& src, const YAML::Node& root, Scenario& s) {
+  const size_t n = s.uavs.size();
+  const YAML::Node dirs = root["initial_cable_directions"];
+  if (s.initial_cable_directions.empty()) {
+    s.initial_cable_directions.assign(n, Arr3{0, 0, -1});
+  } else if (s.initial_cable_directions.size() != n) {
+    fail(src, dirs, "initial_cable_directions",
+         "needs one direction per UAV (" + std::to_string(n) + "), got " +
+             std::to_string(s.initial_cable_directions.size()));
+  }
+  const YAML::Node uavs = root["uavs"];
+  auto uav_node = [&](size_t i) { return uavs.IsSequence() ? uavs[i] : uavs; };
+  auto uav_path = [&](size_t i) { return uavs.IsSequence() ? "uavs[" + std::to_string(i) + "]" : std::string("uavs.ring"); };
+  const std::vector<Arr3> pos = initial_uav_positions(s);
+  for (size_t i = 0; i < n; ++i) {
+    const Arr3& d = s.initial_cable_directions[i];
+    const UavSpec& u = s.uavs[i];
+    // sample the cable from the UAV to just short of its attach point
+    for (int k = 0; k <= 200; ++k) {
+      const double lam = u.cable_length * (k / 200.0) - 0.02 * (k / 200.0);
+      const Arr3 w{pos[i][0] + lam * d[0] - s.load.position[0], pos[i][1] + lam * d[1] - s.load.position[1],
+                   pos[i][2] + lam * d[2] - s.load.position[2]};
+      if (inside_load(s.load, rotate_inverse(s.load.quaternion, w), 0.005)) {
+        fail(src, uav_node(i), uav_path(i) + ".attach",
+             "cable " + std::to_string(i) + " passes through the load (attach point and initial direction are incompatible)");
+      }
+    }
+  }
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      const Arr3 d{pos[i][0] - pos[j][0], pos[i][1] - pos[j][1], pos[i][2] - pos[j][2]};
+      const double need = s.uavs[i].arm_length + s.uavs[j].arm_length;
+      if (norm3(d) < need) {
+        std::ostringstream o;
+        o << "UAVs " << i << " and " << j << " start " << norm3(d) << " m apart, closer than their arms allow ("
+          << need << " m)";
+        fail(src, uav_node(j), uav_path(j), o.str());
+      }
+    }
+  }
+}
+
+Scenario parse(const YAML::Node& root, Source& src) {
+  Scenario s;
+  s.source = src.file;
+  MapReader top(src, root, "");
+  s.name = top.text("name", "scenario");
+  if (s.name.empty() || s.name.find_first_of("/\\ ") != std::string::npos) {
+    top.fail_at("name", "must be a non-empty word without slashes or spaces");
+  }
+  s.duration = top.number("duration", s.duration, 1e-3, 3600);
+  s.seed = static_cast<unsigned>(top.integer("seed", 1, 0, 2147483647));
+  {
+    MapReader r(src, top.take("physics"), "physics");
+    s.physics.timestep = r.number("timestep", s.physics.timestep, 1e-5, 0.01);
+    const std::string in = r.choice("integrator", "RK4", {"Euler", "RK4", "implicit"});
+    s.physics.integrator = in == "Euler" ? Integrator::euler : in == "RK4" ? Integrator::rk4 : Integrator::implicit;
+    r.finish();
+  }
+  if (top.has("ground_height")) s.ground_height = top.number("ground_height", 0, -1e4, 1e4);
+  else top.take("ground_height");
+  {
+    MapReader r(src, top.take("load"), "load");
+    s.load = read_load(r);
+  }
+  read_uavs(top, s);
+  {
+    MapReader r(src, top.take("cable"), "cable");
+    s.cable = read_cable(r);
+  }
+  if (top.has("initial_cable_directions")) {
+    const YAML::Node d = top.take("initial_cable_directions");
+    if (d.IsScalar()) {
+      if (d.Scalar() != "vertical") fail(src, d, "initial_cable_directions", "expected 'vertical' or a list of unit vectors");
+    } else if (d.IsSequence()) {
+      for (size_t i = 0; i < d.size(); ++i) {
+        const std::string p = "initial_cable_directions[" + std::to_string(i) + "]";
+        const auto v = as_numbers(src, d[i], p, 3, -1.5, 1.5);
+        const double n = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        if (std::abs(n - 1) > 1e-3) fail(src, d[i], p, "must be a unit vector");
+        s.initial_cable_directions.push_back({v[0] / n, v[1] / n, v[2] / n});
+      }
+    } else {
+      fail(src, d, "initial_cable_directions", "expected 'vertical' or a list of unit vectors");
+    }
+  } else {
+    top.take("initial_cable_directions");
+  }
+  {
+    MapReader r(src, top.take("log"), "log");
+    s.log.rate = r.number("rate", s.log.rate, 1, 10000);
+    r.finish();
+  }
+  top.finish();
+  check_geometry(src, root, s);
+  if (s.ground_height) {
+    const double lowest = s.load.position[2] - norm3(s.load.size) / 2;
+    if (lowest <= *s.ground_height) {
+      fail(src, root["ground_height"], "ground_height", "the load starts at or below the floor");
+    }
+  }
+  return s;
+}
+
+YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(file, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+  }
+}
+
+Scenario load_node(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides) {
+  Source src{file, {}};
+  if (!root.IsMap()) throw ScenarioError(file, 1, 1, "", "a scenario must be a map of keys");
+  for (const auto& o : overrides) apply_override(root, o, src);
+  return parse(root, src);
+}
+
+}  // namespace
+
+std::vector<Arr3> initial_attach_positions(const Scenario& s) {
+  std::vector<Arr3> out;
+  for (const auto& u : s.uavs) {
+    const Arr3 a = rotate(s.load.quaternion, u.attach);
+    out.push_back({s.load.position[0] + a[0], s.load.position[1] + a[1], s.load.position[2] + a[2]});
+  }
+  return out;
+}
+
+std::vector<Arr3> initial_uav_positions(const Scenario& s) {
+  const std::vector<Arr3> attach = initial_attach_positions(s);
+  std::vector<Arr3> out;
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
+    const Arr3& d = s.initial_cable_directions.at(i);
+    const double l = s.uavs[i].cable_length;
+    out.push_back({attach[i][0] - l * d[0], attach[i][1] - l * d[1], attach[i][2] - l * d[2]});
+  }
+  return out;
+}
+
+Scenario load_string(const std::string& yaml, const std::string& name_for_errors,
+                     const std::vector<std::string>& overrides) {
+  return load_node(parse_yaml(yaml, name_for_errors), name_for_errors, overrides);
+}
+
+Scenario load_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, 0, 0, "", "cannot open file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return load_node(parse_yaml(buf.str(), path), path, overrides);
+}
+
+std::string to_yaml(const Scenario& s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);
+  auto seq = [&](auto const& a) {
+    e << YAML::Flow << YAML::BeginSeq;
+    for (double v : a) e << v;
+    e << YAML::EndSeq;
+  };
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "duration" << YAML::Value << s.duration;
+  e << YAML::Key << "seed" << YAML::Value << s.seed;
+  e << YAML::Key << "physics" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "timestep"
+    << YAML::Value << s.physics.timestep << YAML::Key << "integrator" << YAML::Value
+    << (s.physics.integrator == Integrator::euler ? "Euler" : s.physics.integrator == Integrator::rk4 ? "RK4" : "implicit")
+    << YAML::EndMap;
+  if (s.ground_height) e << YAML::Key << "ground_height" << YAML::Value << *s.ground_height;
+  e << YAML::Key << "load" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "mass" << YAML::Value << s.load.mass;
+  e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "type" << YAML::Value
+    << (s.load.shape == LoadShape::box ? "box" : s.load.shape == LoadShape::cylinder ? "cylinder" : "sphere")
+    << YAML::Key << "size" << YAML::Value;
+  seq(s.load.size);
+  e << YAML::EndMap;
+  e << YAML::Key << "inertia" << YAML::Value;
+  seq(s.load.inertia);
+  e << YAML::Key << "com_offset" << YAML::Value;
+  seq(s.load.com_offset);
+  e << YAML::Key << "position" << YAML::Value;
+  seq(s.load.position);
+  e << YAML::Key << "quaternion" << YAML::Value;
+  seq(s.load.quaternion);
+  e << YAML::EndMap;
+  e << YAML::Key << "uavs" << YAML::Value << YAML::BeginSeq;
+  for (const auto& u : s.uavs) {
+    e << YAML::Flow << YAML::BeginMap;
+    e << YAML::Key << "mass" << YAML::Value << u.mass << YAML::Key << "inertia" << YAML::Value;
+    seq(u.inertia);
+    e << YAML::Key << "arm_length" << YAML::Value << u.arm_length << YAML::Key << "rotor_max_thrust"
+      << YAML::Value << u.rotor_max_thrust << YAML::Key << "rotor_time_constant" << YAML::Value
+      << u.rotor_time_constant << YAML::Key << "yaw_moment_coefficient" << YAML::Value
+      << u.yaw_moment_coefficient << YAML::Key << "heading" << YAML::Value << u.heading << YAML::Key << "attach"
+      << YAML::Value;
+    seq(u.attach);
+    e << YAML::Key << "cable_length" << YAML::Value << u.cable_length << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "cable" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  e << YAML::Key << "model" << YAML::Value
+    << (s.cable.model == CableModel::rigid ? "rigid" : s.cable.model == CableModel::elastic ? "elastic" : "rope");
+  if (s.cable.model != CableModel::rigid) {
+    e << YAML::Key << "stiffness" << YAML::Value << s.cable.stiffness << YAML::Key << "damping" << YAML::Value
+      << s.cable.damping;
+  }
+  if (s.cable.model == CableModel::rope) {
+    e << YAML::Key << "mass" << YAML::Value << s.cable.mass << YAML::Key << "segments" << YAML::Value
+      << s.cable.segments;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "initial_cable_directions" << YAML::Value << YAML::BeginSeq;
+  for (const auto& d : s.initial_cable_directions) seq(d);
+  e << YAML::EndSeq;
+  e << YAML::Key << "log" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rate" << YAML::Value
+    << s.log.rate << YAML::EndMap;
+  e << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace cablesim::scenario

@@ -1,0 +1,199 @@
+#include "sim/runner.h"
+
+#include <unistd.h>
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "sim/csv_log.h"
+#include "sim/json.h"
+
+namespace cablesim::sim {
+
+namespace {
+
+constexpr double kGravity = 9.81;
+
+// static cable tensions that hold the load at rest with vertical cables:
+// the least-norm solution of sum t_i = m g and zero moment about the CoM
+std::vector<double> static_tensions(const scenario::Scenario& s) {
+  const int n = static_cast<int>(s.uavs.size());
+  Eigen::MatrixXd a(3, n);
+  for (int i = 0; i < n; ++i) {
+    const auto& p = s.uavs[i].attach;
+    a.col(i) << 1.0, p[1] - s.load.com_offset[1], -(p[0] - s.load.com_offset[0]);
+  }
+  const Eigen::Vector3d b(s.load.mass * kGravity, 0, 0);
+  const Eigen::VectorXd t = a.transpose() * (a * a.transpose()).ldlt().solve(b);
+  return std::vector<double>(t.data(), t.data() + n);
+}
+
+std::vector<std::string> log_columns(const mjModel* m, const models::ModelIndex& ix) {
+  std::vector<std::string> c{"t"};
+  static const char* body_fields[] = {"px", "py", "pz", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"};
+  for (int b = 1; b < m->nbody; ++b) {
+    for (const char* f : body_fields) c.push_back(std::string(mj_id2name(m, mjOBJ_BODY, b)) + "_" + f);
+  }
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    c.push_back("cable" + std::to_string(i) + "_length");
+    c.push_back("cable" + std::to_string(i) + "_tension");
+  }
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    for (int k = 0; k < 4; ++k) c.push_back("uav" + std::to_string(i) + "_rotor" + std::to_string(k));
+  }
+  return c;
+}
+
+void fill_log_row(const mjModel* m, const mjData* d, const models::ModelIndex& ix, std::vector<double>& row) {
+  size_t k = 0;
+  row[k++] = d->time;
+  for (int b = 1; b < m->nbody; ++b) {
+    for (int j = 0; j < 3; ++j) row[k++] = d->xpos[3 * b + j];
+    for (int j = 0; j < 4; ++j) row[k++] = d->xquat[4 * b + j];
+    mjtNum vel[6];
+    mj_objectVelocity(m, d, mjOBJ_XBODY, b, vel, 0);
+    for (int j = 0; j < 3; ++j) row[k++] = vel[3 + j];
+    for (int j = 0; j < 3; ++j) row[k++] = vel[j];
+  }
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    row[k++] = ix.cable_kind == models::CableKind::rope ? models::cable_span(d, ix, i)
+                                                         : d->ten_length[ix.cable_tendon[i]];
+    row[k++] = models::cable_tension(d, ix, i);
+  }
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    for (int r = 0; r < 4; ++r) row[k++] = d->actuator_force[ix.rotor[i][r]];
+  }
+}
+
+// the load or a UAV touching the floor, or two UAVs touching
+bool crashed(const mjModel* m, const mjData* d, const models::ModelIndex& ix, std::string& why) {
+  for (int c = 0; c < d->ncon; ++c) {
+    const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+    if (ix.floor_geom >= 0 && (g1 == ix.floor_geom || g2 == ix.floor_geom)) {
+      why = std::string("'") + mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g1 == ix.floor_geom ? g2 : g1]) + "' hit the floor";
+      return true;
+    }
+    const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+    bool u1 = false, u2 = false;
+    for (int b : ix.uav_body) {
+      u1 |= b == b1;
+      u2 |= b == b2;
+    }
+    if (u1 && u2) {
+      why = std::string("'") + mj_id2name(m, mjOBJ_BODY, b1) + "' and '" + mj_id2name(m, mjOBJ_BODY, b2) + "' collided";
+      return true;
+    }
+  }
+  return false;
+}
+
+void progress(double t, double total, bool done) {
+  const int width = 40;
+  const int filled = static_cast<int>(width * std::min(1.0, t / total));
+  std::fprintf(stderr, "\r[%.*s%*s] %5.1f / %.1f s", filled, "########################################",
+               width - filled, "", t, total);
+  if (done) std::fputc('\n', stderr);
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+const char* status_name(RunStatus s) {
+  switch (s) {
+    case RunStatus::ok: return "ok";
+    case RunStatus::crashed: return "crashed";
+    case RunStatus::diverged: return "diverged";
+    case RunStatus::interrupted: return "interrupted";
+  }
+  return "error";
+}
+
+RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
+  namespace fs = std::filesystem;
+  const auto wall0 = std::chrono::steady_clock::now();
+  fs::create_directories(opt.out_dir);
+  const fs::path dir(opt.out_dir);
+  write_file_atomic((dir / "scenario.yaml").string(), scenario::to_yaml(s));
+
+  Physics phys(s);
+  write_file_atomic((dir / "model.xml").string(), phys.xml());
+  const mjModel* m = phys.model();
+  mjData* d = phys.data();
+  const auto& ix = phys.index();
+
+  // logs: all columns and rows preallocated here
+  CsvLog log((dir / "log.csv").string(), log_columns(m, ix));
+  std::vector<std::string> qcols{"t"};
+  for (int i = 0; i < m->nq; ++i) qcols.push_back("qpos" + std::to_string(i));
+  CsvLog qlog((dir / "qpos.csv").string(), qcols);
+  std::vector<double> row(log.columns()), qrow(qlog.columns());
+
+  // stand-in flight: open-loop hover thrust (own weight plus static cable tension)
+  const std::vector<double> tension = static_tensions(s);
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = (s.uavs[i].mass * kGravity + tension[i]) / 4;
+  }
+
+  RunResult res;
+  const long steps = std::lround(s.duration / s.physics.timestep);
+  const long log_every = std::max(1L, std::lround(1.0 / (s.log.rate * s.physics.timestep)));
+  const bool bar = opt.progress && isatty(STDERR_FILENO);
+  const long bar_every = std::max(1L, steps / 200);
+  for (long k = 0; k <= steps; ++k) {
+    if (phys.forward() != StepStatus::ok) {
+      res.status = RunStatus::diverged;
+      res.reason = "non-finite state or acceleration at t = " + std::to_string(d->time) + " s";
+      break;
+    }
+    if (k % log_every == 0) {
+      fill_log_row(m, d, ix, row);
+      log.row(row.data(), row.size());
+      qrow[0] = d->time;
+      for (int i = 0; i < m->nq; ++i) qrow[1 + i] = d->qpos[i];
+      qlog.row(qrow.data(), qrow.size());
+      log.flush();
+      qlog.flush();
+    }
+    if (crashed(m, d, ix, res.reason)) {
+      res.status = RunStatus::crashed;
+      break;
+    }
+    if (k == steps) break;
+    if (opt.stop && opt.stop->load()) {
+      res.status = RunStatus::interrupted;
+      res.reason = "interrupted at t = " + std::to_string(d->time) + " s";
+      break;
+    }
+    if (phys.integrate() != StepStatus::ok) {
+      res.status = RunStatus::diverged;
+      res.reason = "non-finite state after integration at t = " + std::to_string(d->time) + " s";
+      break;
+    }
+    if (bar && k % bar_every == 0) progress(d->time, s.duration, false);
+  }
+  if (bar) progress(d->time, s.duration, true);
+  log.flush();
+  qlog.flush();
+
+  res.simulated_time = d->time;
+  res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  res.warnings = phys.warnings();
+
+  Json j;
+  j.begin().str("status", status_name(res.status)).str("reason", res.reason).num("duration", s.duration);
+  j.num("simulated_time", res.simulated_time).num("wall_time", res.wall_time);
+  j.num("real_time_factor", res.wall_time > 0 ? res.simulated_time / res.wall_time : 0);
+  j.str("mujoco_version", mj_versionString());
+  j.begin("warnings").num("total", res.warnings.total()).num("text", res.warnings.text);
+  for (int w = 0; w < mjNWARNING; ++w) j.num(warning_name(w), res.warnings.by_type[w]);
+  j.end().end();
+  write_file_atomic((dir / "summary.json").string(), j.text());
+  return res;
+}
+
+}  // namespace cablesim::sim

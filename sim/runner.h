@@ -1,0 +1,35 @@
+// headless runs: simulate a scenario and write its results into a folder
+// (scenario.yaml, model.xml, log.csv, qpos.csv, summary.json).
+#pragma once
+
+#include <atomic>
+#include <string>
+
+#include "scenarios/scenario.h"
+#include "sim/physics.h"
+
+namespace cablesim::sim {
+
+struct RunOptions {
+  std::string out_dir;                          // created if missing
+  bool progress = false;                        // progress bar on stderr
+  const std::atomic<bool>* stop = nullptr;      // set asynchronously to interrupt
+};
+
+// ok: ran to the end; crashed: the load or a UAV hit the floor or UAVs collided;
+// diverged: NaN or MuJoCo instability; interrupted: stopped by the user
+enum class RunStatus { ok, crashed, diverged, interrupted };
+const char* status_name(RunStatus s);
+
+struct RunResult {
+  RunStatus status = RunStatus::ok;
+  double simulated_time = 0;   // s
+  double wall_time = 0;        // s
+  WarningCounts warnings;
+  std::string reason;          // what ended the run early, if anything
+};
+
+// runs the scenario; throws std::runtime_error only if the output cannot be written
+RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt);
+
+}  // namespace cablesim::sim
