@@ -81,6 +81,13 @@ MapReader::MapReader(const Source& src, const YAML::Node& node, std::string path
   if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
     fail(src_, node_, path_.empty() ? "(top level)" : path_, "expected a map of keys");
   }
+  // yaml-cpp keeps one of two equal keys silently: refuse them
+  if (node_.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node_) {
+      if (!seen.insert(kv.first.Scalar()).second) fail(src_, kv.first, path_of(kv.first.Scalar()), "duplicate key");
+    }
+  }
 }
 
 std::string MapReader::path_of(const std::string& key) const {
