@@ -5,3 +5,14 @@ foreach(dir qp nmpc)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# geometric inner loop and rotor allocation
+cablesim_test(test_allocation SOURCES test_allocation.cc LIBS cablesim_controller)
+cablesim_test(test_geometric SOURCES test_geometric.cc LIBS cablesim_controller)
+# controller sources built again with Eigen's allocation check switched on
+cablesim_test(test_geometric_nomalloc SOURCES test_geometric_nomalloc.cc
+              ${CABLESIM_ROOT}/controller/geometric.cc ${CABLESIM_ROOT}/controller/allocation.cc
+              ${CABLESIM_ROOT}/controller/so3.cc LIBS Eigen3::Eigen)
+target_compile_definitions(test_geometric_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+# eigen_assert carries the check: keep it in Release builds
+target_compile_options(test_geometric_nomalloc PRIVATE -UNDEBUG)
