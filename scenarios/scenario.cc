@@ -272,6 +272,26 @@ Scenario parse(const YAML::Node& root, Source& src) {
     r.finish();
   }
   top.finish();
+  if (s.cable.model == CableModel::rope) {
+    // the stretch mode between two segments (reduced mass m/2) must be resolved
+    // by the explicit step, for its spring and for its damper
+    const double k_seg = s.cable.stiffness * s.cable.segments, b_seg = s.cable.damping * s.cable.segments;
+    const double m_red = 0.5 * s.cable.mass / s.cable.segments, dt = s.physics.timestep;
+    const YAML::Node c = root["cable"];
+    if (std::sqrt(k_seg / m_red) * dt > 1.0) {
+      std::ostringstream o;
+      o << "rope too stiff for the timestep: its segments oscillate at " << std::sqrt(k_seg / m_red)
+        << " rad/s, which needs timestep <= " << std::sqrt(m_red / k_seg)
+        << " s (or lower stiffness, fewer segments, more mass)";
+      fail(src, c["stiffness"].IsDefined() ? c["stiffness"] : c, "cable.stiffness", o.str());
+    }
+    if (b_seg / m_red * dt > 1.0) {
+      std::ostringstream o;
+      o << "rope damping too high for the timestep: needs timestep <= " << m_red / b_seg
+        << " s (or lower damping, fewer segments, more mass)";
+      fail(src, c["damping"].IsDefined() ? c["damping"] : c, "cable.damping", o.str());
+    }
+  }
   check_geometry(src, root, s);
   if (s.ground_height) {
     const double lowest = s.load.position[2] - norm3(s.load.size) / 2;

@@ -1,0 +1,61 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "scenarios/scenario.h"
+#include "sim/runner.h"
+
+using namespace cablesim;
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream f(p);
+  std::stringstream b;
+  b << f.rdbuf();
+  return b.str();
+}
+
+}  // namespace
+
+TEST(Runner, WritesEveryOutputAndIsDeterministic) {
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+                                     {"duration=0.5"});
+  const auto base = std::filesystem::temp_directory_path() / "cablesim_test_runner";
+  std::filesystem::remove_all(base);
+  sim::RunOptions a, b;
+  a.out_dir = (base / "a").string();
+  b.out_dir = (base / "b").string();
+  const auto ra = sim::run_scenario(s, a);
+  const auto rb = sim::run_scenario(s, b);
+  EXPECT_EQ(ra.status, sim::RunStatus::ok);
+  EXPECT_EQ(rb.status, sim::RunStatus::ok);
+  for (const char* f : {"scenario.yaml", "model.xml", "log.csv", "qpos.csv", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(base / "a" / f)) << f;
+  }
+  const std::string log = slurp(base / "a" / "log.csv");
+  EXPECT_EQ(log, slurp(base / "b" / "log.csv"));
+  EXPECT_EQ(slurp(base / "a" / "qpos.csv"), slurp(base / "b" / "qpos.csv"));
+  // 0.5 s at 100 rows per second, plus the header and the row at t = 0
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 52);
+  EXPECT_NE(slurp(base / "a" / "summary.json").find("\"status\": \"ok\""), std::string::npos);
+  // the resolved scenario loads back
+  EXPECT_NO_THROW(scenario::load_file((base / "a" / "scenario.yaml").string()));
+}
+
+TEST(Runner, InterruptKeepsTheLogReadable) {
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml");
+  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_interrupt";
+  std::filesystem::remove_all(dir);
+  std::atomic<bool> stop{true};
+  sim::RunOptions o;
+  o.out_dir = dir.string();
+  o.stop = &stop;
+  const auto r = sim::run_scenario(s, o);
+  EXPECT_EQ(r.status, sim::RunStatus::interrupted);
+  const std::string log = slurp(dir / "log.csv");
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2);  // header and the first row, complete
+  EXPECT_NE(slurp(dir / "summary.json").find("interrupted"), std::string::npos);
+}
