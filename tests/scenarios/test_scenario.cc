@@ -155,6 +155,9 @@ TEST(ScenarioErrors, ContradictoryCableKeys) {
   EXPECT_EQ(error_of(with("cable: {model: rigid, stiffness: 100}\n")).key, "cable.stiffness");
   EXPECT_EQ(error_of(with("cable: {model: rope}\n")).key, "cable.mass");
   EXPECT_EQ(error_of(with("cable: {model: pulley}\n")).key, "cable.model");
+  const auto e = error_of(with("cable: {model: rope, mass: 0.1, segments: 10, stiffness: 20000}\n"));
+  EXPECT_EQ(e.key, "cable.stiffness");
+  EXPECT_NE(std::string(e.what()).find("rope too stiff for the timestep"), std::string::npos);
 }
 
 TEST(ScenarioErrors, BadOverride) {
