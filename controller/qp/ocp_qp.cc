@@ -1,0 +1,779 @@
+// interior-point OCP QP solver: Riccati-based Newton steps, Mehrotra
+// predictor-corrector, soft rows eliminated diagonally. see ocp_qp.h.
+#include "controller/qp/ocp_qp.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace cablesim::qp {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void require(bool ok, const std::string& msg) {
+  if (!ok) throw std::invalid_argument("OcpQp: " + msg);
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+template <class V>
+double inf_norm(const V& v) {
+  return v.size() == 0 ? 0.0 : v.template lpNorm<Eigen::Infinity>();
+}
+
+// max step in (0, 1] keeping v + a dv >= 0 over the entries with mask m
+double max_step(const VectorXd& v, const VectorXd& dv, const VectorXd& m, double amax) {
+  for (Eigen::Index i = 0; i < v.size(); ++i)
+    if (m[i] > 0 && dv[i] < 0) amax = std::min(amax, -v[i] / dv[i]);
+  return amax;
+}
+
+// matrix products cut into blocks of at most kBlk rows, columns and depth:
+// Eigen's product kernels then keep their packing buffers on the stack
+// (below EIGEN_STACK_ALLOCATION_LIMIT) whatever the problem size, so solve()
+// never reaches the heap.
+constexpr Eigen::Index kBlk = 64;
+
+// dst += alpha * lhs * rhs
+template <class Dst, class Lhs, class Rhs>
+void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, double alpha = 1.0) {
+  const Eigen::Index m = dst.rows(), n = dst.cols(), d = lhs.cols();
+  for (Eigen::Index j = 0; j < n; j += kBlk) {
+    const Eigen::Index nj = std::min(kBlk, n - j);
+    for (Eigen::Index i = 0; i < m; i += kBlk) {
+      const Eigen::Index mi = std::min(kBlk, m - i);
+      for (Eigen::Index p = 0; p < d; p += kBlk) {
+        const Eigen::Index dp = std::min(kBlk, d - p);
+        dst.block(i, j, mi, nj).noalias() +=
+            alpha * lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
+      }
+    }
+  }
+}
+
+// lower triangle of the square dst += alpha * lhs * rhs (upper left untouched)
+template <class Dst, class Lhs, class Rhs>
+void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, double alpha = 1.0) {
+  const Eigen::Index n = dst.rows(), d = lhs.cols();
+  for (Eigen::Index j = 0; j < n; j += kBlk) {
+    const Eigen::Index nj = std::min(kBlk, n - j);
+    for (Eigen::Index p = 0; p < d; p += kBlk) {
+      const Eigen::Index dp = std::min(kBlk, d - p);
+      dst.block(j, j, nj, nj).template triangularView<Eigen::Lower>() +=
+          alpha * lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
+    }
+    if (j + nj < n)
+      gemm_add(dst.block(j + nj, j, n - j - nj, nj), lhs.middleRows(j + nj, n - j - nj),
+               rhs.middleCols(j, nj), alpha);
+  }
+}
+
+// copy the lower triangle of a square matrix into its upper triangle
+void symmetrize(MatrixXd& m) {
+  for (Eigen::Index j = 1; j < m.cols(); ++j)
+    m.col(j).head(j) = m.row(j).head(j).transpose();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- dims / options
+
+OcpQpDims OcpQpDims::uniform(int N, int nx, int nu, int ng, int ng_terminal) {
+  OcpQpDims d;
+  d.N = N;
+  d.nx.assign(N + 1, nx);
+  d.nu.assign(N + 1, nu);
+  d.ng.assign(N + 1, ng);
+  if (N >= 0) {
+    d.nu[N] = 0;
+    d.ng[N] = ng_terminal;
+  }
+  return d;
+}
+
+void OcpQpDims::validate() const {
+  require(N >= 1, "N must be >= 1");
+  const size_t n = static_cast<size_t>(N) + 1;
+  require(nx.size() == n && nu.size() == n && ng.size() == n, "nx, nu, ng need N + 1 entries");
+  for (int k = 0; k <= N; ++k) {
+    require(nx[k] > 0, "nx[" + std::to_string(k) + "] must be > 0");
+    require(ng[k] >= 0, "ng[" + std::to_string(k) + "] must be >= 0");
+    if (k < N) require(nu[k] > 0, "nu[" + std::to_string(k) + "] must be > 0");
+  }
+  require(nu[N] == 0, "nu[N] must be 0 (no terminal input)");
+}
+
+void OcpQpOptions::validate() const {
+  require(max_iterations >= 1, "max_iterations must be >= 1");
+  require(tol_stationarity > 0 && tol_equality > 0 && tol_inequality > 0 && tol_complementarity > 0,
+          "tolerances must be > 0");
+  require(regularization >= 0 && finite(regularization), "regularization must be finite and >= 0");
+  require(tau > 0 && tau < 1, "tau must be in (0, 1)");
+  require(init_value > 0 && finite(init_value), "init_value must be finite and > 0");
+  require(warm_start_min > 0 && finite(warm_start_min), "warm_start_min must be finite and > 0");
+}
+
+const char* to_string(OcpQpStatus s) {
+  switch (s) {
+    case OcpQpStatus::success: return "success";
+    case OcpQpStatus::max_iterations: return "max_iterations";
+    case OcpQpStatus::nan_detected: return "nan_detected";
+    case OcpQpStatus::factorization_failed: return "factorization_failed";
+    case OcpQpStatus::step_too_small: return "step_too_small";
+    case OcpQpStatus::invalid_input: return "invalid_input";
+  }
+  return "unknown";
+}
+
+// ---------------------------------------------------------------- data / solution
+
+OcpQpData::OcpQpData(const OcpQpDims& d) {
+  d.validate();
+  const int N = d.N;
+  A.resize(N);
+  B.resize(N);
+  b.resize(N);
+  for (int k = 0; k < N; ++k) {
+    A[k] = MatrixXd::Zero(d.nx[k + 1], d.nx[k]);
+    B[k] = MatrixXd::Zero(d.nx[k + 1], d.nu[k]);
+    b[k] = VectorXd::Zero(d.nx[k + 1]);
+  }
+  for (int k = 0; k <= N; ++k) {
+    const int nx = d.nx[k], nu = d.nu[k], ng = d.ng[k];
+    Q.push_back(MatrixXd::Zero(nx, nx));
+    S.push_back(MatrixXd::Zero(nu, nx));
+    R.push_back(MatrixXd::Zero(nu, nu));
+    q.push_back(VectorXd::Zero(nx));
+    r.push_back(VectorXd::Zero(nu));
+    C.push_back(MatrixXd::Zero(ng, nx));
+    D.push_back(MatrixXd::Zero(ng, nu));
+    lg.push_back(VectorXd::Constant(ng, -kInf));
+    ug.push_back(VectorXd::Constant(ng, kInf));
+    zl.push_back(VectorXd::Zero(ng));
+    zu.push_back(VectorXd::Zero(ng));
+    Zl.push_back(VectorXd::Zero(ng));
+    Zu.push_back(VectorXd::Zero(ng));
+    hard.push_back(BoolVec::Constant(ng, false));
+  }
+  x0 = VectorXd::Zero(d.nx[0]);
+}
+
+OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
+  d.validate();
+  for (int k = 0; k <= d.N; ++k) {
+    x.push_back(VectorXd::Zero(d.nx[k]));
+    u.push_back(VectorXd::Zero(d.nu[k]));
+    lam_lg.push_back(VectorXd::Zero(d.ng[k]));
+    lam_ug.push_back(VectorXd::Zero(d.ng[k]));
+    sl.push_back(VectorXd::Zero(d.ng[k]));
+    su.push_back(VectorXd::Zero(d.ng[k]));
+    if (k < d.N) pi.push_back(VectorXd::Zero(d.nx[k + 1]));
+  }
+  lam_x0 = VectorXd::Zero(d.nx[0]);
+}
+
+// ---------------------------------------------------------------- workspace
+
+// per-stage storage. z = [u; x] (nz = nu + nx). the interior-point pairs are
+// (t_l, lam_l), (t_u, lam_u) on active sides of every row and (sl, nu_l),
+// (su, nu_u) on active sides of soft rows; masks are 1/0 doubles.
+struct Stage {
+  int nx = 0, nu = 0, ng = 0, nz = 0, nx1 = 0;  // nx1: size of x_{k+1} (0 at N)
+
+  // data, stacked once per solve
+  MatrixXd H;       // nz x nz, [R S; S^T Q] + reg I (full)
+  VectorXd gz;      // [r; q]
+  MatrixXd BA;      // nx1 x nz, [B A]
+  VectorXd bk;      // nx1
+  MatrixXd CD;      // ng x nz, [D C]
+  VectorXd lgm, ugm;                  // bounds, 0 on inactive sides
+  VectorXd ml, mu, msl, msu;          // masks: lower/upper active, lower/upper soft
+  VectorXd zl, zu, Zl, Zu;            // penalties (0 on hard rows)
+  std::vector<int> nnz, idx;          // sparsity of CD rows (idx: ng x nz, row-major)
+  bool sparse_rows = false;           // accumulate CD^T W CD row by row
+
+  // iterate extras (x, u, lam, sl, su live in the solution)
+  VectorXd z;             // [u; x]
+  VectorXd tl, tu;        // constraint slacks
+  VectorXd nl, nuu;       // duals of sl >= 0, su >= 0
+
+  // residuals
+  VectorXd g;                  // CD z
+  VectorXd rz;                 // lagrangian gradient wrt z
+  VectorXd rb;                 // dynamics residual BA z + b - x_{k+1}
+  VectorXd rtl, rtu;           // g - lg + sl - tl,  ug + su - g - tu
+  VectorXd rsl, rsu;           // zl + Zl sl - lam_l - nl, ...
+  VectorXd dlam;               // lam_u - lam_l
+
+  // newton system
+  VectorXd Wl, Wu, Vl, Vu;     // lam/t and the slack-eliminated diagonal
+  VectorXd Wt;                 // combined weight on g
+  VectorXd bl, bu, cl, cu, e;  // rhs terms of the eliminated rows
+  VectorXd rcl, rcu, rcsl, rcsu;  // complementarity rhs
+  MatrixXd WCD;                // sqrt(Wt) CD (dense accumulation)
+  MatrixXd M;                  // nz x nz, lower: stage hessian of the Riccati
+  Eigen::LLT<MatrixXd> llt;    // of M_uu
+  MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
+  MatrixXd P;                  // nx x nx, cost-to-go hessian (full)
+  MatrixXd PBA;                // nx1 x nz
+  VectorXd p;                  // nx, cost-to-go gradient
+  VectorXd h, l, pb;           // nz, nu, nx1
+  VectorXd gn;                 // newton gradient, nz
+
+  // step
+  VectorXd dz, dpi, dg;
+  VectorXd dtl, dtu, dlaml, dlamu, dsl, dsu, dnl, dnu;
+  VectorXd cpl, cpu, cpsl, cpsu;  // affine products for the corrector
+
+  void allocate(int nx_, int nu_, int ng_, int nx1_) {
+    nx = nx_, nu = nu_, ng = ng_, nx1 = nx1_, nz = nu + nx;
+    H.setZero(nz, nz);
+    gz.setZero(nz);
+    BA.setZero(nx1, nz);
+    bk.setZero(nx1);
+    CD.setZero(ng, nz);
+    for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu, &tl, &tu, &nl, &nuu,
+                        &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &bl, &bu, &cl,
+                        &cu, &e, &rcl, &rcu, &rcsl, &rcsu, &dg, &dtl, &dtu, &dlaml, &dlamu, &dsl,
+                        &dsu, &dnl, &dnu, &cpl, &cpu, &cpsl, &cpsu})
+      v->setZero(ng);
+    nnz.assign(ng, 0);
+    idx.assign(static_cast<size_t>(ng) * nz, 0);
+    z.setZero(nz);
+    rz.setZero(nz);
+    rb.setZero(nx1);
+    WCD.setZero(ng, nz);
+    M.setZero(nz, nz);
+    llt = Eigen::LLT<MatrixXd>(nu);
+    Yt.setZero(nx, nu);
+    P.setZero(nx, nx);
+    PBA.setZero(nx1, nz);
+    p.setZero(nx);
+    h.setZero(nz);
+    l.setZero(nu);
+    pb.setZero(nx1);
+    gn.setZero(nz);
+    dz.setZero(nz);
+    dpi.setZero(nx1);
+  }
+};
+
+struct OcpQpSolver::Workspace {
+  std::vector<Stage> st;
+  double n_pairs = 0;  // number of complementarity pairs
+};
+
+OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
+    : dims_(dims), options_(options), ws_(std::make_unique<Workspace>()) {
+  dims_.validate();
+  options_.validate();
+  const int N = dims_.N;
+  ws_->st.resize(N + 1);
+  for (int k = 0; k <= N; ++k)
+    ws_->st[k].allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
+}
+
+OcpQpSolver::~OcpQpSolver() = default;
+OcpQpSolver::OcpQpSolver(OcpQpSolver&&) noexcept = default;
+OcpQpSolver& OcpQpSolver::operator=(OcpQpSolver&&) noexcept = default;
+
+void OcpQpSolver::set_options(const OcpQpOptions& options) {
+  options.validate();
+  options_ = options;
+}
+
+namespace {
+
+// ---------------------------------------------------------------- helpers
+
+bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
+  const size_t N = static_cast<size_t>(d.N);
+  auto len = [](const auto& v, size_t n) { return v.size() == n; };
+  if (!len(D.A, N) || !len(D.B, N) || !len(D.b, N) || !len(s.pi, N)) return false;
+  for (const auto* v : {&D.Q, &D.S, &D.R, &D.C, &D.D})
+    if (!len(*v, N + 1)) return false;
+  for (const auto* v : {&D.q, &D.r, &D.lg, &D.ug, &D.zl, &D.zu, &D.Zl, &D.Zu, &s.x, &s.u,
+                        &s.lam_lg, &s.lam_ug, &s.sl, &s.su})
+    if (!len(*v, N + 1)) return false;
+  if (!len(D.hard, N + 1)) return false;
+  if (D.x0.size() != d.nx[0] || s.lam_x0.size() != d.nx[0]) return false;
+  for (int k = 0; k <= d.N; ++k) {
+    const int nx = d.nx[k], nu = d.nu[k], ng = d.ng[k];
+    auto mat = [](const MatrixXd& m, int r, int c) { return m.rows() == r && m.cols() == c; };
+    if (k < d.N) {
+      const int nx1 = d.nx[k + 1];
+      if (!mat(D.A[k], nx1, nx) || !mat(D.B[k], nx1, nu) || D.b[k].size() != nx1 ||
+          s.pi[k].size() != nx1)
+        return false;
+    }
+    if (!mat(D.Q[k], nx, nx) || !mat(D.S[k], nu, nx) || !mat(D.R[k], nu, nu) ||
+        !mat(D.C[k], ng, nx) || !mat(D.D[k], ng, nu))
+      return false;
+    if (D.q[k].size() != nx || D.r[k].size() != nu || s.x[k].size() != nx || s.u[k].size() != nu)
+      return false;
+    for (const auto* v : {&D.lg[k], &D.ug[k], &D.zl[k], &D.zu[k], &D.Zl[k], &D.Zu[k], &s.lam_lg[k],
+                          &s.lam_ug[k], &s.sl[k], &s.su[k]})
+      if (v->size() != ng) return false;
+    if (D.hard[k].size() != ng) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- solve
+
+OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const OcpQpOptions& o = options_;
+  const int N = dims_.N;
+  std::vector<Stage>& st = ws_->st;
+  stats_ = OcpQpStats{};
+
+  auto finish = [&](OcpQpStatus s) {
+    stats_.status = s;
+    stats_.solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return s;
+  };
+
+  if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
+
+  // stack the data, build masks, check bounds and penalties
+  double n_pairs = 0;
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st[k];
+    const int nu = s.nu, nx = s.nx;
+    s.H.topLeftCorner(nu, nu) = data.R[k];
+    s.H.bottomLeftCorner(nx, nu) = data.S[k].transpose();
+    s.H.bottomRightCorner(nx, nx) = data.Q[k];
+    // symmetric from the lower triangle
+    s.H.triangularView<Eigen::StrictlyUpper>() = s.H.transpose();
+    s.H.diagonal().array() += o.regularization;
+    s.gz.head(nu) = data.r[k];
+    s.gz.tail(nx) = data.q[k];
+    if (k < N) {
+      s.BA.leftCols(nu) = data.B[k];
+      s.BA.rightCols(nx) = data.A[k];
+      s.bk = data.b[k];
+    }
+    s.CD.leftCols(nu) = data.D[k];
+    s.CD.rightCols(nx) = data.C[k];
+    long dense_cost = 0;
+    for (int i = 0; i < s.ng; ++i) {
+      const double lo = data.lg[k][i], up = data.ug[k][i];
+      if (std::isnan(lo) || std::isnan(up)) return finish(OcpQpStatus::nan_detected);
+      if (lo == kInf || up == -kInf || lo > up) return finish(OcpQpStatus::invalid_input);
+      const bool hard = data.hard[k][i];
+      const double pen[4] = {data.zl[k][i], data.zu[k][i], data.Zl[k][i], data.Zu[k][i]};
+      if (!hard)
+        for (double v : pen) {
+          if (std::isnan(v)) return finish(OcpQpStatus::nan_detected);
+          if (!(v >= 0) || !finite(v)) return finish(OcpQpStatus::invalid_input);
+        }
+      s.ml[i] = finite(lo) ? 1.0 : 0.0;
+      s.mu[i] = finite(up) ? 1.0 : 0.0;
+      s.lgm[i] = finite(lo) ? lo : 0.0;
+      s.ugm[i] = finite(up) ? up : 0.0;
+      s.msl[i] = hard ? 0.0 : s.ml[i];
+      s.msu[i] = hard ? 0.0 : s.mu[i];
+      s.zl[i] = hard ? 0.0 : pen[0];
+      s.zu[i] = hard ? 0.0 : pen[1];
+      s.Zl[i] = hard ? 0.0 : pen[2];
+      s.Zu[i] = hard ? 0.0 : pen[3];
+      n_pairs += s.ml[i] + s.mu[i] + s.msl[i] + s.msu[i];
+      // sparsity pattern of the row
+      int n = 0;
+      if (s.ml[i] + s.mu[i] > 0)
+        for (int j = 0; j < s.nz; ++j)
+          if (s.CD(i, j) != 0.0) s.idx[static_cast<size_t>(i) * s.nz + n++] = j;
+      s.nnz[i] = n;
+      dense_cost += static_cast<long>(n) * n;
+    }
+    // row-wise accumulation pays off when the rows are sparse
+    s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
+  }
+  ws_->n_pairs = n_pairs;
+
+  // ---------------------------------------------------------------- start point
+  sol.x[0] = data.x0;
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = st[k];
+    if (!o.warm_start) {
+      if (k > 0) sol.x[k].setZero();
+      sol.u[k].setZero();
+      if (k < N) sol.pi[k].setZero();
+    }
+    s.z.head(s.nu) = sol.u[k];
+    s.z.tail(s.nx) = sol.x[k];
+    s.g.noalias() = s.CD * s.z;
+    const double v0 = o.warm_start ? o.warm_start_min : o.init_value;
+    for (int i = 0; i < s.ng; ++i) {
+      double& sl = sol.sl[k][i];
+      double& su = sol.su[k][i];
+      double& ll = sol.lam_lg[k][i];
+      double& lu = sol.lam_ug[k][i];
+      if (o.warm_start) {
+        sl = s.msl[i] > 0 ? std::max(sl, v0) : 0.0;
+        su = s.msu[i] > 0 ? std::max(su, v0) : 0.0;
+        ll = s.ml[i] > 0 ? std::max(ll, v0) : 0.0;
+        lu = s.mu[i] > 0 ? std::max(lu, v0) : 0.0;
+      } else {
+        sl = s.msl[i] * v0;
+        su = s.msu[i] * v0;
+        ll = s.ml[i] * v0;
+        lu = s.mu[i] * v0;
+      }
+      s.tl[i] = s.ml[i] > 0 ? std::max(s.g[i] - s.lgm[i] + sl, v0) : 1.0;
+      s.tu[i] = s.mu[i] > 0 ? std::max(s.ugm[i] + su - s.g[i], v0) : 1.0;
+      s.nl[i] = s.msl[i] > 0 ? std::max(s.zl[i] + s.Zl[i] * sl - ll, v0) : 0.0;
+      s.nuu[i] = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
+    }
+  }
+
+  // ---------------------------------------------------------------- residuals
+  // fills rz, rb, rtl, rtu, rsl, rsu and the stats; returns mu.
+  auto residuals = [&]() {
+    double rs = 0, re = 0, ri = 0, viol = 0, comp = 0;
+    for (int k = 0; k <= N; ++k) {
+      Stage& s = st[k];
+      s.z.head(s.nu) = sol.u[k];
+      s.z.tail(s.nx) = sol.x[k];
+      s.g.noalias() = s.CD * s.z;
+      s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
+      s.rz.noalias() = s.H * s.z;
+      s.rz += s.gz;
+      s.rz.noalias() += s.CD.transpose() * s.dlam;
+      if (k < N) {
+        s.rz.noalias() += s.BA.transpose() * sol.pi[k];
+        s.rb.noalias() = s.BA * s.z;
+        s.rb += s.bk - sol.x[k + 1];
+        re = std::max(re, inf_norm(s.rb));
+      }
+      if (k > 0) {
+        s.rz.tail(s.nx) -= sol.pi[k - 1];
+        rs = std::max(rs, inf_norm(s.rz));
+      } else {
+        rs = std::max(rs, inf_norm(s.rz.head(s.nu)));
+      }
+      const auto& sl = sol.sl[k];
+      const auto& su = sol.su[k];
+      const auto& ll = sol.lam_lg[k];
+      const auto& lu = sol.lam_ug[k];
+      s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - s.tl);
+      s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - s.tu);
+      s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - s.nl);
+      s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - s.nuu);
+      rs = std::max({rs, inf_norm(s.rsl), inf_norm(s.rsu)});
+      ri = std::max({ri, inf_norm(s.rtl), inf_norm(s.rtu)});
+      comp += s.ml.dot(ll.cwiseProduct(s.tl)) + s.mu.dot(lu.cwiseProduct(s.tu)) +
+              s.msl.dot(s.nl.cwiseProduct(sl)) + s.msu.dot(s.nuu.cwiseProduct(su));
+      for (int i = 0; i < s.ng; ++i) {
+        if (s.ml[i] > 0) viol = std::max(viol, s.lgm[i] - s.g[i]);
+        if (s.mu[i] > 0) viol = std::max(viol, s.g[i] - s.ugm[i]);
+      }
+    }
+    const double mu = n_pairs > 0 ? comp / n_pairs : 0.0;
+    stats_.res_stationarity = rs;
+    stats_.res_equality = re;
+    stats_.res_inequality = ri;
+    stats_.res_complementarity = mu;
+    stats_.max_violation = viol;
+    return mu;
+  };
+
+  // ---------------------------------------------------------------- factorisation
+  // eliminates slacks and duals (weights Wt), then the Riccati recursion on
+  // the stage hessians H + CD^T Wt CD. returns false if M_uu is not PD.
+  auto factor = [&]() {
+    for (int k = N; k >= 0; --k) {
+      Stage& s = st[k];
+      const auto& sl = sol.sl[k];
+      const auto& su = sol.su[k];
+      for (int i = 0; i < s.ng; ++i) {
+        double w = 0;
+        if (s.ml[i] > 0) {
+          s.Wl[i] = sol.lam_lg[k][i] / s.tl[i];
+          if (s.msl[i] > 0) {
+            s.Vl[i] = s.Zl[i] + s.Wl[i] + s.nl[i] / sl[i];
+            w += s.Wl[i] * (s.Zl[i] + s.nl[i] / sl[i]) / s.Vl[i];
+          } else {
+            w += s.Wl[i];
+          }
+        }
+        if (s.mu[i] > 0) {
+          s.Wu[i] = sol.lam_ug[k][i] / s.tu[i];
+          if (s.msu[i] > 0) {
+            s.Vu[i] = s.Zu[i] + s.Wu[i] + s.nuu[i] / su[i];
+            w += s.Wu[i] * (s.Zu[i] + s.nuu[i] / su[i]) / s.Vu[i];
+          } else {
+            w += s.Wu[i];
+          }
+        }
+        s.Wt[i] = w;
+      }
+      // stage hessian (lower triangle)
+      s.M.triangularView<Eigen::Lower>() = s.H;
+      if (s.sparse_rows) {
+        for (int i = 0; i < s.ng; ++i) {
+          const int n = s.nnz[i];
+          if (n == 0 || s.Wt[i] == 0.0) continue;
+          const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+          for (int a = 0; a < n; ++a) {
+            const double wa = s.Wt[i] * s.CD(i, id[a]);
+            for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * s.CD(i, id[c]);
+          }
+        }
+      } else if (s.ng > 0) {
+        s.WCD = s.Wt.cwiseSqrt().asDiagonal() * s.CD;
+        lower_add(s.M, s.WCD.transpose(), s.WCD);
+      }
+      if (k == N) {
+        s.P = s.M;
+        symmetrize(s.P);
+        continue;
+      }
+      const Stage& n1 = st[k + 1];
+      const int nu = s.nu, nx = s.nx;
+      if (k > 0) {
+        s.PBA.setZero();
+        gemm_add(s.PBA, n1.P, s.BA);
+        lower_add(s.M, s.BA.transpose(), s.PBA);
+      } else {
+        // x_0 is fixed: only the input block is needed
+        auto PB = s.PBA.leftCols(nu);
+        PB.setZero();
+        gemm_add(PB, n1.P, s.BA.leftCols(nu));
+        lower_add(s.M.topLeftCorner(nu, nu), s.BA.leftCols(nu).transpose(), PB);
+      }
+      s.llt.compute(s.M.topLeftCorner(nu, nu));
+      if (s.llt.info() != Eigen::Success) return false;
+      if (k > 0) {
+        s.Yt = s.M.bottomLeftCorner(nx, nu);
+        for (Eigen::Index i = 0; i < nx; i += kBlk) {
+          auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
+          s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
+        }
+        s.P = s.M.bottomRightCorner(nx, nx);
+        lower_add(s.P, s.Yt, s.Yt.transpose(), -1.0);
+        symmetrize(s.P);
+      }
+    }
+    return true;
+  };
+
+  // ---------------------------------------------------------------- newton step
+  // uses rcl, rcu, rcsl, rcsu (complementarity rhs) and the residuals; writes
+  // the full step.
+  auto newton = [&]() {
+    // eliminated rows -> newton gradient
+    for (int k = 0; k <= N; ++k) {
+      Stage& s = st[k];
+      const auto& sl = sol.sl[k];
+      const auto& su = sol.su[k];
+      for (int i = 0; i < s.ng; ++i) {
+        double bl = 0, bu = 0;
+        if (s.ml[i] > 0) {
+          const double a = s.rcl[i] / s.tl[i] + s.Wl[i] * s.rtl[i];
+          if (s.msl[i] > 0) {
+            s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
+            bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
+          } else {
+            bl = a;
+          }
+        }
+        if (s.mu[i] > 0) {
+          const double a = s.rcu[i] / s.tu[i] + s.Wu[i] * s.rtu[i];
+          if (s.msu[i] > 0) {
+            s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
+            bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
+          } else {
+            bu = a;
+          }
+        }
+        s.bl[i] = bl;
+        s.bu[i] = bu;
+        s.e[i] = bl - bu;
+      }
+      s.gn = s.rz;
+      s.gn.noalias() += s.CD.transpose() * s.e;
+    }
+    // backward pass on the vectors
+    st[N].p = st[N].gn;
+    for (int k = N - 1; k >= 0; --k) {
+      Stage& s = st[k];
+      const Stage& n1 = st[k + 1];
+      s.pb = n1.p;
+      s.pb.noalias() += n1.P * s.rb;
+      s.h = s.gn;
+      if (k > 0) {
+        s.h.noalias() += s.BA.transpose() * s.pb;
+      } else {
+        s.h.head(s.nu).noalias() += s.BA.leftCols(s.nu).transpose() * s.pb;
+      }
+      s.l = s.h.head(s.nu);
+      s.llt.matrixL().solveInPlace(s.l);
+      if (k > 0) {
+        s.p = s.h.tail(s.nx);
+        s.p.noalias() -= s.Yt * s.l;
+      }
+    }
+    // forward pass
+    st[0].dz.tail(st[0].nx).setZero();
+    for (int k = 0; k <= N; ++k) {
+      Stage& s = st[k];
+      if (k < N) {
+        Stage& n1 = st[k + 1];
+        auto du = s.dz.head(s.nu);
+        du = s.l;
+        if (k > 0) du.noalias() += s.Yt.transpose() * s.dz.tail(s.nx);
+        s.llt.matrixU().solveInPlace(du);
+        du = -du;
+        auto dx1 = n1.dz.tail(n1.nx);
+        dx1 = s.rb;
+        dx1.noalias() += s.BA * s.dz;
+        s.dpi = n1.p;
+        s.dpi.noalias() += n1.P * dx1;
+      }
+      // recover the eliminated variables
+      s.dg.noalias() = s.CD * s.dz;
+      const auto& sl = sol.sl[k];
+      const auto& su = sol.su[k];
+      for (int i = 0; i < s.ng; ++i) {
+        const double dg = s.dg[i];
+        s.dsl[i] = s.dsu[i] = s.dnl[i] = s.dnu[i] = 0;
+        s.dtl[i] = s.dtu[i] = s.dlaml[i] = s.dlamu[i] = 0;
+        if (s.ml[i] > 0) {
+          if (s.msl[i] > 0) {
+            s.dsl[i] = (-s.cl[i] - s.Wl[i] * dg) / s.Vl[i];
+            s.dnl[i] = -(s.rcsl[i] + s.nl[i] * s.dsl[i]) / sl[i];
+          }
+          s.dtl[i] = dg + s.dsl[i] + s.rtl[i];
+          s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / s.tl[i];
+        }
+        if (s.mu[i] > 0) {
+          if (s.msu[i] > 0) {
+            s.dsu[i] = (-s.cu[i] + s.Wu[i] * dg) / s.Vu[i];
+            s.dnu[i] = -(s.rcsu[i] + s.nuu[i] * s.dsu[i]) / su[i];
+          }
+          s.dtu[i] = -dg + s.dsu[i] + s.rtu[i];
+          s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / s.tu[i];
+        }
+      }
+    }
+  };
+
+  // largest step in [0, 1] keeping the interior-point variables nonnegative
+  auto step_bound = [&]() {
+    double a = 1.0;
+    for (int k = 0; k <= N; ++k) {
+      const Stage& s = st[k];
+      a = max_step(s.tl, s.dtl, s.ml, a);
+      a = max_step(s.tu, s.dtu, s.mu, a);
+      a = max_step(sol.lam_lg[k], s.dlaml, s.ml, a);
+      a = max_step(sol.lam_ug[k], s.dlamu, s.mu, a);
+      a = max_step(sol.sl[k], s.dsl, s.msl, a);
+      a = max_step(sol.su[k], s.dsu, s.msu, a);
+      a = max_step(s.nl, s.dnl, s.msl, a);
+      a = max_step(s.nuu, s.dnu, s.msu, a);
+    }
+    return a;
+  };
+
+  // ---------------------------------------------------------------- iterations
+  OcpQpStatus status = OcpQpStatus::max_iterations;
+  for (int it = 0;; ++it) {
+    const double mu = residuals();
+    stats_.iterations = it;
+    if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu)) {
+      status = OcpQpStatus::nan_detected;
+      break;
+    }
+    if (stats_.res_stationarity <= o.tol_stationarity && stats_.res_equality <= o.tol_equality &&
+        stats_.res_inequality <= o.tol_inequality && mu <= o.tol_complementarity) {
+      status = OcpQpStatus::success;
+      break;
+    }
+    if (it >= o.max_iterations) {
+      status = OcpQpStatus::max_iterations;
+      break;
+    }
+    if (!factor()) {
+      status = OcpQpStatus::factorization_failed;
+      break;
+    }
+    // predictor (affine scaling)
+    for (int k = 0; k <= N; ++k) {
+      Stage& s = st[k];
+      s.rcl = s.ml.cwiseProduct(sol.lam_lg[k].cwiseProduct(s.tl));
+      s.rcu = s.mu.cwiseProduct(sol.lam_ug[k].cwiseProduct(s.tu));
+      s.rcsl = s.msl.cwiseProduct(s.nl.cwiseProduct(sol.sl[k]));
+      s.rcsu = s.msu.cwiseProduct(s.nuu.cwiseProduct(sol.su[k]));
+    }
+    newton();
+    if (n_pairs > 0) {
+      // centring parameter from the affine step, then the corrector
+      const double a_aff = step_bound();
+      double comp = 0;
+      for (int k = 0; k <= N; ++k) {
+        const Stage& s = st[k];
+        comp += s.ml.dot((sol.lam_lg[k] + a_aff * s.dlaml).cwiseProduct(s.tl + a_aff * s.dtl)) +
+                s.mu.dot((sol.lam_ug[k] + a_aff * s.dlamu).cwiseProduct(s.tu + a_aff * s.dtu)) +
+                s.msl.dot((s.nl + a_aff * s.dnl).cwiseProduct(sol.sl[k] + a_aff * s.dsl)) +
+                s.msu.dot((s.nuu + a_aff * s.dnu).cwiseProduct(sol.su[k] + a_aff * s.dsu));
+      }
+      const double mu_aff = comp / n_pairs;
+      const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
+      const double smu = ratio * ratio * ratio * mu;
+      for (int k = 0; k <= N; ++k) {
+        Stage& s = st[k];
+        s.rcl += s.ml.cwiseProduct(s.dlaml.cwiseProduct(s.dtl) - VectorXd::Constant(s.ng, smu));
+        s.rcu += s.mu.cwiseProduct(s.dlamu.cwiseProduct(s.dtu) - VectorXd::Constant(s.ng, smu));
+        s.rcsl += s.msl.cwiseProduct(s.dnl.cwiseProduct(s.dsl) - VectorXd::Constant(s.ng, smu));
+        s.rcsu += s.msu.cwiseProduct(s.dnu.cwiseProduct(s.dsu) - VectorXd::Constant(s.ng, smu));
+      }
+      newton();
+    }
+    double alpha = 1.0;
+    if (n_pairs > 0) alpha = std::min(1.0, o.tau * step_bound());
+    if (!std::isfinite(alpha)) {
+      status = OcpQpStatus::nan_detected;
+      break;
+    }
+    if (alpha < 1e-12) {
+      stats_.iterations = it + 1;
+      status = OcpQpStatus::step_too_small;
+      break;
+    }
+    // update
+    for (int k = 0; k <= N; ++k) {
+      Stage& s = st[k];
+      sol.u[k] += alpha * s.dz.head(s.nu);
+      if (k > 0) sol.x[k] += alpha * s.dz.tail(s.nx);
+      if (k < N) sol.pi[k] += alpha * s.dpi;
+      sol.lam_lg[k] += alpha * s.dlaml;
+      sol.lam_ug[k] += alpha * s.dlamu;
+      sol.sl[k] += alpha * s.dsl;
+      sol.su[k] += alpha * s.dsu;
+      s.tl += alpha * s.dtl;
+      s.tu += alpha * s.dtu;
+      s.nl += alpha * s.dnl;
+      s.nuu += alpha * s.dnu;
+    }
+  }
+
+  // multiplier of x_0 = x0: the x-part of the stage-0 gradient without it
+  if (status != OcpQpStatus::nan_detected) sol.lam_x0 = st[0].rz.tail(st[0].nx);
+  return finish(status);
+}
+
+}  // namespace cablesim::qp

@@ -1,0 +1,655 @@
+// tests of the OCP QP interior-point solver against dense references.
+// this file and the solver sources are compiled with EIGEN_RUNTIME_NO_MALLOC
+// (and without NDEBUG) so the no-allocation test can fail.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <new>
+#include <random>
+
+#include "controller/qp/ocp_qp.h"
+
+// count every operator new while armed (catches std containers, not only Eigen).
+// gcc cannot see that the replaced new/delete below are a malloc/free pair.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<bool> g_count_new{false};
+std::atomic<long> g_news{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_count_new) ++g_news;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace cablesim::qp {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Rng {
+  std::mt19937 gen;
+  explicit Rng(unsigned seed) : gen(seed) {}
+  double uni(double a, double b) { return std::uniform_real_distribution<double>(a, b)(gen); }
+  MatrixXd mat(int r, int c, double s = 1.0) {
+    MatrixXd m(r, c);
+    for (int i = 0; i < r; ++i)
+      for (int j = 0; j < c; ++j) m(i, j) = uni(-s, s);
+    return m;
+  }
+  VectorXd vec(int n, double s = 1.0) { return mat(n, 1, s); }
+};
+
+// random dynamics and cost. psd: Q_k only semi-definite (rank nx/2, Gauss-Newton like).
+void random_dynamics_cost(const OcpQpDims& d, OcpQpData& qp, Rng& rng, bool psd) {
+  for (int k = 0; k < d.N; ++k) {
+    qp.A[k] = MatrixXd::Identity(d.nx[k + 1], d.nx[k]) +
+              rng.mat(d.nx[k + 1], d.nx[k], 0.3 / std::sqrt(d.nx[k]));
+    qp.B[k] = rng.mat(d.nx[k + 1], d.nu[k], 0.7);
+    qp.b[k] = rng.vec(d.nx[k + 1], 0.2);
+  }
+  for (int k = 0; k <= d.N; ++k) {
+    const int nx = d.nx[k], nu = d.nu[k], nz = nx + nu;
+    const int rank = psd ? nz - nx / 2 : nz;
+    const MatrixXd G = rng.mat(nz, rank);
+    MatrixXd H = G * G.transpose() / rank;  // [u; x] ordering
+    H.topLeftCorner(nu, nu) += 0.1 * MatrixXd::Identity(nu, nu);
+    if (!psd) H.bottomRightCorner(nx, nx) += 0.1 * MatrixXd::Identity(nx, nx);
+    qp.R[k] = H.topLeftCorner(nu, nu);
+    qp.S[k] = H.topRightCorner(nu, nx);
+    qp.Q[k] = H.bottomRightCorner(nx, nx);
+    qp.q[k] = rng.vec(nx);
+    qp.r[k] = rng.vec(nu);
+    qp.C[k] = rng.mat(d.ng[k], nx);
+    qp.D[k] = rng.mat(d.ng[k], nu);
+  }
+  qp.x0 = rng.vec(d.nx[0]);
+}
+
+// dense KKT solve of the equality-constrained QP in w = (x_0, u_0, x_1, ..., x_N):
+// extra rows (stage, row, side) are treated as equalities C x + D u = bound,
+// soft rows listed as violated contribute their penalty on the violation.
+struct DenseRow {
+  int k, i;
+  bool upper;
+  bool penalty;  // violated soft row (else equality)
+};
+
+struct DenseSolution {
+  std::vector<VectorXd> x, u, pi;
+  VectorXd lam_x0;
+  std::vector<double> row_mult;  // multiplier of each equality row (ug side +, lg side -)
+};
+
+DenseSolution dense_solve(const OcpQpDims& d, const OcpQpData& qp, const std::vector<DenseRow>& rows) {
+  std::vector<int> ox(d.N + 1), ou(d.N + 1);
+  int n = 0;
+  for (int k = 0; k <= d.N; ++k) {
+    ox[k] = n;
+    n += d.nx[k];
+    ou[k] = n;
+    n += d.nu[k];
+  }
+  int m = d.nx[0];
+  for (int k = 0; k < d.N; ++k) m += d.nx[k + 1];
+  int n_eq_rows = 0;
+  for (const auto& r : rows) n_eq_rows += r.penalty ? 0 : 1;
+  const int me = m + n_eq_rows;
+  MatrixXd H = MatrixXd::Zero(n, n), E = MatrixXd::Zero(me, n);
+  VectorXd g = VectorXd::Zero(n), e = VectorXd::Zero(me);
+  for (int k = 0; k <= d.N; ++k) {
+    const int nx = d.nx[k], nu = d.nu[k];
+    H.block(ox[k], ox[k], nx, nx) = qp.Q[k];
+    H.block(ou[k], ou[k], nu, nu) = qp.R[k];
+    H.block(ou[k], ox[k], nu, nx) = qp.S[k];
+    H.block(ox[k], ou[k], nx, nu) = qp.S[k].transpose();
+    g.segment(ox[k], nx) = qp.q[k];
+    g.segment(ou[k], nu) = qp.r[k];
+  }
+  // x_0 = x0 (multiplier lam_x0 with the sign of the header: row -x_0 = -x0)
+  E.block(0, 0, d.nx[0], d.nx[0]) = -MatrixXd::Identity(d.nx[0], d.nx[0]);
+  e.head(d.nx[0]) = -qp.x0;
+  int row = d.nx[0];
+  std::vector<int> opi(d.N);
+  for (int k = 0; k < d.N; ++k) {
+    opi[k] = row;
+    const int nx1 = d.nx[k + 1];
+    E.block(row, ox[k], nx1, d.nx[k]) = qp.A[k];
+    E.block(row, ou[k], nx1, d.nu[k]) = qp.B[k];
+    E.block(row, ox[k + 1], nx1, nx1) = -MatrixXd::Identity(nx1, nx1);
+    e.segment(row, nx1) = -qp.b[k];
+    row += nx1;
+  }
+  std::vector<int> eq_row_of(rows.size(), -1);
+  for (size_t j = 0; j < rows.size(); ++j) {
+    const auto& r = rows[j];
+    VectorXd c = VectorXd::Zero(n);
+    c.segment(ox[r.k], d.nx[r.k]) = qp.C[r.k].row(r.i).transpose();
+    c.segment(ou[r.k], d.nu[r.k]) = qp.D[r.k].row(r.i).transpose();
+    const double bound = r.upper ? qp.ug[r.k][r.i] : qp.lg[r.k][r.i];
+    if (r.penalty) {
+      if (r.upper) {
+        H += qp.Zu[r.k][r.i] * c * c.transpose();
+        g += (qp.zu[r.k][r.i] - qp.Zu[r.k][r.i] * bound) * c;
+      } else {
+        H += qp.Zl[r.k][r.i] * c * c.transpose();
+        g -= (qp.zl[r.k][r.i] + qp.Zl[r.k][r.i] * bound) * c;
+      }
+    } else {
+      E.row(row) = c.transpose();
+      e[row] = bound;
+      eq_row_of[j] = row++;
+    }
+  }
+  MatrixXd K = MatrixXd::Zero(n + me, n + me);
+  K.topLeftCorner(n, n) = H;
+  K.topRightCorner(n, me) = E.transpose();
+  K.bottomLeftCorner(me, n) = E;
+  VectorXd rhs(n + me);
+  rhs << -g, e;
+  const VectorXd sol = K.fullPivLu().solve(rhs);
+  DenseSolution out;
+  for (int k = 0; k <= d.N; ++k) {
+    out.x.push_back(sol.segment(ox[k], d.nx[k]));
+    out.u.push_back(sol.segment(ou[k], d.nu[k]));
+    if (k < d.N) out.pi.push_back(sol.segment(n + opi[k], d.nx[k + 1]));
+  }
+  out.lam_x0 = sol.segment(n, d.nx[0]);
+  for (size_t j = 0; j < rows.size(); ++j)
+    out.row_mult.push_back(eq_row_of[j] >= 0 ? sol[n + eq_row_of[j]] : 0.0);
+  return out;
+}
+
+// optimality conditions of the QP checked with the data directly (independent
+// of the solver's internals); returns the largest violation.
+double kkt_violation(const OcpQpDims& d, const OcpQpData& qp, const OcpQpSolution& s) {
+  double v = (s.x[0] - qp.x0).lpNorm<Eigen::Infinity>();
+  for (int k = 0; k <= d.N; ++k) {
+    const VectorXd dl = s.lam_ug[k] - s.lam_lg[k];
+    VectorXd gx = qp.Q[k] * s.x[k] + qp.S[k].transpose() * s.u[k] + qp.q[k] + qp.C[k].transpose() * dl;
+    VectorXd gu = qp.R[k] * s.u[k] + qp.S[k] * s.x[k] + qp.r[k] + qp.D[k].transpose() * dl;
+    if (k < d.N) {
+      gx += qp.A[k].transpose() * s.pi[k];
+      gu += qp.B[k].transpose() * s.pi[k];
+      const VectorXd dyn = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k] - s.x[k + 1];
+      v = std::max(v, dyn.lpNorm<Eigen::Infinity>());
+    }
+    gx -= k > 0 ? s.pi[k - 1] : s.lam_x0;
+    if (gx.size()) v = std::max(v, gx.lpNorm<Eigen::Infinity>());
+    if (gu.size()) v = std::max(v, gu.lpNorm<Eigen::Infinity>());
+    const VectorXd gr = qp.C[k] * s.x[k] + qp.D[k] * s.u[k];
+    for (int i = 0; i < d.ng[k]; ++i) {
+      const bool hard = qp.hard[k][i];
+      const double sides[2][5] = {
+          {qp.lg[k][i] - s.sl[k][i] - gr[i], s.lam_lg[k][i], s.sl[k][i], qp.zl[k][i], qp.Zl[k][i]},
+          {gr[i] - qp.ug[k][i] - s.su[k][i], s.lam_ug[k][i], s.su[k][i], qp.zu[k][i], qp.Zu[k][i]}};
+      for (const auto& sd : sides) {
+        const double viol = sd[0], lam = sd[1], sl = sd[2], z = sd[3], Z = sd[4];
+        if (!std::isfinite(viol)) {  // infinite bound: inactive side
+          v = std::max(v, std::abs(lam));
+          continue;
+        }
+        v = std::max({v, viol, -lam, -sl});
+        v = std::max(v, std::abs(lam * viol));  // complementarity of the row
+        if (hard) {
+          v = std::max(v, std::abs(sl));
+        } else {
+          const double nu = z + Z * sl - lam;  // dual of sl >= 0
+          v = std::max({v, -nu, std::abs(nu * sl)});
+        }
+      }
+    }
+  }
+  return v;
+}
+
+OcpQpOptions tight() {
+  OcpQpOptions o;
+  o.tol_stationarity = o.tol_equality = o.tol_inequality = 1e-11;
+  o.tol_complementarity = 1e-12;
+  return o;
+}
+
+void expect_near(const VectorXd& a, const VectorXd& b, double tol, const char* what, int k) {
+  ASSERT_EQ(a.size(), b.size());
+  if (a.size() == 0) return;
+  EXPECT_LE((a - b).lpNorm<Eigen::Infinity>(), tol) << what << " stage " << k;
+}
+
+void expect_matches_dense(const OcpQpDims& d, const OcpQpSolution& s, const DenseSolution& ref,
+                          double tol) {
+  for (int k = 0; k <= d.N; ++k) {
+    expect_near(s.x[k], ref.x[k], tol, "x", k);
+    expect_near(s.u[k], ref.u[k], tol, "u", k);
+    if (k < d.N) expect_near(s.pi[k], ref.pi[k], tol, "pi", k);
+  }
+  expect_near(s.lam_x0, ref.lam_x0, tol, "lam_x0", 0);
+}
+
+struct Size {
+  int N, nx, nu, ng, ngN;
+};
+const Size kSizes[] = {{1, 2, 1, 0, 0}, {5, 4, 2, 3, 1}, {12, 8, 3, 6, 2}, {20, 13, 6, 10, 3},
+                       {8, 31, 12, 20, 4}};
+
+// ---------------------------------------------------------------- tests
+
+TEST(OcpQp, UnconstrainedMatchesDenseKkt) {
+  for (bool psd : {false, true}) {
+    unsigned seed = 1;
+    for (const Size& z : kSizes) {
+      const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, 0, 0);
+      OcpQpData qp(d);
+      Rng rng(seed++);
+      random_dynamics_cost(d, qp, rng, psd);
+      OcpQpSolver solver(d, tight());
+      OcpQpSolution s(d);
+      ASSERT_EQ(solver.solve(qp, s), OcpQpStatus::success);
+      EXPECT_LE(solver.stats().iterations, 1);
+      expect_matches_dense(d, s, dense_solve(d, qp, {}), 1e-6);
+      EXPECT_LE(kkt_violation(d, qp, s), 1e-8);
+    }
+  }
+}
+
+TEST(OcpQp, VaryingStageSizesMatchDenseKkt) {
+  OcpQpDims d;
+  d.N = 4;
+  d.nx = {3, 5, 4, 6, 2};
+  d.nu = {2, 1, 3, 2, 0};
+  d.ng = {0, 0, 0, 0, 0};
+  OcpQpData qp(d);
+  Rng rng(7);
+  random_dynamics_cost(d, qp, rng, false);
+  OcpQpSolver solver(d, tight());
+  OcpQpSolution s(d);
+  ASSERT_EQ(solver.solve(qp, s), OcpQpStatus::success);
+  expect_matches_dense(d, s, dense_solve(d, qp, {}), 1e-6);
+}
+
+// rows loose around the unconstrained solution (some sides infinite, some hard)
+void make_inactive_rows(const OcpQpDims& d, OcpQpData& qp, const DenseSolution& ref, Rng& rng) {
+  for (int k = 0; k <= d.N; ++k) {
+    const VectorXd g = qp.C[k] * ref.x[k] + qp.D[k] * ref.u[k];
+    for (int i = 0; i < d.ng[k]; ++i) {
+      const int kind = (i + k) % 4;
+      qp.lg[k][i] = kind == 1 ? -kInf : g[i] - rng.uni(0.5, 2.0);
+      qp.ug[k][i] = kind == 2 ? kInf : g[i] + rng.uni(0.5, 2.0);
+      qp.hard[k][i] = kind == 3;
+      qp.zl[k][i] = qp.zu[k][i] = 10.0;
+      qp.Zl[k][i] = qp.Zu[k][i] = 1.0;
+    }
+  }
+}
+
+TEST(OcpQp, InactiveConstraintsMatchDenseKkt) {
+  unsigned seed = 11;
+  for (const Size& z : kSizes) {
+    const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+    OcpQpData qp(d);
+    Rng rng(seed++);
+    random_dynamics_cost(d, qp, rng, false);
+    const DenseSolution ref = dense_solve(d, qp, {});
+    make_inactive_rows(d, qp, ref, rng);
+    OcpQpSolver solver(d, tight());
+    OcpQpSolution s(d);
+    ASSERT_EQ(solver.solve(qp, s), OcpQpStatus::success) << z.nx;
+    expect_matches_dense(d, s, ref, 1e-6);
+    for (int k = 0; k <= d.N; ++k) {
+      if (d.ng[k] == 0) continue;
+      EXPECT_LE(s.lam_lg[k].maxCoeff(), 1e-8);
+      EXPECT_LE(s.lam_ug[k].maxCoeff(), 1e-8);
+      EXPECT_LE(s.sl[k].maxCoeff(), 1e-8);
+      EXPECT_LE(s.su[k].maxCoeff(), 1e-8);
+    }
+    EXPECT_LE(kkt_violation(d, qp, s), 1e-8);
+    EXPECT_LE(solver.stats().max_violation, 0.0);
+  }
+}
+
+// a QP with a known primal-dual solution: pick x*, u* on the dynamics, pi*,
+// the row activities, then choose q, r and the bounds so the KKT conditions hold.
+// row kinds: 0 inactive, 1 hard lower active, 2 hard upper active, 3 soft lower
+// violated, 4 soft upper violated, 5 soft lower at the bound (0 < lam < zl),
+// 6 soft row inactive with one infinite side.
+struct Known {
+  OcpQpDims d;
+  OcpQpData qp;
+  OcpQpSolution sol;
+  Known(const OcpQpDims& dims) : d(dims), qp(dims), sol(dims) {}
+};
+
+Known make_known(const OcpQpDims& d, unsigned seed, bool psd, bool soft, bool hard) {
+  Known kn(d);
+  OcpQpData& qp = kn.qp;
+  OcpQpSolution& s = kn.sol;
+  Rng rng(seed);
+  random_dynamics_cost(d, qp, rng, psd);
+  s.x[0] = qp.x0;
+  for (int k = 0; k < d.N; ++k) {
+    s.u[k] = rng.vec(d.nu[k]);
+    s.x[k + 1] = qp.A[k] * s.x[k] + qp.B[k] * s.u[k] + qp.b[k];
+    s.pi[k] = rng.vec(d.nx[k + 1]);
+  }
+  s.lam_x0 = rng.vec(d.nx[0]);
+  for (int k = 0; k <= d.N; ++k) {
+    const VectorXd g = qp.C[k] * s.x[k] + qp.D[k] * s.u[k];
+    // at most nu[k-1]/2 active rows per stage keeps the active rows independent
+    const int budget = std::max(1, (k < d.N ? d.nu[k] : d.nu[k - 1]) / 2);
+    int active = 0;
+    for (int i = 0; i < d.ng[k]; ++i) {
+      std::vector<int> kinds = {0, 6};
+      if (hard) kinds.insert(kinds.end(), {1, 2});
+      if (soft) kinds.insert(kinds.end(), {3, 4, 5});
+      int kind = kinds[(i * 7 + k * 3 + seed) % kinds.size()];
+      if (kind >= 1 && kind <= 5 && kind != 3 && kind != 4 && active >= budget) kind = 0;
+      if ((kind == 1 || kind == 2 || kind == 5)) ++active;
+      double& lg = qp.lg[k][i];
+      double& ug = qp.ug[k][i];
+      qp.zl[k][i] = rng.uni(0.5, 2.0);
+      qp.zu[k][i] = rng.uni(0.5, 2.0);
+      qp.Zl[k][i] = (i % 2) ? rng.uni(0.5, 3.0) : 0.0;  // pure L1 on some rows
+      qp.Zu[k][i] = (i % 3) ? rng.uni(0.5, 3.0) : 0.0;
+      qp.hard[k][i] = kind == 1 || kind == 2;
+      s.lam_lg[k][i] = s.lam_ug[k][i] = s.sl[k][i] = s.su[k][i] = 0;
+      switch (kind) {
+        case 0:
+          lg = g[i] - rng.uni(0.3, 1.0);
+          ug = g[i] + rng.uni(0.3, 1.0);
+          break;
+        case 1:
+          lg = g[i];
+          ug = g[i] + rng.uni(0.3, 1.0);
+          s.lam_lg[k][i] = rng.uni(0.3, 2.0);
+          break;
+        case 2:
+          lg = (i % 2) ? -kInf : g[i] - rng.uni(0.3, 1.0);
+          ug = g[i];
+          s.lam_ug[k][i] = rng.uni(0.3, 2.0);
+          break;
+        case 3:
+          s.sl[k][i] = rng.uni(0.2, 1.0);
+          lg = g[i] + s.sl[k][i];
+          ug = lg + rng.uni(0.3, 1.0);
+          s.lam_lg[k][i] = qp.zl[k][i] + qp.Zl[k][i] * s.sl[k][i];
+          break;
+        case 4:
+          s.su[k][i] = rng.uni(0.2, 1.0);
+          ug = g[i] - s.su[k][i];
+          lg = -kInf;
+          s.lam_ug[k][i] = qp.zu[k][i] + qp.Zu[k][i] * s.su[k][i];
+          break;
+        case 5:
+          lg = g[i];
+          ug = kInf;
+          s.lam_lg[k][i] = qp.zl[k][i] * rng.uni(0.2, 0.8);
+          break;
+        default:
+          lg = -kInf;
+          ug = g[i] + rng.uni(0.3, 1.0);
+          break;
+      }
+    }
+    // gradients from stationarity
+    const VectorXd dl = s.lam_ug[k] - s.lam_lg[k];
+    qp.q[k] = -(qp.Q[k] * s.x[k] + qp.S[k].transpose() * s.u[k] + qp.C[k].transpose() * dl);
+    qp.q[k] += k > 0 ? s.pi[k - 1] : s.lam_x0;
+    qp.r[k] = -(qp.R[k] * s.u[k] + qp.S[k] * s.x[k] + qp.D[k].transpose() * dl);
+    if (k < d.N) {
+      qp.q[k] -= qp.A[k].transpose() * s.pi[k];
+      qp.r[k] -= qp.B[k].transpose() * s.pi[k];
+    }
+  }
+  return kn;
+}
+
+void expect_matches_known(const Known& kn, const OcpQpSolution& s, double tol) {
+  const auto& d = kn.d;
+  for (int k = 0; k <= d.N; ++k) {
+    expect_near(s.x[k], kn.sol.x[k], tol, "x", k);
+    expect_near(s.u[k], kn.sol.u[k], tol, "u", k);
+    if (k < d.N) expect_near(s.pi[k], kn.sol.pi[k], tol, "pi", k);
+    expect_near(s.lam_lg[k], kn.sol.lam_lg[k], tol, "lam_lg", k);
+    expect_near(s.lam_ug[k], kn.sol.lam_ug[k], tol, "lam_ug", k);
+    expect_near(s.sl[k], kn.sol.sl[k], tol, "sl", k);
+    expect_near(s.su[k], kn.sol.su[k], tol, "su", k);
+  }
+  expect_near(s.lam_x0, kn.sol.lam_x0, tol, "lam_x0", 0);
+}
+
+// the active set of the known solution, as rows for the dense KKT reference
+std::vector<DenseRow> active_rows(const Known& kn) {
+  std::vector<DenseRow> rows;
+  for (int k = 0; k <= kn.d.N; ++k)
+    for (int i = 0; i < kn.d.ng[k]; ++i) {
+      if (kn.sol.sl[k][i] > 0) rows.push_back({k, i, false, true});
+      else if (kn.sol.su[k][i] > 0) rows.push_back({k, i, true, true});
+      else if (kn.sol.lam_lg[k][i] > 0) rows.push_back({k, i, false, false});
+      else if (kn.sol.lam_ug[k][i] > 0) rows.push_back({k, i, true, false});
+    }
+  return rows;
+}
+
+void run_known(bool psd, bool soft, bool hard, unsigned seed0) {
+  unsigned seed = seed0;
+  for (const Size& z : kSizes) {
+    if (z.ng == 0) continue;
+    const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+    const Known kn = make_known(d, seed++, psd, soft, hard);
+    // the dense KKT on the known active set reproduces the constructed solution
+    const auto rows = active_rows(kn);
+    const DenseSolution ref = dense_solve(d, kn.qp, rows);
+    expect_matches_dense(d, kn.sol, ref, 1e-8);
+    for (size_t j = 0; j < rows.size(); ++j) {
+      if (rows[j].penalty) continue;
+      const double lam = rows[j].upper ? kn.sol.lam_ug[rows[j].k][rows[j].i]
+                                       : -kn.sol.lam_lg[rows[j].k][rows[j].i];
+      EXPECT_NEAR(ref.row_mult[j], lam, 1e-8);
+    }
+    OcpQpSolver solver(d, tight());
+    OcpQpSolution s(d);
+    ASSERT_EQ(solver.solve(kn.qp, s), OcpQpStatus::success) << "nx " << z.nx;
+    expect_matches_known(kn, s, 1e-6);
+    EXPECT_LE(kkt_violation(d, kn.qp, s), 1e-8);
+    EXPECT_LE(solver.stats().res_complementarity, 1e-12);
+    EXPECT_LE(solver.stats().iterations, 40);
+  }
+}
+
+TEST(OcpQp, ActiveHardConstraintsMatchKnownSolution) { run_known(false, false, true, 100); }
+TEST(OcpQp, ActiveSoftConstraintsMatchKnownSolution) { run_known(false, true, false, 200); }
+TEST(OcpQp, MixedConstraintsSemidefiniteHessian) { run_known(true, true, true, 300); }
+
+TEST(OcpQp, SoftViolationReported) {
+  const auto d = OcpQpDims::uniform(6, 4, 2, 3, 1);
+  const Known kn = make_known(d, 17, false, true, false);
+  OcpQpSolver solver(d, tight());
+  OcpQpSolution s(d);
+  ASSERT_EQ(solver.solve(kn.qp, s), OcpQpStatus::success);
+  double smax = 0;
+  for (int k = 0; k <= d.N; ++k)
+    if (d.ng[k]) smax = std::max({smax, kn.sol.sl[k].maxCoeff(), kn.sol.su[k].maxCoeff()});
+  ASSERT_GT(smax, 0.1);
+  EXPECT_NEAR(solver.stats().max_violation, smax, 1e-7);
+}
+
+TEST(OcpQp, ChangingOnlyX0Resolves) {
+  const auto d = OcpQpDims::uniform(10, 6, 3, 4, 2);
+  Known kn = make_known(d, 23, false, true, true);
+  OcpQpSolver solver(d, tight());
+  OcpQpSolution s(d);
+  ASSERT_EQ(solver.solve(kn.qp, s), OcpQpStatus::success);
+  expect_matches_known(kn, s, 1e-6);
+  // new initial state, nothing else touched: still optimal, and different
+  Rng rng(5);
+  const VectorXd x_old = s.x[3];
+  kn.qp.x0 += rng.vec(d.nx[0], 0.3);
+  ASSERT_EQ(solver.solve(kn.qp, s), OcpQpStatus::success);
+  EXPECT_LE((s.x[0] - kn.qp.x0).lpNorm<Eigen::Infinity>(), 0.0);
+  EXPECT_LE(kkt_violation(d, kn.qp, s), 1e-8);
+  EXPECT_GT((s.x[3] - x_old).norm(), 1e-3);
+  // unconstrained problem: compare against the dense reference for several x0
+  const auto d0 = OcpQpDims::uniform(8, 5, 2, 0, 0);
+  OcpQpData qp0(d0);
+  random_dynamics_cost(d0, qp0, rng, true);
+  OcpQpSolver solver0(d0, tight());
+  OcpQpSolution s0(d0);
+  for (int rep = 0; rep < 3; ++rep) {
+    qp0.x0 = rng.vec(d0.nx[0]);
+    ASSERT_EQ(solver0.solve(qp0, s0), OcpQpStatus::success);
+    expect_matches_dense(d0, s0, dense_solve(d0, qp0, {}), 1e-6);
+  }
+}
+
+TEST(OcpQp, WarmStartReducesIterations) {
+  const auto d = OcpQpDims::uniform(20, 13, 6, 10, 3);
+  Known kn = make_known(d, 41, false, true, true);
+  OcpQpOptions o;  // default tolerances (as used by the NMPC)
+  OcpQpSolver cold(d, o);
+  OcpQpSolution s(d);
+  ASSERT_EQ(cold.solve(kn.qp, s), OcpQpStatus::success);
+  // small change of the initial state, as between two control steps
+  Rng rng(3);
+  kn.qp.x0 += rng.vec(d.nx[0], 1e-3);
+  OcpQpSolution s_cold(d);
+  ASSERT_EQ(cold.solve(kn.qp, s_cold), OcpQpStatus::success);
+  o.warm_start = true;
+  OcpQpSolver warm(d, o);
+  ASSERT_EQ(warm.solve(kn.qp, s), OcpQpStatus::success);
+  EXPECT_LT(warm.stats().iterations, cold.stats().iterations);
+  for (int k = 0; k <= d.N; ++k) {
+    expect_near(s.x[k], s_cold.x[k], 1e-6, "x", k);
+    expect_near(s.u[k], s_cold.u[k], 1e-6, "u", k);
+  }
+}
+
+TEST(OcpQp, NanDataDetected) {
+  const auto d = OcpQpDims::uniform(5, 4, 2, 3, 1);
+  for (int which = 0; which < 5; ++which) {
+    Known kn = make_known(d, 51, false, true, true);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    switch (which) {
+      case 0: kn.qp.Q[2](1, 1) = nan; break;
+      case 1: kn.qp.A[3](0, 2) = nan; break;
+      case 2: kn.qp.x0[1] = nan; break;
+      case 3: kn.qp.lg[1][0] = nan; break;
+      default: kn.qp.C[4](1, 0) = nan; break;
+    }
+    OcpQpSolver solver(d);
+    OcpQpSolution s(d);
+    EXPECT_EQ(solver.solve(kn.qp, s), OcpQpStatus::nan_detected) << which;
+    EXPECT_EQ(solver.stats().status, OcpQpStatus::nan_detected);
+  }
+}
+
+TEST(OcpQp, IterationCapReported) {
+  const auto d = OcpQpDims::uniform(8, 6, 3, 4, 2);
+  const Known kn = make_known(d, 61, false, true, true);
+  OcpQpOptions o;
+  o.max_iterations = 1;
+  OcpQpSolver solver(d, o);
+  OcpQpSolution s(d);
+  EXPECT_EQ(solver.solve(kn.qp, s), OcpQpStatus::max_iterations);
+  EXPECT_EQ(solver.stats().iterations, 1);
+  EXPECT_GT(solver.stats().res_complementarity, o.tol_complementarity);
+}
+
+TEST(OcpQp, InvalidInputAndFactorisationFailure) {
+  const auto d = OcpQpDims::uniform(4, 3, 2, 2, 1);
+  {
+    Known kn = make_known(d, 71, false, true, true);
+    kn.qp.B[1].resize(3, 1);  // wrong block size
+    OcpQpSolver solver(d);
+    OcpQpSolution s(d);
+    EXPECT_EQ(solver.solve(kn.qp, s), OcpQpStatus::invalid_input);
+  }
+  {
+    Known kn = make_known(d, 71, false, true, true);
+    kn.qp.hard[2][0] = false;
+    kn.qp.Zl[2][0] = -1.0;  // negative penalty
+    OcpQpSolver solver(d);
+    OcpQpSolution s(d);
+    EXPECT_EQ(solver.solve(kn.qp, s), OcpQpStatus::invalid_input);
+  }
+  {
+    Known kn = make_known(d, 71, false, true, true);
+    kn.qp.lg[1][1] = 2.0;
+    kn.qp.ug[1][1] = 1.0;  // lg > ug
+    OcpQpSolver solver(d);
+    OcpQpSolution s(d);
+    EXPECT_EQ(solver.solve(kn.qp, s), OcpQpStatus::invalid_input);
+  }
+  {
+    // concave in u: R + B^T P B is not positive definite
+    const auto d0 = OcpQpDims::uniform(4, 3, 2, 0, 0);
+    OcpQpData qp(d0);
+    Rng rng(2);
+    random_dynamics_cost(d0, qp, rng, false);
+    qp.R[1] = -10.0 * Eigen::MatrixXd::Identity(2, 2);
+    OcpQpSolver solver(d0);
+    OcpQpSolution s(d0);
+    EXPECT_EQ(solver.solve(qp, s), OcpQpStatus::factorization_failed);
+  }
+  EXPECT_THROW(OcpQpSolver(OcpQpDims::uniform(0, 3, 2, 0, 0)), std::invalid_argument);
+  OcpQpOptions bad;
+  bad.tau = 1.5;
+  EXPECT_THROW(OcpQpSolver(d, bad), std::invalid_argument);
+}
+
+TEST(OcpQp, InfeasibleHardConstraintsNotSuccess) {
+  // u_0[0] >= 1 and u_0[0] <= 0 as two hard rows
+  const auto d = OcpQpDims::uniform(3, 2, 1, 2, 0);
+  OcpQpData qp(d);
+  Rng rng(9);
+  random_dynamics_cost(d, qp, rng, false);
+  qp.C[0].setZero();
+  qp.D[0].setOnes();
+  qp.lg[0][0] = 1.0;
+  qp.ug[0][1] = 0.0;
+  qp.hard[0].setConstant(true);
+  OcpQpSolver solver(d);
+  OcpQpSolution s(d);
+  const OcpQpStatus st = solver.solve(qp, s);
+  EXPECT_NE(st, OcpQpStatus::success);
+  EXPECT_GT(solver.stats().res_inequality + solver.stats().max_violation, 1e-3);
+}
+
+TEST(OcpQp, SolveDoesNotAllocate) {
+  // includes the 10-UAV sizes (nx 103, nu 40, ng 140), cold and warm
+  const Size sizes[] = {{6, 8, 3, 6, 2}, {3, 103, 40, 140, 20}};
+  for (const Size& z : sizes) {
+    const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+    Known kn = make_known(d, 81, true, true, true);
+    OcpQpOptions o;
+    OcpQpSolver solver(d, o);
+    OcpQpSolution s(d);
+    OcpQpStatus st[3];
+    for (int pass = 0; pass < 3; ++pass) {
+      if (pass == 2) {
+        o.warm_start = true;
+        solver.set_options(o);
+        kn.qp.x0[0] += 1e-3;
+      }
+      g_news = 0;
+      g_count_new = true;
+      Eigen::internal::set_is_malloc_allowed(false);
+      st[pass] = solver.solve(kn.qp, s);
+      Eigen::internal::set_is_malloc_allowed(true);
+      g_count_new = false;
+      EXPECT_EQ(g_news.load(), 0) << "pass " << pass;
+    }
+    for (auto v : st) EXPECT_EQ(v, OcpQpStatus::success) << to_string(v);
+  }
+}
+
+}  // namespace
+}  // namespace cablesim::qp
