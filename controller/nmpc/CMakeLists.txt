@@ -1,0 +1,11 @@
+# centralized load-cable NMPC (multiple shooting, RK4, Gauss-Newton SQP / RTI).
+set(CABLESIM_NMPC_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/params.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/model.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/constraints.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/cost.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/uav_reference.cc
+    CACHE INTERNAL "nmpc sources (tests compile them with EIGEN_RUNTIME_NO_MALLOC)")
+add_library(cablesim_nmpc ${CABLESIM_NMPC_SOURCES})
+target_include_directories(cablesim_nmpc PUBLIC ${CABLESIM_ROOT})
+target_link_libraries(cablesim_nmpc PUBLIC cablesim_controller cablesim_qp Eigen3::Eigen)

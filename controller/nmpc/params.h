@@ -1,0 +1,96 @@
+// configuration of the centralized load-cable NMPC. plain structs, each with a
+// validate() that throws std::invalid_argument naming the offending field
+// (configuration time only). units are SI; frames as in the conventions:
+// world (z up), load frame L (origin at the load's centre of mass).
+#pragma once
+
+#include <vector>
+
+#include "controller/so3.h"
+
+namespace cablesim::nmpc {
+
+// physical model of the load, the cables and the UAVs (one UAV per cable).
+struct ModelParams {
+  double load_mass = 4.0;                                       // kg
+  Mat3 load_inertia = Vec3(0.68, 0.68, 1.33).asDiagonal();     // kg m^2, load frame, about the CoM
+  std::vector<Vec3> attach;            // rho_i^L (m): attach point i, load frame, relative to the CoM
+  std::vector<double> cable_length;    // l_i (m)
+  std::vector<double> uav_mass;        // m_i (kg)
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // m/s^2, world
+
+  int num_cables() const { return static_cast<int>(attach.size()); }
+  void validate() const;
+};
+
+// weights of the squared errors to the reference (stage and terminal, Q_e = Q),
+// one value per block, applied to every component of the block.
+struct WeightParams {
+  double p = 200;     // load position (1/m^2)
+  double v = 200;     // load velocity
+  double q = 500;     // load attitude, on the rotation vector of q_ref^-1 q (1/rad^2)
+  double w = 50;      // load angular velocity (load frame)
+  double s = 50;      // cable directions
+  double r = 100;     // cable angular velocities
+  double rdot = 10;   // cable angular accelerations
+  double c = 1;       // cable angular jerk (input)
+  double t = 1;       // cable tension (input, 1/N^2)
+  void validate() const;
+};
+
+// penalty of a soft constraint's slack sigma >= 0 (violation in the row's unit):
+// l1 * sigma + 0.5 * quadratic * sigma^2, per node and per row.
+struct SlackPenalty {
+  double l1 = 100.0;
+  double quadratic = 100.0;
+  void validate(const char* name) const;
+};
+
+// path constraints, all soft. the enabled flags fix the structure of the QP at
+// construction; bounds and penalties may be changed at run time.
+struct ConstraintParams {
+  // collective thrust |f_i| of every UAV from the thrust equation (N)
+  struct Thrust { bool enabled = true; double min = 2.0, max = 40.0; SlackPenalty slack; } thrust;
+  // distance of every UAV i from the line of every other cable j: d_ij >= min_distance (m)
+  struct Distance { bool enabled = true; double min_distance = 1.0; SlackPenalty slack; } distance;
+  // z component of the cable direction in the load frame: (R^T s_i)_z <= s_z_max < 0
+  struct CableZ { bool enabled = true; double s_z_max = -0.3; SlackPenalty slack; } cable_z;
+  // sigma_i = f_i . s_i <= sigma_max < 0 (N): cable hangs below its UAV
+  struct Sigma { bool enabled = true; double sigma_max = -10.0; SlackPenalty slack; } sigma;
+  // cable tension t_i in [min, max] (N)
+  struct Tension { bool enabled = true; double min = 5.0, max = 40.0; SlackPenalty slack; } tension;
+  // every component of the cable angular jerk c_i in [-max, max] (rad/s^3)
+  struct CableJerk { bool enabled = true; double max = 50.0; SlackPenalty slack; } cable_jerk;
+
+  void validate() const;
+};
+
+enum class SolverMode { rti, sqp };
+
+struct SolverParams {
+  // rti: one QP per control step; sqp: iterate to max_iterations or tol_kkt.
+  SolverMode mode = SolverMode::rti;
+  int max_iterations = 50;         // SQP iterations (sqp mode)
+  double tol_kkt = 1e-6;           // inf-norm of the NLP KKT residual (sqp mode)
+  int rk4_substeps = 1;            // RK4 steps per shooting interval
+  int qp_max_iterations = 50;      // interior-point iterations per QP
+  double qp_tol = 1e-9;            // all QP tolerances
+  double qp_regularization = 0.0;  // added to the QP Hessian diagonal
+  bool qp_warm_start = false;      // start each QP from the previous (shifted) multipliers
+  // after a failed solve: number of consecutive steps that reuse the shifted
+  // previous solution before holding the load at its current pose.
+  int fallback_steps = 3;
+  void validate() const;
+};
+
+struct NmpcParams {
+  ModelParams model;
+  double horizon = 2.0;  // h (s)
+  int nodes = 20;        // N shooting intervals, dt = h / N
+  WeightParams weights;
+  ConstraintParams constraints;
+  SolverParams solver;
+  void validate() const;
+};
+
+}  // namespace cablesim::nmpc
