@@ -295,6 +295,32 @@ namespace {
 
 // ---------------------------------------------------------------- helpers
 
+// out = CD z (rows without an active side give 0 when the rows are sparse)
+void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
+  if (!s.sparse_rows) {
+    out.noalias() = s.CD * z;
+    return;
+  }
+  for (int i = 0; i < s.ng; ++i) {
+    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+    double acc = 0;
+    for (int a = 0; a < s.nnz[i]; ++a) acc += s.CD(i, id[a]) * z[id[a]];
+    out[i] = acc;
+  }
+}
+
+// out += CD^T v (v must vanish on rows without an active side)
+void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out) {
+  if (!s.sparse_rows) {
+    out.noalias() += s.CD.transpose() * v;
+    return;
+  }
+  for (int i = 0; i < s.ng; ++i) {
+    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+    for (int a = 0; a < s.nnz[i]; ++a) out[id[a]] += s.CD(i, id[a]) * v[i];
+  }
+}
+
 bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
   const size_t N = static_cast<size_t>(d.N);
   auto len = [](const auto& v, size_t n) { return v.size() == n; };
@@ -415,7 +441,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
     }
     s.z.head(s.nu) = sol.u[k];
     s.z.tail(s.nx) = sol.x[k];
-    s.g.noalias() = s.CD * s.z;
+    cd_mul(s, s.z, s.g);
     const double v0 = o.warm_start ? o.warm_start_min : o.init_value;
     for (int i = 0; i < s.ng; ++i) {
       double& sl = sol.sl[k][i];
@@ -448,11 +474,11 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       Stage& s = st[k];
       s.z.head(s.nu) = sol.u[k];
       s.z.tail(s.nx) = sol.x[k];
-      s.g.noalias() = s.CD * s.z;
+      cd_mul(s, s.z, s.g);
       s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
       s.rz.noalias() = s.H * s.z;
       s.rz += s.gz;
-      s.rz.noalias() += s.CD.transpose() * s.dlam;
+      cdt_add(s, s.dlam, s.rz);
       if (k < N) {
         s.rz.noalias() += s.BA.transpose() * sol.pi[k];
         s.rb.noalias() = s.BA * s.z;
@@ -605,7 +631,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
         s.e[i] = bl - bu;
       }
       s.gn = s.rz;
-      s.gn.noalias() += s.CD.transpose() * s.e;
+      cdt_add(s, s.e, s.gn);
     }
     // backward pass on the vectors
     st[N].p = st[N].gn;
@@ -645,7 +671,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
         s.dpi.noalias() += n1.P * dx1;
       }
       // recover the eliminated variables
-      s.dg.noalias() = s.CD * s.dz;
+      cd_mul(s, s.dz, s.dg);
       const auto& sl = sol.sl[k];
       const auto& su = sol.su[k];
       for (int i = 0; i < s.ng; ++i) {
