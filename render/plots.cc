@@ -1,0 +1,32 @@
+#include "render/plots.h"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+namespace cablesim::render {
+
+const char* plots_python() { return CABLESIM_PYTHON_EXE; }
+const char* plots_script() { return CABLESIM_PLOTS_SCRIPT; }
+
+int plot_runs(const std::vector<std::string>& run_dirs, const std::string& solve_time_png) {
+  std::vector<std::string> args = {plots_python(), plots_script()};
+  if (!solve_time_png.empty()) {
+    args.push_back("--solve-time");
+    args.push_back(solve_time_png);
+  }
+  args.insert(args.end(), run_dirs.begin(), run_dirs.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace cablesim::render

@@ -1,0 +1,1 @@
+cablesim_test(test_render SOURCES test_render.cc LIBS cablesim_render)
