@@ -605,6 +605,31 @@ TEST(OcpQp, InvalidInputAndFactorisationFailure) {
   EXPECT_THROW(OcpQpSolver(d, bad), std::invalid_argument);
 }
 
+TEST(OcpQp, RegularizationHandlesSingularInputHessian) {
+  // cost only on x_N and B_k square: after one stage P = 0, so R + B^T P B = 0
+  const auto d = OcpQpDims::uniform(4, 2, 2, 0, 0);
+  OcpQpData qp(d);
+  Rng rng(13);
+  random_dynamics_cost(d, qp, rng, false);
+  for (int k = 0; k <= d.N; ++k) {
+    qp.Q[k].setZero();
+    qp.S[k].setZero();
+    qp.R[k].setZero();
+    qp.q[k].setZero();
+    qp.r[k].setZero();
+  }
+  qp.Q[d.N].setIdentity();
+  OcpQpOptions o = tight();
+  OcpQpSolver plain(d, o);
+  OcpQpSolution s(d);
+  EXPECT_EQ(plain.solve(qp, s), OcpQpStatus::factorization_failed);
+  o.regularization = 1e-9;
+  OcpQpSolver reg(d, o);
+  ASSERT_EQ(reg.solve(qp, s), OcpQpStatus::success);
+  // the terminal state reaches the origin, the cost minimum
+  EXPECT_LE(s.x[d.N].norm(), 1e-6);
+}
+
 TEST(OcpQp, InfeasibleHardConstraintsNotSuccess) {
   // u_0[0] >= 1 and u_0[0] <= 0 as two hard rows
   const auto d = OcpQpDims::uniform(3, 2, 1, 2, 0);
