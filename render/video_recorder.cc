@@ -137,7 +137,7 @@ EncodeStatus VideoRecorder::emit_until(double t_last) {
   while (status_ == EncodeStatus::ok && next_frame_ < total_frames_ &&
          static_cast<double>(next_frame_) / fps_ <= t_last) {
     const auto& rgb = renderer_.render_qpos(qpos_.data(), sample_);
-    if (on_frame) on_frame(next_frame_, rgb);
+    if (on_frame) on_frame(next_frame_, t_sample_, rgb);
     status_ = encoder_.write(rgb.data());
     ++next_frame_;
   }

@@ -66,8 +66,9 @@ class VideoRecorder {
   long frames() const { return next_frame_; }
   long total_frames() const { return total_frames_; }
   const Renderer& renderer() const { return renderer_; }
-  // called with every frame (index, rgb top row first) before it is encoded
-  std::function<void(long, const std::vector<std::uint8_t>&)> on_frame;
+  // called with every frame before it is encoded: index j, time of the sample it shows (s),
+  // rgb (top row first)
+  std::function<void(long, double, const std::vector<std::uint8_t>&)> on_frame;
 
  private:
   EncodeStatus emit_until(double t_last);
