@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "controller/so3.h"
 #include "scenarios/yaml_reader.h"
 
 namespace cablesim::scenario {
@@ -220,6 +221,210 @@ void check_geometry(const Source& src, const YAML::Node& root, Scenario& s) {
   }
 }
 
+// a params struct's own validation, reported at its section
+template <class F>
+void validated(MapReader& r, F&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& e) {
+    fail(r.source(), r.node(), r.path(), e.what());
+  }
+}
+
+void read_reference(MapReader& r, Scenario& s) {
+  ReferenceSpec& ref = s.reference;
+  // defaults: hold the initial pose with every cable carrying an equal share
+  const Arr3 c = rotate(s.load.quaternion, s.load.com_offset);
+  const Arr3 com{s.load.position[0] + c[0], s.load.position[1] + c[1], s.load.position[2] + c[2]};
+  ref.tension = r.number("tension", s.load.mass * 9.81 / s.uavs.size(), 0, 1e4);
+  const bool constant = r.has("position") || r.has("quaternion");
+  if (constant && r.has("waypoints")) {
+    r.fail_at("waypoints", "give either position/quaternion or waypoints, not both");
+  }
+  if (!r.has("waypoints")) {
+    r.take("waypoints");
+    Waypoint w;
+    w.position = r.vec3("position", com, -1e4, 1e4);
+    w.quaternion = unit_quaternion(r, "quaternion", s.load.quaternion);
+    ref.waypoints.push_back(w);
+    r.finish();
+    return;
+  }
+  r.take("position");
+  r.take("quaternion");
+  const YAML::Node list = r.take("waypoints");
+  const std::string path = r.path_of("waypoints");
+  if (!list.IsSequence() || list.size() == 0) fail(r.source(), list, path, "expected a non-empty list");
+  for (size_t i = 0; i < list.size(); ++i) {
+    MapReader w(r.source(), list[i], path + "[" + std::to_string(i) + "]");
+    Waypoint p;
+    p.t = w.required_number("t", 0, 3600);
+    if (!ref.waypoints.empty() && p.t <= ref.waypoints.back().t) w.fail_at("t", "waypoint times must increase");
+    if (!w.has("position")) w.fail_at("position", "required key is missing");
+    p.position = w.vec3("position", com, -1e4, 1e4);
+    p.quaternion = unit_quaternion(w, "quaternion", ref.waypoints.empty() ? s.load.quaternion : ref.waypoints.back().quaternion);
+    w.finish();
+    ref.waypoints.push_back(p);
+  }
+  r.finish();
+}
+
+// a soft constraint given as a value, a [min, max] pair, or off
+bool constraint_on(MapReader& r, const std::string& key) {
+  if (!r.has(key)) return true;
+  const YAML::Node n = r.node()[key];
+  if (n.IsScalar()) {
+    bool b = true;
+    if (YAML::convert<bool>::decode(n, b) && !b) {
+      r.take(key);
+      return false;
+    }
+  }
+  return true;
+}
+
+void read_bounds(MapReader& r, const std::string& key, double& lo, double& hi, double range) {
+  if (!r.has(key)) {
+    r.take(key);
+    return;
+  }
+  const auto v = as_numbers(r.source(), r.take(key), r.path_of(key), 2, -range, range);
+  if (v[0] > v[1]) r.fail_at(key, "expected [min, max] with min <= max");
+  lo = v[0];
+  hi = v[1];
+}
+
+void read_nmpc(MapReader& r, Scenario& s) {
+  NmpcSpec& spec = s.nmpc;
+  nmpc::NmpcParams& p = spec.params;
+  spec.rate = r.number("rate", spec.rate, 0.1, 10000);
+  if (r.has("delay") && r.node()["delay"].IsScalar() && r.node()["delay"].Scalar() == "measured") {
+    r.take("delay");
+    spec.delay_measured = true;
+  } else {
+    spec.delay = r.number("delay", 0.0, 0.0, 10.0);
+  }
+  p.horizon = r.number("horizon", p.horizon, 0.01, 60);
+  p.nodes = r.integer("nodes", p.nodes, 1, 200);
+  {
+    MapReader w(r.source(), r.take("weights"), r.path_of("weights"));
+    auto& q = p.weights;
+    q.p = w.number("p", q.p, 0, 1e8);
+    q.v = w.number("v", q.v, 0, 1e8);
+    q.q = w.number("q", q.q, 0, 1e8);
+    q.w = w.number("w", q.w, 0, 1e8);
+    q.s = w.number("s", q.s, 0, 1e8);
+    q.r = w.number("r", q.r, 0, 1e8);
+    q.rdot = w.number("rdot", q.rdot, 0, 1e8);
+    q.c = w.number("c", q.c, 1e-9, 1e8);
+    q.t = w.number("t", q.t, 1e-9, 1e8);
+    w.finish();
+  }
+  {
+    MapReader c(r.source(), r.take("constraints"), r.path_of("constraints"));
+    auto& k = p.constraints;
+    k.tension.enabled = constraint_on(c, "tension");
+    read_bounds(c, "tension", k.tension.min, k.tension.max, 1e5);
+    k.thrust.enabled = constraint_on(c, "thrust");
+    read_bounds(c, "thrust", k.thrust.min, k.thrust.max, 1e5);
+    k.cable_z.enabled = constraint_on(c, "s_z_max");
+    k.cable_z.s_z_max = c.number("s_z_max", k.cable_z.s_z_max, -1, 1);
+    k.sigma.enabled = constraint_on(c, "sigma_max");
+    k.sigma.sigma_max = c.number("sigma_max", k.sigma.sigma_max, -1e5, 1e5);
+    k.distance.enabled = constraint_on(c, "min_distance");
+    k.distance.min_distance = c.number("min_distance", k.distance.min_distance, 0, 100);
+    k.cable_jerk.enabled = constraint_on(c, "cable_jerk_max");
+    k.cable_jerk.max = c.number("cable_jerk_max", k.cable_jerk.max, 0, 1e6);
+    c.finish();
+  }
+  {
+    MapReader sl(r.source(), r.take("slack"), r.path_of("slack"));
+    nmpc::SlackPenalty pen;
+    pen.l1 = sl.number("l1", pen.l1, 0, 1e9);
+    pen.quadratic = sl.number("quadratic", pen.quadratic, 0, 1e9);
+    sl.finish();
+    auto& k = p.constraints;
+    k.thrust.slack = k.distance.slack = k.cable_z.slack = k.sigma.slack = k.tension.slack = k.cable_jerk.slack = pen;
+  }
+  {
+    MapReader so(r.source(), r.take("solver"), r.path_of("solver"));
+    auto& o = p.solver;
+    o.mode = so.choice("mode", "rti", {"rti", "sqp"}) == "rti" ? nmpc::SolverMode::rti : nmpc::SolverMode::sqp;
+    o.max_iterations = so.integer("max_iterations", o.max_iterations, 1, 1000);
+    o.tol_kkt = so.number("tol_kkt", o.tol_kkt, 1e-14, 1);
+    o.rk4_substeps = so.integer("rk4_substeps", o.rk4_substeps, 1, 20);
+    o.qp_max_iterations = so.integer("qp_max_iterations", o.qp_max_iterations, 1, 1000);
+    o.qp_tol = so.number("qp_tol", o.qp_tol, 1e-14, 1);
+    o.qp_warm_start = so.boolean("qp_warm_start", o.qp_warm_start);
+    o.fallback_steps = so.integer("fallback_steps", o.fallback_steps, 0, 1000);
+    so.finish();
+  }
+  // the NMPC's model is the simulated truth (stress tests may change it)
+  auto& m = p.model;
+  m.load_mass = s.load.mass;
+  m.load_inertia = Vec3(s.load.inertia[0], s.load.inertia[1], s.load.inertia[2]).asDiagonal();
+  m.attach.clear();
+  m.cable_length.clear();
+  m.uav_mass.clear();
+  for (const auto& u : s.uavs) {
+    m.attach.emplace_back(u.attach[0] - s.load.com_offset[0], u.attach[1] - s.load.com_offset[1],
+                          u.attach[2] - s.load.com_offset[2]);
+    m.cable_length.push_back(u.cable_length);
+    m.uav_mass.push_back(u.mass);
+  }
+  validated(r, [&] { p.validate(); });
+  r.finish();
+}
+
+void read_inner_loop(MapReader& r, Scenario& s) {
+  InnerLoopSpec& il = s.inner_loop;
+  il.mode = r.choice("mode", "attitude", {"position", "attitude"}) == "position" ? inner_loop::Mode::position
+                                                                                 : inner_loop::Mode::attitude;
+  il.rate = r.number("rate", il.rate, 1, 100000);
+  MapReader g(r.source(), r.take("gains"), r.path_of("gains"));
+  il.gains.kx = g.number("kx", il.gains.kx, 0, 1e6);
+  il.gains.kv = g.number("kv", il.gains.kv, 0, 1e6);
+  il.gains.kR = g.number("kR", il.gains.kR, 0, 1e6);
+  il.gains.kw = g.number("kw", il.gains.kw, 0, 1e6);
+  g.finish();
+  if (1.0 / il.rate < s.physics.timestep * (1 - 1e-9)) {
+    r.fail_at("rate", "faster than the physics (1 / physics.timestep)");
+  }
+  // the controller's own checks, for every UAV it will fly
+  for (const auto& u : s.uavs) {
+    inner_loop::Params p;
+    p.mode = il.mode;
+    p.rate = il.rate;
+    p.gains = il.gains;
+    p.vehicle = {u.mass, Vec3(u.inertia[0], u.inertia[1], u.inertia[2]), u.arm_length, u.rotor_max_thrust,
+                 u.yaw_moment_coefficient};
+    validated(r, [&] { p.validate(); });
+  }
+  r.finish();
+}
+
+void read_video(MapReader& r, Scenario& s) {
+  render::VideoOptions& v = s.video;
+  v.enabled = r.boolean("enabled", v.enabled);
+  v.width = r.integer("width", v.width, 16, 7680);
+  v.height = r.integer("height", v.height, 16, 4320);
+  v.fps = r.integer("fps", v.fps, 1, 240);
+  const std::string cam = r.choice("camera", "follow", {"follow", "fixed", "top", "side"});
+  v.camera = render::camera_mode_from_string(cam);
+  v.azimuth = r.number("azimuth", v.azimuth, -360, 360);
+  v.elevation = r.number("elevation", v.elevation, -90, 90);
+  if (v.camera != render::CameraMode::fixed && (r.has("position") || r.has("lookat"))) {
+    r.fail_at(r.has("position") ? "position" : "lookat", "only the fixed camera takes position and lookat");
+  }
+  v.fixed_position = r.vec3("position", v.fixed_position, -1e4, 1e4);
+  v.fixed_lookat = r.vec3("lookat", v.fixed_lookat, -1e4, 1e4);
+  v.samples = r.integer("samples", v.samples, 0, 16);
+  v.crf = r.integer("crf", v.crf, 0, 51);
+  v.preset = r.text("preset", v.preset);
+  validated(r, [&] { v.validate(); });
+  r.finish();
+}
+
 Scenario parse(const YAML::Node& root, Source& src) {
   Scenario s;
   s.source = src.file;
@@ -270,6 +475,24 @@ Scenario parse(const YAML::Node& root, Source& src) {
     MapReader r(src, top.take("log"), "log");
     s.log.rate = r.number("rate", s.log.rate, 1, 10000);
     r.finish();
+  }
+  s.controller = top.choice("controller", "nmpc", {"nmpc", "hover"}) == "nmpc" ? ControllerKind::nmpc
+                                                                            : ControllerKind::hover;
+  {
+    MapReader r(src, top.take("reference"), "reference");
+    read_reference(r, s);
+  }
+  {
+    MapReader r(src, top.take("nmpc"), "nmpc");
+    read_nmpc(r, s);
+  }
+  {
+    MapReader r(src, top.take("inner_loop"), "inner_loop");
+    read_inner_loop(r, s);
+  }
+  {
+    MapReader r(src, top.take("video"), "video");
+    read_video(r, s);
   }
   top.finish();
   if (s.cable.model == CableModel::rope) {
@@ -416,6 +639,82 @@ std::string to_yaml(const Scenario& s) {
   e << YAML::EndSeq;
   e << YAML::Key << "log" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "rate" << YAML::Value
     << s.log.rate << YAML::EndMap;
+  e << YAML::Key << "controller" << YAML::Value << (s.controller == ControllerKind::nmpc ? "nmpc" : "hover");
+  e << YAML::Key << "reference" << YAML::Value << YAML::BeginMap << YAML::Key << "tension" << YAML::Value
+    << s.reference.tension << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+  for (const auto& w : s.reference.waypoints) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << w.t << YAML::Key << "position"
+      << YAML::Value;
+    seq(w.position);
+    e << YAML::Key << "quaternion" << YAML::Value;
+    seq(w.quaternion);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  const auto& np = s.nmpc.params;
+  const auto& k = np.constraints;
+  e << YAML::Key << "nmpc" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "rate" << YAML::Value << s.nmpc.rate << YAML::Key << "horizon" << YAML::Value << np.horizon
+    << YAML::Key << "nodes" << YAML::Value << np.nodes << YAML::Key << "delay" << YAML::Value;
+  if (s.nmpc.delay_measured) e << "measured";
+  else e << s.nmpc.delay;
+  const auto& w = np.weights;
+  e << YAML::Key << "weights" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "p" << YAML::Value
+    << w.p << YAML::Key << "v" << YAML::Value << w.v << YAML::Key << "q" << YAML::Value << w.q << YAML::Key << "w"
+    << YAML::Value << w.w << YAML::Key << "s" << YAML::Value << w.s << YAML::Key << "r" << YAML::Value << w.r
+    << YAML::Key << "rdot" << YAML::Value << w.rdot << YAML::Key << "c" << YAML::Value << w.c << YAML::Key << "t"
+    << YAML::Value << w.t << YAML::EndMap;
+  e << YAML::Key << "constraints" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  auto bounds = [&](const char* key, bool on, double lo, double hi) {
+    e << YAML::Key << key << YAML::Value;
+    if (!on) {
+      e << false;
+      return;
+    }
+    e << YAML::Flow << YAML::BeginSeq << lo << hi << YAML::EndSeq;
+  };
+  auto value = [&](const char* key, bool on, double v) {
+    e << YAML::Key << key << YAML::Value;
+    if (on) e << v;
+    else e << false;
+  };
+  bounds("tension", k.tension.enabled, k.tension.min, k.tension.max);
+  bounds("thrust", k.thrust.enabled, k.thrust.min, k.thrust.max);
+  value("s_z_max", k.cable_z.enabled, k.cable_z.s_z_max);
+  value("sigma_max", k.sigma.enabled, k.sigma.sigma_max);
+  value("min_distance", k.distance.enabled, k.distance.min_distance);
+  value("cable_jerk_max", k.cable_jerk.enabled, k.cable_jerk.max);
+  e << YAML::EndMap;
+  e << YAML::Key << "slack" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "l1" << YAML::Value
+    << k.tension.slack.l1 << YAML::Key << "quadratic" << YAML::Value << k.tension.slack.quadratic << YAML::EndMap;
+  const auto& o = np.solver;
+  e << YAML::Key << "solver" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mode" << YAML::Value
+    << (o.mode == nmpc::SolverMode::rti ? "rti" : "sqp") << YAML::Key << "max_iterations" << YAML::Value
+    << o.max_iterations << YAML::Key << "tol_kkt" << YAML::Value << o.tol_kkt << YAML::Key << "rk4_substeps"
+    << YAML::Value << o.rk4_substeps << YAML::Key << "qp_max_iterations" << YAML::Value << o.qp_max_iterations
+    << YAML::Key << "qp_tol" << YAML::Value << o.qp_tol << YAML::Key << "qp_warm_start" << YAML::Value
+    << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::EndMap;
+  e << YAML::EndMap;
+  const auto& il = s.inner_loop;
+  e << YAML::Key << "inner_loop" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mode"
+    << YAML::Value << inner_loop::to_string(il.mode) << YAML::Key << "rate" << YAML::Value << il.rate << YAML::Key
+    << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "kx" << YAML::Value << il.gains.kx
+    << YAML::Key << "kv" << YAML::Value << il.gains.kv << YAML::Key << "kR" << YAML::Value << il.gains.kR
+    << YAML::Key << "kw" << YAML::Value << il.gains.kw << YAML::EndMap << YAML::EndMap;
+  const auto& v = s.video;
+  e << YAML::Key << "video" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
+    << v.enabled << YAML::Key << "width" << YAML::Value << v.width << YAML::Key << "height" << YAML::Value
+    << v.height << YAML::Key << "fps" << YAML::Value << v.fps << YAML::Key << "camera" << YAML::Value
+    << render::to_string(v.camera) << YAML::Key << "azimuth" << YAML::Value << v.azimuth << YAML::Key
+    << "elevation" << YAML::Value << v.elevation;
+  if (v.camera == render::CameraMode::fixed) {
+    e << YAML::Key << "position" << YAML::Value;
+    seq(v.fixed_position);
+    e << YAML::Key << "lookat" << YAML::Value;
+    seq(v.fixed_lookat);
+  }
+  e << YAML::Key << "samples" << YAML::Value << v.samples << YAML::Key << "crf" << YAML::Value << v.crf
+    << YAML::Key << "preset" << YAML::Value << v.preset << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

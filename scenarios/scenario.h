@@ -9,6 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "controller/geometric.h"
+#include "controller/nmpc/params.h"
+#include "render/video_options.h"
+
 namespace cablesim::scenario {
 
 using Arr3 = std::array<double, 3>;
@@ -57,6 +61,35 @@ struct LogSpec {
   double rate = 100;                  // Hz, rows per second of the time-series log
 };
 
+// how the UAVs are flown: the closed loop (NMPC and geometric inner loops), or
+// the open-loop hover stand-in (each UAV holds its static hover thrust)
+enum class ControllerKind { nmpc, hover };
+
+// a pose of the load's centre of mass to reach at time t (world)
+struct Waypoint {
+  double t = 0;                       // s
+  Arr3 position{0, 0, 0};             // m, world, load CoM
+  Arr4 quaternion{1, 0, 0, 0};        // w x y z, load to world
+};
+
+struct ReferenceSpec {
+  std::vector<Waypoint> waypoints;    // one entry: a constant set point
+  double tension = 0;                 // N, reference of every cable's tension
+};
+
+struct NmpcSpec {
+  double rate = 100;                  // Hz
+  bool delay_measured = false;        // apply each solution after its real solve time
+  double delay = 0;                   // s, fixed delay (when not measured)
+  nmpc::NmpcParams params;            // model filled from the scenario's truth
+};
+
+struct InnerLoopSpec {
+  inner_loop::Mode mode = inner_loop::Mode::attitude;
+  double rate = 500;                  // Hz
+  inner_loop::Gains gains;
+};
+
 struct Scenario {
   std::string name = "scenario";
   std::string source;                 // file it was loaded from
@@ -70,6 +103,11 @@ struct Scenario {
   // unit vectors s_i from UAV to attach point (world); empty = vertical
   std::vector<Arr3> initial_cable_directions;
   LogSpec log;
+  ControllerKind controller = ControllerKind::nmpc;
+  ReferenceSpec reference;
+  NmpcSpec nmpc;
+  InnerLoopSpec inner_loop;
+  render::VideoOptions video;
 };
 
 // a scenario error: names the file, line, column (1-based) and key path.

@@ -65,6 +65,12 @@ Json& Json::str(const std::string& k, const std::string& v) {
   return *this;
 }
 
+Json& Json::boolean(const std::string& k, bool v) {
+  key(k);
+  out_ += v ? "true" : "false";
+  return *this;
+}
+
 void write_file_atomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
   {

@@ -11,6 +11,7 @@ class Json {
   Json& end();                                // close it
   Json& num(const std::string& key, double v);  // non-finite numbers become null
   Json& str(const std::string& key, const std::string& v);
+  Json& boolean(const std::string& key, bool v);
   const std::string& text() const { return out_; }
 
  private:

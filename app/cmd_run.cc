@@ -1,0 +1,48 @@
+// cablesim run FILE: simulate headless; cablesim check FILE: validate and print.
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "app/commands.h"
+#include "scenarios/scenario.h"
+#include "sim/runner.h"
+
+namespace cablesim::app {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+}  // namespace
+
+int cmd_check(const std::vector<std::string>& args) {
+  CommonArgs a;
+  if (!parse_common(args, {}, a)) return 2;
+  const auto s = scenario::load_file(a.file, a.sets);
+  std::cout << "# " << a.file << ": valid\n" << scenario::to_yaml(s);
+  return 0;
+}
+
+int cmd_run(const std::vector<std::string>& args) {
+  CommonArgs a;
+  if (!parse_common(args, {"--no-video"}, a)) return 2;
+  auto s = scenario::load_file(a.file, a.sets);
+  if (std::find(a.flags.begin(), a.flags.end(), "--no-video") != a.flags.end()) s.video.enabled = false;
+  sim::RunOptions opt;
+  opt.out_dir = a.out.empty() ? "out/" + s.name : a.out;
+  opt.progress = true;
+  opt.stop = &g_stop;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto r = sim::run_scenario(s, opt);
+  std::fprintf(stderr, "%s: %s%s%s, %.2f s simulated in %.2f s, %d MuJoCo warnings, results in %s\n",
+               s.name.c_str(), sim::status_name(r.status), r.reason.empty() ? "" : " (",
+               r.reason.empty() ? "" : (r.reason + ")").c_str(), r.simulated_time, r.wall_time, r.warnings.total(),
+               opt.out_dir.c_str());
+  if (r.status == sim::RunStatus::interrupted) return 130;
+  return r.status == sim::RunStatus::ok ? 0 : 1;
+}
+
+}  // namespace cablesim::app

@@ -1,0 +1,33 @@
+// the subcommands of cablesim; each returns the process exit status.
+// exit codes: 0 ok, 1 the run did not end ok, 2 bad usage, 3 bad scenario,
+// 4 other error, 130 interrupted.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cablesim::app {
+
+struct Command {
+  const char* name;
+  const char* usage;  // one line: arguments and options
+  int (*main)(const std::vector<std::string>& args);  // args after the subcommand
+};
+
+// every subcommand, for dispatch and help
+const std::vector<Command>& commands();
+
+// shared parsing: FILE or RUN_DIR, --out DIR, --set k=v (repeatable), and
+// flags; returns false and prints a message on bad usage
+struct CommonArgs {
+  std::string file, out;
+  std::vector<std::string> sets;
+  std::vector<std::string> flags;  // other --options, verbatim
+};
+bool parse_common(const std::vector<std::string>& args, const std::vector<std::string>& known_flags,
+                  CommonArgs& out);
+
+int cmd_run(const std::vector<std::string>& args);
+int cmd_check(const std::vector<std::string>& args);
+
+}  // namespace cablesim::app
