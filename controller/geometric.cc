@@ -56,6 +56,9 @@ void Params::validate() const {
   require_positive(gains.kv, "inner_loop.gains.kv");
   require_positive(gains.kR, "inner_loop.gains.kR");
   require_positive(gains.kw, "inner_loop.gains.kw");
+  if (!(max_tilt > 0.0 && max_tilt < M_PI / 2))
+    throw std::invalid_argument("inner_loop.max_tilt must be in (0, pi/2) rad (got " +
+                                std::to_string(max_tilt) + ")");
   require_positive(vehicle.mass, "uav.mass");
   for (int i = 0; i < 3; ++i)
     require_positive(vehicle.inertia[i], "uav.inertia[" + std::to_string(i) + "]");
@@ -73,7 +76,13 @@ void Params::validate() const {
 AttitudeError attitude_error(const Vec4& q, const Vec4& q_d) {
   // error quaternion q_e = q_d^* q, i.e. R_e = R_d^T R; the sign picks the short way
   const Vec4 qe = quat_mul(quat_conj(q_d.normalized()), q.normalized());
-  const double s = qe[0] >= 0.0 ? 1.0 : -1.0;
+  // at exactly 180 deg (w = 0) either way is shortest: pick one from R_e alone
+  // (first non-zero axis component positive) so that q and -q still agree
+  double s = qe[0] > 0.0 ? 1.0 : -1.0;
+  if (qe[0] == 0.0) {
+    const double lead = qe[1] != 0.0 ? qe[1] : qe[2] != 0.0 ? qe[2] : qe[3];
+    s = lead >= 0.0 ? 1.0 : -1.0;
+  }
   AttitudeError e;
   e.e_R = 2.0 * s * qe.tail<3>();
   e.psi = std::max(0.0, 4.0 * (1.0 - std::abs(qe[0])));
@@ -109,6 +118,30 @@ bool desired_attitude(const Vec3& b, const Vec3& b_dot, const Vec3& h, const Vec
   // vee(R_d^T R_d_dot)
   omega_d = Vec3(b3.dot(b2_dot), b1.dot(b3_dot), b2.dot(b1_dot));
   return true;
+}
+
+Tilt limit_tilt(const Vec3& b, const Vec3& b_dot, double max_tilt, Vec3& b_lim,
+                Vec3& b_lim_dot) {
+  // no upward part: nothing a thrust can do
+  if (!(b.z() > 0.0)) {
+    b_lim.setZero();
+    b_lim_dot.setZero();
+    return Tilt::downward;
+  }
+  const double tan_max = std::tan(max_tilt);
+  const Vec3 bh(b.x(), b.y(), 0.0), bh_dot(b_dot.x(), b_dot.y(), 0.0);
+  const double nh = bh.norm(), cap = b.z() * tan_max;
+  if (nh <= cap) {
+    b_lim = b;
+    b_lim_dot = b_dot;
+    return Tilt::inside;
+  }
+  // horizontal part shortened to the cone: cap u, u = bh / |bh|
+  const Vec3 u = bh / nh;
+  const Vec3 u_dot = (bh_dot - u * u.dot(bh_dot)) / nh;
+  b_lim = cap * u + Vec3(0, 0, b.z());
+  b_lim_dot = tan_max * (b_dot.z() * u + b.z() * u_dot) + Vec3(0, 0, b_dot.z());
+  return Tilt::limited;
 }
 
 GeometricController::GeometricController(const Params& params)
@@ -157,12 +190,18 @@ Status GeometricController::step(const State& x, const Reference& ref, Output& o
   double f;
   if (position) {
     // desired force: feedback, reference acceleration, gravity, cable force
-    const Vec3 b = -k.kx * out.e_x - k.kv * out.e_v + m * (ref.a - kGravity) - ref.cable_force;
+    const Vec3 b_raw =
+        -k.kx * out.e_x - k.kv * out.e_v + m * (ref.a - kGravity) - ref.cable_force;
+    Vec3 b, b_dot;
+    const Tilt tilt = limit_tilt(b_raw, Vec3::Zero(), params_.max_tilt, b, b_dot);
     f = b.dot(R.col(2));
-    // its rate along the model's acceleration (cable force assumed constant)
+    // rate of the desired force along the model's acceleration (cable force assumed
+    // constant), then of its limited version
     const Vec3 a_model = (f * R.col(2) + ref.cable_force) / m + kGravity;
-    Vec3 b_dot = -k.kx * out.e_v - k.kv * (a_model - ref.a);
-    if (ref.j) b_dot += m * *ref.j;
+    Vec3 b_raw_dot = -k.kx * out.e_v - k.kv * (a_model - ref.a);
+    if (ref.j) b_raw_dot += m * *ref.j;
+    limit_tilt(b_raw, b_raw_dot, params_.max_tilt, b, b_dot);
+    counters_.tilt_limited += tilt != Tilt::inside;
     // heading direction and rate
     Vec3 h, h_dot;
     if (ref.heading) {

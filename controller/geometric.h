@@ -8,7 +8,8 @@
 // position mode (slow NMPC): desired force
 //   b = -kx e_x - kv e_v + m a_d - m g - T_ff,   e_x = p - p_d, e_v = v - v_d,
 // where T_ff = t_i s_i is the force the cable exerts on the UAV, so the controller
-// supplies it instead of fighting it; thrust f = b . R e3; desired attitude
+// supplies it instead of fighting it; b is limited to max_tilt from vertical (see
+// limit_tilt: an addition to the paper); thrust f = b . R e3; desired attitude
 // R_d = [b1 b2 b3] with b3 = b / |b| and b1 the heading projected normal to b3;
 // omega_d = vee(R_d^T dR_d/dt) from the analytic derivative of b (with the
 // reference jerk if given), omega_dot_d = 0.
@@ -24,7 +25,7 @@
 //   e_R = vee(R_e - R_e^T) / sqrt(1 + tr R_e) = 2 sgn(q_e,w) q_e,vec,
 // q_e = q_d^* (x) q. both agree to first order (e_R ~ rotation vector), e_R is the
 // gradient of Psi, and it depends on R_e only (q and -q give the same moment: no
-// unwinding). at exactly 180 deg the sign is the one of rot_to_quat / the product.
+// unwinding). at exactly 180 deg the direction is chosen from R_e alone.
 #pragma once
 
 #include <cstdint>
@@ -42,10 +43,13 @@ enum class Mode { position, attitude };
 Mode parse_mode(const std::string& name);
 const char* to_string(Mode mode);
 
-// controller gains (absolute, not mass- or inertia-normalised)
+// controller gains (absolute, not mass- or inertia-normalised). defaults for the
+// default UAV (1 kg, J = diag(0.01, 0.01, 0.02)): translation w_n = 4 rad/s,
+// zeta = 0.8; roll/pitch w_n = 15.8 rad/s, zeta = 1.0; yaw w_n = 11.2 rad/s,
+// zeta = 0.72 (kR/kw ~ 8 keeps large saturated rotations from overshooting)
 struct Gains {
   double kx = 16.0;   // N/m, position
-  double kv = 5.6;    // N s/m, velocity
+  double kv = 6.4;    // N s/m, velocity
   double kR = 2.5;    // N m (per unit e_R ~ rad), attitude
   double kw = 0.32;   // N m s/rad, angular rate
 };
@@ -59,11 +63,15 @@ struct Vehicle {
   double yaw_moment_coefficient = 0.016;         // N m of yaw torque per N of thrust
 };
 
-// scenario key: inner_loop {mode, rate, gains {kx, kv, kR, kw}}
+// scenario key: inner_loop {mode, rate, gains {kx, kv, kR, kw}, max_tilt}
 struct Params {
   Mode mode = Mode::position;
   double rate = 500.0;  // Hz, at which the simulator calls step()
   Gains gains;
+  // rad, in (0, pi/2): position mode keeps the desired force within this angle of
+  // world +z (vertical part kept, horizontal part shortened); a force pointing
+  // down is not followed by turning upside down
+  double max_tilt = M_PI / 3;
   Vehicle vehicle;
   // throws std::invalid_argument naming the offending field
   void validate() const;
@@ -123,6 +131,7 @@ struct Counters {
   std::uint64_t thrust_adjusted = 0;
   std::uint64_t roll_pitch_reduced = 0;
   std::uint64_t yaw_reduced = 0;
+  std::uint64_t tilt_limited = 0;        // position mode: desired force limited
   std::uint64_t degenerate = 0;
   std::uint64_t invalid_input = 0;
 };
@@ -143,6 +152,13 @@ Vec3 angular_rate_error(const Vec4& q, const Vec4& q_d, const Vec3& omega, const
 // returns false (outputs untouched) if |b| or |b3 x h| is ~ 0.
 bool desired_attitude(const Vec3& b, const Vec3& b_dot, const Vec3& h, const Vec3& h_dot,
                       Mat3& R_d, Vec3& omega_d);
+
+// the desired force b (world, N) limited to the cone of half angle max_tilt
+// around world +z, keeping the vertical part: the horizontal part is shortened
+// to b_z tan(max_tilt); b_z <= 0 gives zero. b_dot is the rate of b, b_lim_dot
+// the rate of the limited force.
+enum class Tilt { inside, limited, downward };
+Tilt limit_tilt(const Vec3& b, const Vec3& b_dot, double max_tilt, Vec3& b_lim, Vec3& b_lim_dot);
 
 class GeometricController {
  public:

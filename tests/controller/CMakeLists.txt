@@ -16,3 +16,6 @@ cablesim_test(test_geometric_nomalloc SOURCES test_geometric_nomalloc.cc
 target_compile_definitions(test_geometric_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 # eigen_assert carries the check: keep it in Release builds
 target_compile_options(test_geometric_nomalloc PRIVATE -UNDEBUG)
+# closed loop in MuJoCo: one UAV alone, four UAVs with the foundation load
+cablesim_test(test_geometric_mujoco SOURCES test_geometric_mujoco.cc
+              LIBS cablesim_controller cablesim_models cablesim_scenarios cablesim_mujoco LABELS mujoco)

@@ -101,6 +101,12 @@ TEST(AttitudeError, UpsideDownHasFullError) {
   EXPECT_NEAR(e.psi, 4.0, 1e-14);
   const Mat3 Re = quat_to_rot(q);
   EXPECT_LT(vee(Re - Re.transpose()).norm(), 1e-14);
+  // either way round is shortest; the choice depends on the rotation only
+  for (const Vec4& u : {Vec4(0, 1, 0, 0), Vec4(0, 0, -1, 0), Vec4(0, 0.6, -0.8, 0), Vec4(0, 0, 0.6, 0.8)}) {
+    const AttitudeError a = attitude_error(u, qd), b = attitude_error(-u, qd);
+    EXPECT_LT((a.e_R - b.e_R).norm(), 1e-15);
+    EXPECT_NEAR(a.e_R.norm(), 2.0, 1e-14);
+  }
 }
 
 TEST(AttitudeError, GradientOfPsiByFiniteDifferences) {
@@ -176,6 +182,33 @@ TEST(DesiredAttitude, FrameAndRateByFiniteDifferences) {
   EXPECT_FALSE(desired_attitude(Vec3::UnitX(), Vec3::Zero(), Vec3(2, 0, 0), Vec3::Zero(), R, w));
 }
 
+TEST(LimitTilt, ConeKeepsVerticalAndRateByFiniteDifferences) {
+  const double max_tilt = 1.0, h = 1e-6;
+  Vec3 bl, bl_dot;
+  // inside: unchanged
+  EXPECT_EQ(limit_tilt(Vec3(1, 2, 10), Vec3(3, 4, 5), max_tilt, bl, bl_dot), Tilt::inside);
+  EXPECT_LT((bl - Vec3(1, 2, 10)).norm(), 1e-15);
+  EXPECT_LT((bl_dot - Vec3(3, 4, 5)).norm(), 1e-15);
+  // pointing down: nothing to follow
+  EXPECT_EQ(limit_tilt(Vec3(1, 0, -2), Vec3(1, 1, 1), max_tilt, bl, bl_dot), Tilt::downward);
+  EXPECT_EQ(bl.norm() + bl_dot.norm(), 0.0);
+  // outside: on the cone, vertical part kept, horizontal direction kept
+  std::mt19937 rng(6);
+  for (int t = 0; t < 100; ++t) {
+    const Vec3 b0 = Vec3(0, 0, 5) + random_vec(rng, 3.0), b1 = random_vec(rng, 4.0);
+    const Vec3 b = b0 + Vec3(20 * std::cos(t), 20 * std::sin(t), 0);
+    ASSERT_EQ(limit_tilt(b, b1, max_tilt, bl, bl_dot), Tilt::limited);
+    EXPECT_NEAR(std::acos(bl.normalized().z()), max_tilt, 1e-12);
+    EXPECT_NEAR(bl.z(), b.z(), 1e-15);
+    EXPECT_NEAR(bl.x() * b.y() - bl.y() * b.x(), 0.0, 1e-12);
+    EXPECT_GT(bl.x() * b.x() + bl.y() * b.y(), 0.0);
+    Vec3 bp, bm, dummy;
+    limit_tilt(b + h * b1, b1, max_tilt, bp, dummy);
+    limit_tilt(b - h * b1, b1, max_tilt, bm, dummy);
+    EXPECT_LT(((bp - bm) / (2 * h) - bl_dot).norm(), 1e-7);
+  }
+}
+
 // ---------------------------------------------------------------- parameters
 
 TEST(GeometricParams, DefaultsValidAndBadFieldsNamed) {
@@ -195,6 +228,7 @@ TEST(GeometricParams, DefaultsValidAndBadFieldsNamed) {
       {"inner_loop.gains.kv", [](Params& q) { q.gains.kv = NAN; }},
       {"inner_loop.gains.kR", [](Params& q) { q.gains.kR = 0; }},
       {"inner_loop.gains.kw", [](Params& q) { q.gains.kw = -0.1; }},
+      {"inner_loop.max_tilt", [](Params& q) { q.max_tilt = M_PI / 2; }},
       {"uav.mass", [](Params& q) { q.vehicle.mass = 0; }},
       {"uav.inertia[2]", [](Params& q) { q.vehicle.inertia.z() = 0; }},
       {"uav.arm_length", [](Params& q) { q.vehicle.arm_length = INFINITY; }},
@@ -431,4 +465,25 @@ TEST(GeometricController, InvalidAndDegenerateInputs) {
   EXPECT_EQ(out.allocation.rotor_thrust.norm(), 0.0);
   EXPECT_EQ(c.counters().invalid_input, 1u);
   EXPECT_EQ(c.counters().degenerate, 2u);
+}
+
+TEST(GeometricController, TiltLimitedWithoutTurningOver) {
+  Params p;
+  GeometricController c(p);
+  State x;
+  Reference r;
+  Output out;
+  // far to the side: the desired attitude stops at max_tilt, the climb force is kept
+  r.p = Vec3(-20, 0, 0);
+  c.step(x, r, out);
+  const Mat3 Rd = quat_to_rot(out.q_d);
+  EXPECT_NEAR(std::acos(Rd(2, 2)), p.max_tilt, 1e-9);
+  EXPECT_LT(Rd(0, 2), 0.0);
+  EXPECT_EQ(c.counters().tilt_limited, 1u);
+  // far below: no upside-down attitude (the last thrust axis is held), no thrust
+  c.reset();
+  r.p = Vec3(0, 0, -5);
+  EXPECT_EQ(c.step(x, r, out), Status::degenerate);
+  EXPECT_LT(quat_angle(out.q_d, x.q), 1e-7);
+  EXPECT_NEAR(out.thrust_cmd, 0.0, 1e-15);
 }
