@@ -1,4 +1,8 @@
-# the paper's example: four 1 kg UAVs carry a 4 kg load on 4 m cables.
+# the paper's example (Sun and Franchi): four 1 kg UAVs carry a 4 kg load on
+# 4 m cables, attach points every 90 degrees at 1 m from the load's centre, from
+# rest at the origin to [10, 3, 5] m with 90 deg yaw and 45 deg roll.
+# values the paper leaves open: rotor limits (4 x 12 N per UAV), the load's box
+# shape and inertia, the floor 3 m below the start, the inner-loop gains.
 name: paper_4uav
 duration: 20.0
 seed: 1
@@ -8,6 +12,7 @@ load:
   mass: 4.0
   shape: {type: box, size: [1.414, 1.414, 0.2]}
   inertia: [0.68, 0.68, 1.33]
+  com_offset: [0, 0, 0]
   position: [0, 0, 0]
   quaternion: [1, 0, 0, 0]
 uav:
@@ -24,3 +29,17 @@ uavs:
   - {attach: [0.707, -0.707, 0], cable_length: 4.0}
 cable: {model: rigid}
 initial_cable_directions: vertical
+reference:
+  position: [10, 3, 5]
+  quaternion: [0.6533, 0.2706, -0.2706, 0.6533]
+  tension: 9.8
+nmpc:
+  rate: 100
+  horizon: 2.0
+  nodes: 20
+  delay: 0
+  weights: {p: 200, v: 200, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
+  constraints: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10,
+                min_distance: 1.0, cable_jerk_max: 50}
+inner_loop: {mode: attitude, rate: 500}
+video: {enabled: true, width: 1280, height: 720, fps: 30, camera: follow}
