@@ -28,6 +28,7 @@
 // unwinding). at exactly 180 deg the direction is chosen from R_e alone.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -117,7 +118,7 @@ struct Output {
   Allocation allocation;             // rotor thrusts and achieved thrust/moment
   Vec4 q_d = Vec4(1, 0, 0, 0);       // desired attitude used
   Vec3 omega_d = Vec3::Zero();       // rad/s, body, desired rate used
-  Vec3 e_x = Vec3::Zero();           // m, world, p - p_d
+  Vec3 e_x = Vec3::Zero();           // m, world, p - p_d (attitude mode: against ref.p as given)
   Vec3 e_v = Vec3::Zero();           // m/s, world, v - v_d
   Vec3 e_R = Vec3::Zero();           // attitude error (body)
   Vec3 e_w = Vec3::Zero();           // rad/s, body, angular rate error
