@@ -1,7 +1,9 @@
 // OCP QP solver timings at the NMPC sizes of n = 2..10 UAVs, N = 20:
 // nx = 13 + 9n, nu = 4n, ng = 5n + n(n-1) soft rows per stage, each row touching
 // a few variables. cold start and warm start (previous solution, slightly
-// moved initial state, as in consecutive control steps).
+// moved initial state, as in consecutive control steps). second argument:
+// 0 = dense A, B; 1 = the structure of the load-cable model (the 13 load rows
+// depend on everything, the 9 rows of cable i only on cable i and its 4 inputs).
 // run: bench_qp --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
@@ -27,7 +29,7 @@ OcpQpDims uav_dims(int n) {
 
 // tracking QP with Gauss-Newton (semi-definite) state weights, nearly
 // integrating dynamics and sparse soft rows of which a part is active.
-void fill(const OcpQpDims& d, OcpQpData& qp, unsigned seed) {
+void fill(const OcpQpDims& d, OcpQpData& qp, unsigned seed, bool structured) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   const double dt = 0.05;
@@ -40,6 +42,15 @@ void fill(const OcpQpDims& d, OcpQpData& qp, unsigned seed) {
       for (int i = 0; i < nx; ++i)
         for (int j = 0; j < nu; ++j) qp.B[k](i, j) = dt * uni(gen);
       for (int i = 0; i < nx; ++i) qp.b[k][i] = 0.01 * uni(gen);
+      if (structured) {
+        for (int i = 13; i < nx; ++i) {
+          const int cable = (i - 13) / 9;
+          for (int j = 0; j < nx; ++j)
+            if (j < 13 || (j - 13) / 9 != cable) qp.A[k](i, j) = 0.0;
+          for (int j = 0; j < nu; ++j)
+            if (j / 4 != cable) qp.B[k](i, j) = 0.0;
+        }
+      }
     }
     qp.Q[k].setZero();
     for (int i = 0; i < nx; ++i) qp.Q[k](i, i) = (i % 3 == 2) ? 0.0 : 1.0;  // semi-definite
@@ -68,12 +79,13 @@ void report(benchmark::State& state, const OcpQpSolver& solver, long iters, long
   state.counters["nx"] = solver.dims().nx[0];
   state.counters["nu"] = solver.dims().nu[0];
   state.counters["ng"] = solver.dims().ng[0];
+  state.SetLabel(state.range(1) ? "structured" : "dense");
 }
 
 void BM_QpCold(benchmark::State& state) {
   const OcpQpDims d = uav_dims(static_cast<int>(state.range(0)));
   OcpQpData qp(d);
-  fill(d, qp, 1);
+  fill(d, qp, 1, state.range(1) != 0);
   OcpQpSolver solver(d);
   OcpQpSolution sol(d);
   long iters = 0, solves = 0;
@@ -89,7 +101,7 @@ void BM_QpCold(benchmark::State& state) {
 void BM_QpWarm(benchmark::State& state) {
   const OcpQpDims d = uav_dims(static_cast<int>(state.range(0)));
   OcpQpData qp(d);
-  fill(d, qp, 1);
+  fill(d, qp, 1, state.range(1) != 0);
   OcpQpOptions o;
   o.warm_start = true;
   OcpQpSolver solver(d, o);
@@ -116,8 +128,8 @@ void BM_QpWarm(benchmark::State& state) {
   report(state, solver, iters, solves);
 }
 
-BENCHMARK(BM_QpCold)->DenseRange(2, 10, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_QpWarm)->DenseRange(2, 10, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpCold)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpWarm)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

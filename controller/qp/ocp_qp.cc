@@ -43,6 +43,10 @@ double max_step(const VectorXd& v, const VectorXd& dv, const VectorXd& m, double
 // never reaches the heap.
 constexpr Eigen::Index kBlk = 64;
 
+// zero runs shorter than this inside a column of [B A] are treated as nonzero
+// when the block structure of the dynamics is detected
+constexpr int kGap = 4;
+
 // dst += alpha * lhs * rhs
 template <class Dst, class Lhs, class Rhs>
 void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, double alpha = 1.0) {
@@ -199,7 +203,14 @@ struct Stage {
   VectorXd ml, mu, msl, msu;          // masks: lower/upper active, lower/upper soft
   VectorXd zl, zu, Zl, Zu;            // penalties (0 on hard rows)
   std::vector<int> nnz, idx;          // sparsity of CD rows (idx: ng x nz, row-major)
+  std::vector<double> val;            // the nonzeros of CD, same layout as idx
   bool sparse_rows = false;           // accumulate CD^T W CD row by row
+  // block structure of BA: panels of consecutive columns (at most kBlk wide,
+  // never across the u/x border) whose nonzeros lie in the same row intervals
+  int n_pan = 0;
+  std::vector<int> pan_col, pan_w, pan_ivl, pan_nivl;  // first column, width, offset in ivl, count
+  std::vector<int> ivl;      // (first row, length) pairs of all panels
+  std::vector<int> ivl_col;  // intervals of one column (scratch)
 
   // iterate extras (x, u, lam, sl, su live in the solution)
   VectorXd z;             // [u; x]
@@ -224,7 +235,7 @@ struct Stage {
   Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
   MatrixXd P;                  // nx x nx, cost-to-go hessian (full)
-  MatrixXd PBA;                // nx1 x nz
+  MatrixXd PBA;                // nx1 x nz, P_{k+1} BA
   VectorXd p;                  // nx, cost-to-go gradient
   VectorXd h, l, pb;           // nz, nu, nx1
   VectorXd gn;                 // newton gradient, nz
@@ -248,6 +259,14 @@ struct Stage {
       v->setZero(ng);
     nnz.assign(ng, 0);
     idx.assign(static_cast<size_t>(ng) * nz, 0);
+    val.assign(static_cast<size_t>(ng) * nz, 0.0);
+    const size_t max_ivl = 2 * (static_cast<size_t>(nx1) / 2 + 1);
+    pan_col.assign(nz, 0);
+    pan_w.assign(nz, 0);
+    pan_ivl.assign(nz, 0);
+    pan_nivl.assign(nz, 0);
+    ivl.assign(nz * max_ivl, 0);
+    ivl_col.assign(max_ivl, 0);
     z.setZero(nz);
     rz.setZero(nz);
     rb.setZero(nx1);
@@ -303,9 +322,74 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   }
   for (int i = 0; i < s.ng; ++i) {
     const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+    const double* v = &s.val[static_cast<size_t>(i) * s.nz];
     double acc = 0;
-    for (int a = 0; a < s.nnz[i]; ++a) acc += s.CD(i, id[a]) * z[id[a]];
+    for (int a = 0; a < s.nnz[i]; ++a) acc += v[a] * z[id[a]];
     out[i] = acc;
+  }
+}
+
+// block structure of BA (see Stage); a dense BA gives panels of kBlk columns
+// with one full interval each.
+void detect_panels(Stage& s) {
+  s.n_pan = 0;
+  int used = 0;
+  for (int j = 0; j < s.nz; ++j) {
+    // row intervals of the nonzeros of column j, short zero gaps filled
+    int m = 0, r = 0;
+    while (r < s.nx1) {
+      if (s.BA(r, j) == 0.0) {
+        ++r;
+        continue;
+      }
+      int end = r + 1;  // one past the last nonzero of the interval
+      for (int q = end; q < s.nx1 && q < end + kGap; ++q)
+        if (s.BA(q, j) != 0.0) end = q + 1;
+      s.ivl_col[2 * m] = r;
+      s.ivl_col[2 * m + 1] = end - r;
+      ++m;
+      r = end;
+    }
+    // extend the last panel if the pattern is the same
+    if (s.n_pan > 0) {
+      const int p = s.n_pan - 1;
+      const bool same_side = (s.pan_col[p] < s.nu) == (j < s.nu);
+      bool same = same_side && s.pan_w[p] < kBlk && s.pan_nivl[p] == m;
+      for (int a = 0; same && a < 2 * m; ++a) same = s.ivl[s.pan_ivl[p] + a] == s.ivl_col[a];
+      if (same) {
+        ++s.pan_w[p];
+        continue;
+      }
+    }
+    const int p = s.n_pan++;
+    s.pan_col[p] = j;
+    s.pan_w[p] = 1;
+    s.pan_ivl[p] = used;
+    s.pan_nivl[p] = m;
+    for (int a = 0; a < 2 * m; ++a) s.ivl[used + a] = s.ivl_col[a];
+    used += 2 * m;
+  }
+}
+
+// out += BA z
+void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
+  for (int p = 0; p < s.n_pan; ++p) {
+    const int c0 = s.pan_col[p], w = s.pan_w[p];
+    for (int a = 0; a < s.pan_nivl[p]; ++a) {
+      const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
+      out.segment(r0, len).noalias() += s.BA.block(r0, c0, len, w) * z.segment(c0, w);
+    }
+  }
+}
+
+// out.head(ncol) += (BA^T v).head(ncol), ncol = nz or nu
+void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int ncol) {
+  for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
+    const int c0 = s.pan_col[p], w = s.pan_w[p];
+    for (int a = 0; a < s.pan_nivl[p]; ++a) {
+      const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
+      out.segment(c0, w).noalias() += s.BA.block(r0, c0, len, w).transpose() * v.segment(r0, len);
+    }
   }
 }
 
@@ -317,7 +401,8 @@ void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out) {
   }
   for (int i = 0; i < s.ng; ++i) {
     const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-    for (int a = 0; a < s.nnz[i]; ++a) out[id[a]] += s.CD(i, id[a]) * v[i];
+    const double* cv = &s.val[static_cast<size_t>(i) * s.nz];
+    for (int a = 0; a < s.nnz[i]; ++a) out[id[a]] += cv[a] * v[i];
   }
 }
 
@@ -421,12 +506,16 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       int n = 0;
       if (s.ml[i] + s.mu[i] > 0)
         for (int j = 0; j < s.nz; ++j)
-          if (s.CD(i, j) != 0.0) s.idx[static_cast<size_t>(i) * s.nz + n++] = j;
+          if (s.CD(i, j) != 0.0) {
+            s.idx[static_cast<size_t>(i) * s.nz + n] = j;
+            s.val[static_cast<size_t>(i) * s.nz + n++] = s.CD(i, j);
+          }
       s.nnz[i] = n;
       dense_cost += static_cast<long>(n) * n;
     }
     // row-wise accumulation pays off when the rows are sparse
     s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
+    if (k < N) detect_panels(s);
   }
   ws_->n_pairs = n_pairs;
 
@@ -480,8 +569,9 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       s.rz += s.gz;
       cdt_add(s, s.dlam, s.rz);
       if (k < N) {
-        s.rz.noalias() += s.BA.transpose() * sol.pi[k];
-        s.rb.noalias() = s.BA * s.z;
+        bat_add(s, sol.pi[k], s.rz, s.nz);
+        s.rb.setZero();
+        ba_mul_add(s, s.z, s.rb);
         s.rb += s.bk - sol.x[k + 1];
         re = std::max(re, inf_norm(s.rb));
       }
@@ -554,9 +644,10 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
           const int n = s.nnz[i];
           if (n == 0 || s.Wt[i] == 0.0) continue;
           const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+          const double* v = &s.val[static_cast<size_t>(i) * s.nz];
           for (int a = 0; a < n; ++a) {
-            const double wa = s.Wt[i] * s.CD(i, id[a]);
-            for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * s.CD(i, id[c]);
+            const double wa = s.Wt[i] * v[a];
+            for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
           }
         }
       } else if (s.ng > 0) {
@@ -570,16 +661,25 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       }
       const Stage& n1 = st[k + 1];
       const int nu = s.nu, nx = s.nx;
-      if (k > 0) {
-        s.PBA.setZero();
-        gemm_add(s.PBA, n1.P, s.BA);
-        lower_add(s.M, s.BA.transpose(), s.PBA);
-      } else {
-        // x_0 is fixed: only the input block is needed
-        auto PB = s.PBA.leftCols(nu);
-        PB.setZero();
-        gemm_add(PB, n1.P, s.BA.leftCols(nu));
-        lower_add(s.M.topLeftCorner(nu, nu), s.BA.leftCols(nu).transpose(), PB);
+      // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, panel by panel
+      // (at k = 0 only the input columns: x_0 is fixed)
+      const int ncol = k > 0 ? s.nz : nu;
+      for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
+        const int c0 = s.pan_col[p], w = s.pan_w[p];
+        auto dst = s.PBA.middleCols(c0, w);
+        dst.setZero();
+        for (int a = 0; a < s.pan_nivl[p]; ++a) {
+          const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
+          gemm_add(dst, n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
+        }
+      }
+      for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
+        const int c0 = s.pan_col[p], w = s.pan_w[p];
+        for (int a = 0; a < s.pan_nivl[p]; ++a) {
+          const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
+          gemm_add(s.M.block(c0, c0, ncol - c0, w),
+                   s.PBA.block(r0, c0, len, ncol - c0).transpose(), s.BA.block(r0, c0, len, w));
+        }
       }
       s.llt.compute(s.M.topLeftCorner(nu, nu));
       if (s.llt.info() != Eigen::Success) return false;
@@ -641,11 +741,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       s.pb = n1.p;
       s.pb.noalias() += n1.P * s.rb;
       s.h = s.gn;
-      if (k > 0) {
-        s.h.noalias() += s.BA.transpose() * s.pb;
-      } else {
-        s.h.head(s.nu).noalias() += s.BA.leftCols(s.nu).transpose() * s.pb;
-      }
+      bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
       s.l = s.h.head(s.nu);
       s.llt.matrixL().solveInPlace(s.l);
       if (k > 0) {
@@ -666,7 +762,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
         du = -du;
         auto dx1 = n1.dz.tail(n1.nx);
         dx1 = s.rb;
-        dx1.noalias() += s.BA * s.dz;
+        ba_mul_add(s, s.dz, dx1);
         s.dpi = n1.p;
         s.dpi.noalias() += n1.P * dx1;
       }
@@ -759,7 +855,9 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       }
       const double mu_aff = comp / n_pairs;
       const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
-      const double smu = ratio * ratio * ratio * mu;
+      // floor at a tenth of the tolerance: driving mu far below it blows up the
+      // barrier weights (1e17) and breaks the Riccati factorisation (nmpc fix)
+      const double smu = std::max(ratio * ratio * ratio * mu, 0.1 * o.tol_complementarity);
       for (int k = 0; k <= N; ++k) {
         Stage& s = st[k];
         s.rcl += s.ml.cwiseProduct(s.dlaml.cwiseProduct(s.dtl) - VectorXd::Constant(s.ng, smu));

@@ -49,13 +49,29 @@ struct Rng {
   VectorXd vec(int n, double s = 1.0) { return mat(n, 1, s); }
 };
 
+// arrow structure like the load-cable model: the first 4 state rows depend on
+// everything, the other rows come in blocks of 3 that depend only on their own
+// block and on one input each (about 20% nonzeros in [B A] at nx = 31, nu = 12).
+void make_arrow(MatrixXd& A, MatrixXd& B) {
+  constexpr int kDense = 4, kBlock = 3;
+  for (int r = kDense; r < A.rows(); ++r) {
+    const int blk = (r - kDense) / kBlock;
+    for (int c = 0; c < A.cols(); ++c)
+      if (c < kDense || (c - kDense) / kBlock != blk) A(r, c) = 0.0;
+    for (int c = 0; c < B.cols(); ++c)
+      if (c != blk % B.cols()) B(r, c) = 0.0;
+  }
+}
+
 // random dynamics and cost. psd: Q_k only semi-definite (rank nx/2, Gauss-Newton like).
-void random_dynamics_cost(const OcpQpDims& d, OcpQpData& qp, Rng& rng, bool psd) {
+// arrow: structured sparse dynamics (make_arrow).
+void random_dynamics_cost(const OcpQpDims& d, OcpQpData& qp, Rng& rng, bool psd, bool arrow = false) {
   for (int k = 0; k < d.N; ++k) {
     qp.A[k] = MatrixXd::Identity(d.nx[k + 1], d.nx[k]) +
               rng.mat(d.nx[k + 1], d.nx[k], 0.3 / std::sqrt(d.nx[k]));
     qp.B[k] = rng.mat(d.nx[k + 1], d.nu[k], 0.7);
     qp.b[k] = rng.vec(d.nx[k + 1], 0.2);
+    if (arrow) make_arrow(qp.A[k], qp.B[k]);
   }
   for (int k = 0; k <= d.N; ++k) {
     const int nx = d.nx[k], nu = d.nu[k], nz = nx + nu;
@@ -156,7 +172,7 @@ DenseSolution dense_solve(const OcpQpDims& d, const OcpQpData& qp, const std::ve
   K.bottomLeftCorner(me, n) = E;
   VectorXd rhs(n + me);
   rhs << -g, e;
-  const VectorXd sol = K.fullPivLu().solve(rhs);
+  const VectorXd sol = K.partialPivLu().solve(rhs);
   DenseSolution out;
   for (int k = 0; k <= d.N; ++k) {
     out.x.push_back(sol.segment(ox[k], d.nx[k]));
@@ -328,12 +344,13 @@ struct Known {
   Known(const OcpQpDims& dims) : d(dims), qp(dims), sol(dims) {}
 };
 
-Known make_known(const OcpQpDims& d, unsigned seed, bool psd, bool soft, bool hard) {
+Known make_known(const OcpQpDims& d, unsigned seed, bool psd, bool soft, bool hard,
+                 bool arrow = false) {
   Known kn(d);
   OcpQpData& qp = kn.qp;
   OcpQpSolution& s = kn.sol;
   Rng rng(seed);
-  random_dynamics_cost(d, qp, rng, psd);
+  random_dynamics_cost(d, qp, rng, psd, arrow);
   s.x[0] = qp.x0;
   for (int k = 0; k < d.N; ++k) {
     s.u[k] = rng.vec(d.nu[k]);
@@ -468,6 +485,34 @@ void run_known(bool psd, bool soft, bool hard, unsigned seed0) {
 TEST(OcpQp, ActiveHardConstraintsMatchKnownSolution) { run_known(false, false, true, 100); }
 TEST(OcpQp, ActiveSoftConstraintsMatchKnownSolution) { run_known(false, true, false, 200); }
 TEST(OcpQp, MixedConstraintsSemidefiniteHessian) { run_known(true, true, true, 300); }
+
+// sparse [B A] takes the column-sparse Riccati products
+TEST(OcpQp, StructuredSparseDynamicsMatchReferences) {
+  const Size sizes[] = {{6, 31, 12, 10, 3}, {10, 49, 16, 20, 4}};
+  unsigned seed = 400;
+  for (const Size& z : sizes) {
+    const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+    for (bool psd : {false, true}) {
+      const Known kn = make_known(d, seed++, psd, true, true, true);
+      const double nnz = (kn.qp.A[0].array() != 0).count() + (kn.qp.B[0].array() != 0).count();
+      ASSERT_LT(nnz, 0.3 * z.nx * (z.nx + z.nu));
+      OcpQpSolver solver(d, tight());
+      OcpQpSolution s(d);
+      ASSERT_EQ(solver.solve(kn.qp, s), OcpQpStatus::success);
+      expect_matches_known(kn, s, 1e-6);
+      EXPECT_LE(kkt_violation(d, kn.qp, s), 1e-8);
+    }
+    // unconstrained: the dense KKT
+    OcpQpData qp(OcpQpDims::uniform(z.N, z.nx, z.nu, 0, 0));
+    Rng rng(seed++);
+    const auto d0 = OcpQpDims::uniform(z.N, z.nx, z.nu, 0, 0);
+    random_dynamics_cost(d0, qp, rng, true, true);
+    OcpQpSolver solver(d0, tight());
+    OcpQpSolution s(d0);
+    ASSERT_EQ(solver.solve(qp, s), OcpQpStatus::success);
+    expect_matches_dense(d0, s, dense_solve(d0, qp, {}), 1e-6);
+  }
+}
 
 TEST(OcpQp, SoftViolationReported) {
   const auto d = OcpQpDims::uniform(6, 4, 2, 3, 1);
@@ -649,11 +694,12 @@ TEST(OcpQp, InfeasibleHardConstraintsNotSuccess) {
 }
 
 TEST(OcpQp, SolveDoesNotAllocate) {
-  // includes the 10-UAV sizes (nx 103, nu 40, ng 140), cold and warm
-  const Size sizes[] = {{6, 8, 3, 6, 2}, {3, 103, 40, 140, 20}};
+  // includes the 10-UAV sizes (nx 103, nu 40, ng 140), cold and warm, dense
+  // and structured sparse dynamics
+  const Size sizes[] = {{6, 8, 3, 6, 2}, {3, 103, 40, 140, 20}, {3, 103, 40, 140, 20}};
   for (const Size& z : sizes) {
     const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
-    Known kn = make_known(d, 81, true, true, true);
+    Known kn = make_known(d, 81, true, true, true, &z == &sizes[2]);
     OcpQpOptions o;
     OcpQpSolver solver(d, o);
     OcpQpSolution s(d);
