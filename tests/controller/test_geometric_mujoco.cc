@@ -133,24 +133,32 @@ TEST(GeometricMujoco, HoverHoldsPosition) {
   Sim sim(single_uav(), 1);
   Params p;
   GeometricController c(p);
-  // hover at a point with a heading that is not the x axis
+  // hover at a point with a heading that is not the x axis, released with a
+  // small attitude and rate disturbance (3 deg tilt, 0.1 rad yaw, 0.3 rad/s)
   State x0;
   x0.p = Vec3(0.5, -0.3, 2.0);
-  x0.q = quat_exp(Vec3(0, 0, 0.8));
+  x0.q = quat_mul(quat_exp(Vec3(0, 0, 0.9)), quat_exp(Vec3(0.04, -0.035, 0)));
+  x0.omega = Vec3(0.3, 0.2, -0.1);
   sim.set_state(0, x0);
   Reference r;
   r.p = x0.p;
   r.yaw = 0.8;
-  double max_err = 0, max_att = 0;
+  double max_err = 0, final_err = 0, final_att = 0;
   fly(sim, c, 10.0, [&](double) { return r; },
       [&](double, const State& x, const Output& o) {
         max_err = std::max(max_err, (x.p - r.p).norm());
-        max_att = std::max(max_att, quat_angle(x.q, o.q_d));
+        final_err = (x.p - r.p).norm();
+        final_att = quat_angle(x.q, o.q_d);
       });
-  std::printf("[hover] max position error %.3e m, max attitude error %.3e rad, saturated %lu\n",
-              max_err, max_att, static_cast<unsigned long>(c.counters().saturated));
+  std::printf("[hover] max position error %.3e m, after 10 s %.1e m, attitude error %.1e rad, "
+              "saturated %lu (yaw given up %lu)\n",
+              max_err, final_err, final_att, static_cast<unsigned long>(c.counters().saturated),
+              static_cast<unsigned long>(c.counters().yaw_reduced));
   EXPECT_LT(max_err, 0.01);
-  EXPECT_EQ(c.counters().saturated, 0u);
+  EXPECT_LT(final_err, 1e-4);
+  // the 0.1 rad yaw error asks for more yaw moment than the rotors have: only yaw gives
+  EXPECT_EQ(c.counters().saturated, c.counters().yaw_reduced);
+  EXPECT_EQ(c.counters().roll_pitch_reduced, 0u);
 }
 
 TEST(GeometricMujoco, OneMetreStepsSettleWithSmallOvershoot) {
