@@ -5,3 +5,8 @@ endif()
 
 add_executable(bench_qp bench_qp.cc)
 target_link_libraries(bench_qp PRIVATE cablesim_qp benchmark::benchmark)
+
+add_executable(bench_render bench_render.cc)
+target_link_libraries(bench_render PRIVATE cablesim_render cablesim_models benchmark::benchmark)
+target_include_directories(bench_render PRIVATE ${CABLESIM_ROOT})
+target_compile_definitions(bench_render PRIVATE CABLESIM_SOURCE_DIR="${CABLESIM_ROOT}")

@@ -98,7 +98,9 @@ struct Renderer::Impl {
   std::vector<int> load_geoms;
   struct Rotor {
     int actuator, site, k;
-    double radius;  // m
+    double radius;    // m, blade tip
+    double lift;      // m, blades above the site along its z
+    bool model_disc;  // the model draws the disc
   };
   std::vector<Rotor> rotors;
   int font = mjFONTSCALE_100;
@@ -150,8 +152,20 @@ void Renderer::Impl::scan_model() {
     if (!name || std::sscanf(name, "uav%d_rotor%d", &i, &k) != 2) continue;
     if (m->actuator_trntype[a] != mjTRN_SITE) continue;
     const int site = m->actuator_trnid[2 * a];
-    const double arm = mju_norm3(m->site_pos + 3 * site);
-    rotors.push_back({a, site, k, arm > 1e-3 ? 0.45 * arm : 0.08});
+    const double* sp = m->site_pos + 3 * site;
+    const double arm = mju_norm3(sp);
+    Rotor r{a, site, k, arm > 1e-3 ? 0.45 * arm : 0.08, 0.0, false};
+    // a propeller disc of the model's own (a cylinder over the rotor): blades go on top
+    for (int g = 0; g < m->ngeom; ++g) {
+      const double* gp = m->geom_pos + 3 * g;
+      if (m->geom_bodyid[g] != m->site_bodyid[site] || m->geom_type[g] != mjGEOM_CYLINDER ||
+          std::hypot(gp[0] - sp[0], gp[1] - sp[1]) > 0.25 * std::max(arm, 0.04))
+        continue;
+      r.model_disc = true;
+      r.radius = m->geom_size[3 * g];
+      r.lift = gp[2] - sp[2] + m->geom_size[3 * g + 1];
+    }
+    rotors.push_back(r);
   }
 }
 
@@ -227,10 +241,10 @@ mjvGeom* Renderer::Impl::add_geom() {
 
 // scene additions after mjv_updateScene: tension colours, rotors, ghost, predicted paths
 void Renderer::Impl::decorate(const Overlay& ov) {
-  // cables: recolour by tension, widen to stay at least ~1.5 px thick on screen
+  // cables: recolour by tension, widen to stay at least ~2 px thick on screen
   const double metres_per_px =
       2.0 * cam.distance * std::tan(0.5 * m->vis.global.fovy * kPi / 180.0) / opt.height;
-  const float min_radius = static_cast<float>(0.75 * metres_per_px);
+  const float min_radius = static_cast<float>(1.1 * metres_per_px);
   const int nmodel = scn.ngeom;
   for (int i = 0; i < nmodel; ++i) {
     mjvGeom& g = scn.geoms[i];
@@ -253,8 +267,9 @@ void Renderer::Impl::decorate(const Overlay& ov) {
     const double f = r.actuator < static_cast<int>(ov.rotor_thrust.size())
                          ? ov.rotor_thrust[r.actuator] : 1.0;
     const bool spinning = !(f <= 0.0);  // unknown (NaN) thrust counts as spinning
-    const double* p = d->site_xpos + 3 * r.site;
     const double* rs = d->site_xmat + 9 * r.site;
+    double p[3];
+    for (int k = 0; k < 3; ++k) p[k] = d->site_xpos[3 * r.site + k] + r.lift * rs[3 * k + 2];
     // diagonal rotors turn the same way: k = 0, 2 counter-clockwise about body z
     const double dir = (r.k % 2 == 0) ? 1.0 : -1.0;
     const double phi = spinning
@@ -263,15 +278,16 @@ void Renderer::Impl::decorate(const Overlay& ov) {
     const double rz[9] = {c, -s, 0, s, c, 0, 0, 0, 1};
     double rb[9];
     mju_mulMatMat(rb, rs, rz, 3, 3, 3);
-    if (mjvGeom* g = add_geom()) {
-      // mjv_initGeom takes model-style sizes: cylinder = (radius, half height)
-      const mjtNum size[3] = {r.radius, 0.003, 0};
-      const float rgba[4] = {0.35f, 0.35f, 0.38f, spinning ? 0.35f : 0.0f};
-      mjv_initGeom(g, mjGEOM_CYLINDER, size, p, rs, rgba);
-      if (!spinning) --scn.ngeom;
+    if (spinning && !r.model_disc) {
+      if (mjvGeom* g = add_geom()) {
+        // mjv_initGeom takes model-style sizes: cylinder = (radius, half height)
+        const mjtNum size[3] = {r.radius, 0.003, 0};
+        const float rgba[4] = {0.35f, 0.35f, 0.38f, 0.35f};
+        mjv_initGeom(g, mjGEOM_CYLINDER, size, p, rs, rgba);
+      }
     }
     if (mjvGeom* g = add_geom()) {
-      const mjtNum size[3] = {r.radius, 0.09 * r.radius, 0.005};
+      const mjtNum size[3] = {0.95 * r.radius, 0.09 * r.radius, 0.004};
       const float rgba[4] = {0.12f, 0.12f, 0.12f, 1.0f};
       mjv_initGeom(g, mjGEOM_BOX, size, p, rb, rgba);
     }
@@ -395,7 +411,10 @@ Renderer::Renderer(const mjModel* model, const VideoOptions& opt, const TensionS
   r.m->vis.quality.shadowsize = opt.shadows ? std::min(r.m->vis.quality.shadowsize, 2048) : 0;
   for (int g = 0; g < r.m->ngeom; ++g)
     if (r.m->geom_type[g] == mjGEOM_PLANE) {
+      // an infinite plane is drawn as a fine grid out to the far plane: make it a finite
+      // 200 m square of 20 x 20 quads (the texture repeats per metre all the same)
       mjtNum* size = r.m->geom_size + 3 * g;
+      if (size[0] <= 0 || size[1] <= 0) size[0] = size[1] = 100.0;
       size[2] = std::max(size[2], 0.1 * std::max(size[0], size[1]));
     }
   r.d = mj_makeData(r.m);

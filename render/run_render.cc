@@ -35,12 +35,14 @@ RunSettings read_scenario(const std::string& path) {
   try {
     const YAML::Node root = YAML::LoadFile(path);
     if (root["duration"]) s.duration = root["duration"].as<double>();
+    // nmpc.constraints.tension: [min, max] (N), or false when the constraint is off
     const YAML::Node c = root["nmpc"] ? root["nmpc"]["constraints"] : YAML::Node();
-    if (c && c["tension_min"] && c["tension_max"]) {
-      s.tension.t_min = c["tension_min"].as<double>();
-      s.tension.t_max = c["tension_max"].as<double>();
+    const YAML::Node t = c ? c["tension"] : YAML::Node();
+    if (t && t.IsSequence() && t.size() == 2) {
+      s.tension.t_min = t[0].as<double>();
+      s.tension.t_max = t[1].as<double>();
     } else {
-      std::fprintf(stderr, "render: %s has no nmpc.constraints.tension_min/max: "
+      std::fprintf(stderr, "render: %s has no nmpc.constraints.tension [min, max]: "
                    "taut cables are drawn green\n", path.c_str());
     }
   } catch (const std::exception& e) {

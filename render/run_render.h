@@ -1,6 +1,6 @@
 // renders a finished run's video again from its folder, without simulating:
 // model.xml, qpos.csv (state), log.csv (annotations), prediction.csv (NMPC paths, optional),
-// scenario.yaml (duration; nmpc.constraints.tension_min/tension_max for cable colours).
+// scenario.yaml (duration; nmpc.constraints.tension: [min, max] N for the cable colours).
 #pragma once
 
 #include <string>
