@@ -27,7 +27,7 @@ int cmd_check(const std::vector<std::string>& args) {
 
 int cmd_run(const std::vector<std::string>& args) {
   CommonArgs a;
-  if (!parse_common(args, {"--no-video"}, a)) return 2;
+  if (!parse_common(args, {"--no-video", "--plot"}, a)) return 2;
   auto s = scenario::load_file(a.file, a.sets);
   if (std::find(a.flags.begin(), a.flags.end(), "--no-video") != a.flags.end()) s.video.enabled = false;
   sim::RunOptions opt;
@@ -42,7 +42,11 @@ int cmd_run(const std::vector<std::string>& args) {
                r.reason.empty() ? "" : (r.reason + ")").c_str(), r.simulated_time, r.wall_time, r.warnings.total(),
                opt.out_dir.c_str());
   if (r.status == sim::RunStatus::interrupted) return 130;
-  return r.status == sim::RunStatus::ok ? 0 : 1;
+  int rc = r.status == sim::RunStatus::ok ? 0 : 1;
+  if (s.video.enabled && render_video(opt.out_dir, s.video, "") != 0) rc = 1;
+  if (std::find(a.flags.begin(), a.flags.end(), "--plot") != a.flags.end() &&
+      cmd_plot({opt.out_dir}) != 0) rc = 1;
+  return rc;
 }
 
 }  // namespace cablesim::app

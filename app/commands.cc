@@ -7,8 +7,10 @@ namespace cablesim::app {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
-      {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video]", cmd_run},
+      {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video] [--plot]", cmd_run},
       {"check", "FILE [--set key.path=value ...]", cmd_check},
+      {"render", "RUN_DIR [--width W] [--height H] [--fps F] [--camera follow|fixed|top|side] [--out FILE]", cmd_render},
+      {"plot", "RUN_DIR... [--solve-time FILE.png]", cmd_plot},
   };
   return all;
 }

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "render/video_options.h"
+
 namespace cablesim::app {
 
 struct Command {
@@ -29,5 +31,10 @@ bool parse_common(const std::vector<std::string>& args, const std::vector<std::s
 
 int cmd_run(const std::vector<std::string>& args);
 int cmd_check(const std::vector<std::string>& args);
+int cmd_render(const std::vector<std::string>& args);
+int cmd_plot(const std::vector<std::string>& args);
+
+// renders run_dir's video (output empty: run_dir/video.mp4); 0 on success
+int render_video(const std::string& run_dir, const render::VideoOptions& opt, const std::string& output);
 
 }  // namespace cablesim::app
