@@ -359,41 +359,49 @@ initial_cable_directions: vertical
   const scenario::Scenario sc = scenario::load_string(yaml, "geometric_hold");
   const int n = static_cast<int>(sc.uavs.size());
   ASSERT_EQ(n, 4);
-  Sim sim(models::build_mjcf(sc), n);
-  const int load = mj_name2id(sim.model(), mjOBJ_BODY, "load");
-  const Vec3 load0 = Eigen::Map<const Vec3>(sim.data()->xipos + 3 * load);
-
-  std::vector<GeometricController> c;
-  std::vector<Reference> r(n);
-  for (int i = 0; i < n; ++i) {
-    Params p;
-    p.vehicle = vehicle_of(sc.uavs[i]);
-    c.emplace_back(p);
-    r[i].p = sim.state(i).p;
-    r[i].yaw = sc.uavs[i].heading;
-    // static cable force on the UAV: t_i s_i, the load's weight share pulling down
-    r[i].cable_force = Vec3(0, 0, -sc.load.mass * kG / n);
-  }
-  const int every = std::lround(1.0 / (c[0].params().rate * sim.dt()));
-  const long steps = std::lround(sc.duration / sim.dt());
-  double max_load = 0, max_uav = 0;
-  Output out;
-  for (long s = 0; s < steps; ++s) {
-    if (s % every == 0) {
-      for (int i = 0; i < n; ++i) {
-        const State x = sim.state(i);
-        c[i].step(x, r[i], out);
-        sim.set_rotors(i, out.allocation.rotor_thrust);
-        max_uav = std::max(max_uav, (x.p - r[i].p).norm());
-      }
-      max_load = std::max(max_load, (Eigen::Map<const Vec3>(sim.data()->xipos + 3 * load) - load0).norm());
+  // with the cable force feedforward, and without it for contrast
+  double max_load[2] = {0, 0};
+  for (int feedforward = 1; feedforward >= 0; --feedforward) {
+    Sim sim(models::build_mjcf(sc), n);
+    const int load = mj_name2id(sim.model(), mjOBJ_BODY, "load");
+    const Vec3 load0 = Eigen::Map<const Vec3>(sim.data()->xipos + 3 * load);
+    std::vector<GeometricController> c;
+    std::vector<Reference> r(n);
+    for (int i = 0; i < n; ++i) {
+      Params p;
+      p.vehicle = vehicle_of(sc.uavs[i]);
+      c.emplace_back(p);
+      r[i].p = sim.state(i).p;
+      r[i].yaw = sc.uavs[i].heading;
+      // static cable force on the UAV: t_i s_i, the load's weight share pulling down
+      if (feedforward) r[i].cable_force = Vec3(0, 0, -sc.load.mass * kG / n);
     }
-    sim.step();
+    const int every = std::lround(1.0 / (c[0].params().rate * sim.dt()));
+    const long steps = std::lround(sc.duration / sim.dt());
+    double max_uav = 0;
+    double& ml = max_load[feedforward];
+    Output out;
+    for (long s = 0; s < steps; ++s) {
+      if (s % every == 0) {
+        for (int i = 0; i < n; ++i) {
+          const State x = sim.state(i);
+          c[i].step(x, r[i], out);
+          sim.set_rotors(i, out.allocation.rotor_thrust);
+          max_uav = std::max(max_uav, (x.p - r[i].p).norm());
+        }
+        ml = std::max(ml, (Eigen::Map<const Vec3>(sim.data()->xipos + 3 * load) - load0).norm());
+      }
+      sim.step();
+    }
+    unsigned long saturated = 0;
+    for (const auto& ci : c) saturated += ci.counters().saturated;
+    std::printf("[4 UAVs + load, 10 s, feedforward %s] max load displacement %.2e m, max UAV error %.2e m, "
+                "saturated %lu\n", feedforward ? "on" : "off", ml, max_uav, saturated);
+    if (feedforward) {
+      EXPECT_EQ(saturated, 0u);
+    }
   }
-  unsigned long saturated = 0;
-  for (const auto& ci : c) saturated += ci.counters().saturated;
-  std::printf("[4 UAVs + load, 10 s] max load displacement %.2e m, max UAV error %.2e m, saturated %lu\n",
-              max_load, max_uav, saturated);
-  EXPECT_LT(max_load, 0.02);
-  EXPECT_EQ(saturated, 0u);
+  EXPECT_LT(max_load[1], 0.02);
+  // without it the UAVs sag under the load like under a disturbance
+  EXPECT_GT(max_load[0], 0.1);
 }
