@@ -27,6 +27,9 @@ constexpr float kUavRgb[][3] = {{0.85f, 0.20f, 0.75f}, {0.50f, 0.25f, 0.80f},
                                 {0.10f, 0.60f, 0.90f}, {0.60f, 0.45f, 0.25f}};
 constexpr int kUavPalette = sizeof(kUavRgb) / sizeof(kUavRgb[0]);
 
+// scene room per predicted path (longer horizons are cut at this many segments)
+constexpr int kMaxPathSegments = 200;
+
 // "cable<digits>" exactly (tendon) or "cable<digits>_..." (rope parts); -1 otherwise
 int cable_index(const char* name, bool allow_suffix) {
   if (!name || std::strncmp(name, "cable", 5) != 0) return -1;
@@ -442,7 +445,7 @@ Renderer::Renderer(const mjModel* model, const VideoOptions& opt, const TensionS
   // (a slack limited tendon is drawn as a sagging chain of up to ~40 capsules)
   const int maxgeom = r.m->ngeom + 2 * r.m->nwrap + 48 * r.m->ntendon + 2 * r.m->nu +
                       static_cast<int>(r.load_geoms.size()) +
-                      (1 + static_cast<int>(r.uav_body.size())) * 64 + 64;
+                      (1 + static_cast<int>(r.uav_body.size())) * kMaxPathSegments + 64;
   mjv_makeScene(r.m, &r.scn, maxgeom);
   r.scn.flags[mjRND_SHADOW] = opt.shadows ? 1 : 0;
   r.font = opt.height >= 1000 ? mjFONTSCALE_200 : opt.height >= 700 ? mjFONTSCALE_150

@@ -241,6 +241,43 @@ TEST(Renderer, CablesColouredByTension) {
   EXPECT_EQ(count_near(mid, 480, 360, c0, r0, 2, red), 0);
 }
 
+TEST(Renderer, RopeCablesColouredByTension) {
+  // a rope cable: a chain of bodies "cable0_seg<k>" hanging from the load
+  const std::string xml = R"(<mujoco>
+  <worldbody>
+    <light pos="0 0 10" dir="0 0 -1" directional="true"/>
+    <body name="load" pos="0 0 0.5"><freejoint/>
+      <geom name="load_geom" type="box" size="0.3 0.3 0.1" rgba="1 0.45 0 1"/>
+      <body name="cable0_seg0" pos="0 0 0.1">
+        <joint type="ball"/><geom type="capsule" fromto="0 0 0 0 0 0.5" size="0.02" rgba="0.5 0.5 0.5 1"/>
+        <body name="cable0_seg1" pos="0 0 0.5">
+          <joint type="ball"/><geom type="capsule" fromto="0 0 0 0 0 0.5" size="0.02" rgba="0.5 0.5 0.5 1"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+</mujoco>)";
+  std::unique_ptr<mjModel, void (*)(mjModel*)> m(test::load_model(xml), mj_deleteModel);
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
+  mj_forward(m.get(), d.get());
+  VideoOptions o = small(CameraMode::fixed);
+  o.fixed_position = {0.0, -3.0, 1.2};
+  o.fixed_lookat = {0.0, 0.0, 1.1};
+  Renderer r(m.get(), o, {0.05, 5, 45});
+  EXPECT_EQ(r.num_cables(), 1);
+  EXPECT_EQ(r.num_uavs(), 0);
+  Overlay ov;
+  ov.cable_tension = {44.0};
+  const auto img = r.render(d.get(), ov);
+  const double on_rope[3] = {0.0, 0.0, 1.1};
+  double c, w;
+  ASSERT_TRUE(r.project(on_rope, &c, &w));
+  auto red = [](Rgb p) { return p.r > 120 && p.g < 0.45 * p.r && p.b < 0.45 * p.r; };
+  EXPECT_GT(count_near(img, 320, 240, c, w, 2, red), 4);
+  ov.cable_tension = {25.0};
+  EXPECT_EQ(count_near(r.render(d.get(), ov), 320, 240, c, w, 2, red), 0);
+}
+
 TEST(Renderer, ReferenceGhostAndPredictedPathAreDrawn) {
   Scene s;
   VideoOptions o = small(CameraMode::fixed);
