@@ -5,6 +5,7 @@ set(CABLESIM_NMPC_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/constraints.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/cost.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/uav_reference.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/nmpc.cc
     CACHE INTERNAL "nmpc sources (tests compile them with EIGEN_RUNTIME_NO_MALLOC)")
 add_library(cablesim_nmpc ${CABLESIM_NMPC_SOURCES})
 target_include_directories(cablesim_nmpc PUBLIC ${CABLESIM_ROOT})

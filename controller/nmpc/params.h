@@ -40,8 +40,11 @@ struct WeightParams {
 
 // penalty of a soft constraint's slack sigma >= 0 (violation in the row's unit):
 // l1 * sigma + 0.5 * quadratic * sigma^2, per node and per row.
+// the l1 weight must exceed the constraint's multiplier for the soft
+// constraint to be exact (held whenever feasible); 1e3 is enough for the
+// paper's weights, 1e2 is not (1e2 lets UAV-cable distances drop to 0.6 m).
 struct SlackPenalty {
-  double l1 = 100.0;
+  double l1 = 1000.0;
   double quadratic = 100.0;
   void validate(const char* name) const;
 };
@@ -74,7 +77,7 @@ struct SolverParams {
   double tol_kkt = 1e-6;           // inf-norm of the NLP KKT residual (sqp mode)
   int rk4_substeps = 1;            // RK4 steps per shooting interval
   int qp_max_iterations = 50;      // interior-point iterations per QP
-  double qp_tol = 1e-9;            // all QP tolerances
+  double qp_tol = 1e-9;            // all QP tolerances (absolute)
   double qp_regularization = 0.0;  // added to the QP Hessian diagonal
   bool qp_warm_start = false;      // start each QP from the previous (shifted) multipliers
   // after a failed solve: number of consecutive steps that reuse the shifted

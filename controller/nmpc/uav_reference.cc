@@ -48,7 +48,8 @@ Vec4 attitude_from_thrust(const Vec3& z, double psi) {
 //   [0, omega] = 4 / (dt |a|^2) conj(a) (x) (q1 - q0),
 // whose scalar part a . (q1 - q0) = |q1|^2 - |q0|^2 vanishes for unit q. for a
 // constant rate it returns 4 tan(theta/4)/dt (theta the angle turned), i.e.
-// the exact rate to O(theta^3). q1 is first put in the hemisphere of q0.
+// the exact rate to O(theta^3): the constant body rate that carries q0 to q1
+// (slerp), approximated to O(theta^3). q1 is first put in the hemisphere of q0.
 Vec3 trapezoid_body_rate(const Vec4& q0, const Vec4& q1_in, double dt) {
   const Vec4 q1 = q0.dot(q1_in) < 0 ? Vec4(-q1_in) : q1_in;
   const Vec4 a = q0 + q1;
@@ -57,7 +58,7 @@ Vec3 trapezoid_body_rate(const Vec4& q0, const Vec4& q1_in, double dt) {
 }
 
 UavReferenceBuilder::UavReferenceBuilder(const LoadCableModel& model, int nodes, double dt)
-    : model_(model), N_(nodes), dt_(dt), xdot_(model.nx()), rates_(nodes) {}
+    : model_(model), N_(nodes), dt_(dt), xdot_(model.nx()) {}
 
 void UavReferenceBuilder::build(const std::vector<Eigen::VectorXd>& xs,
                                 const std::vector<Eigen::VectorXd>& us,
@@ -82,10 +83,9 @@ void UavReferenceBuilder::build(const std::vector<Eigen::VectorXd>& xs,
   }
   // body rates from the attitudes of consecutive nodes
   for (int i = 0; i < n; ++i) {
-    for (int k = 0; k < N_; ++k) rates_[k] = trapezoid_body_rate(refs[i][k].q, refs[i][k + 1].q, dt_);
-    refs[i][0].omega = rates_[0];
-    for (int k = 1; k < N_; ++k) refs[i][k].omega = 0.5 * (rates_[k - 1] + rates_[k]);
-    refs[i][N_].omega = rates_[N_ - 1];
+    for (int k = 0; k < N_; ++k)
+      refs[i][k].omega = trapezoid_body_rate(refs[i][k].q, refs[i][k + 1].q, dt_);
+    refs[i][N_].omega = refs[i][N_ - 1].omega;
   }
 }
 
@@ -108,7 +108,7 @@ UavReference interpolate_uav_reference(const std::vector<UavReference>& refs, do
   out.a = (1 - a) * r0.a + a * r1.a;
   out.thrust = (1 - a) * r0.thrust + a * r1.thrust;
   out.cable_force = (1 - a) * r0.cable_force + a * r1.cable_force;
-  out.omega = (1 - a) * r0.omega + a * r1.omega;
+  out.omega = r0.omega;
   const Eigen::Quaterniond q0(r0.q[0], r0.q[1], r0.q[2], r0.q[3]);
   const Eigen::Quaterniond q1(r1.q[0], r1.q[1], r1.q[2], r1.q[3]);
   const Eigen::Quaterniond qa = q0.slerp(a, q1).normalized();

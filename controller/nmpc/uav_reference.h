@@ -37,7 +37,7 @@ Vec4 attitude_from_thrust(const Vec3& z, double psi);
 
 // body rate (rad/s, body) of the motion from q0 to q1 over dt by the
 // trapezoidal rule on q_dot = 1/2 q (x) [0, omega] (see the .cc for the
-// derivation); second-order accurate at the middle of the interval.
+// derivation): the rate that carries q0 to q1 over dt, to O(theta^3).
 Vec3 trapezoid_body_rate(const Vec4& q0, const Vec4& q1, double dt);
 
 // UAV references at the nodes of a predicted trajectory (allocation-free after
@@ -47,8 +47,9 @@ class UavReferenceBuilder {
   UavReferenceBuilder(const LoadCableModel& model, int nodes, double dt);
   // fills refs[i][k] for every UAV i and node k = 0..N from the states xs[k]
   // (k = 0..N) and inputs us[k] (k = 0..N-1; node N uses us[N-1]).
-  // headings: psi_i (rad). body rate of node k: mean of the trapezoidal rates
-  // of the adjacent intervals (one-sided at the ends).
+  // headings: psi_i (rad). body rate of node k < N: trapezoidal rate of the
+  // interval [k, k+1] (the rate that carries q_k to q_k+1, as in the paper);
+  // node N repeats the last interval.
   void build(const std::vector<Eigen::VectorXd>& xs, const std::vector<Eigen::VectorXd>& us,
              const std::vector<double>& headings, std::vector<std::vector<UavReference>>& refs);
 
@@ -57,12 +58,12 @@ class UavReferenceBuilder {
   int N_;
   double dt_;
   Eigen::VectorXd xdot_;
-  std::vector<Vec3> rates_;  // interval rates of one UAV
 };
 
 // reference of one UAV at time tau (s, clamped to [0, N dt]) between the node
 // references refs[k]: cubic Hermite position (from p and v), linear v, a,
-// thrust, cable force and body rate, slerp attitude, z = third body axis.
+// thrust and cable force, slerp attitude with the interval's body rate (held
+// over the interval, consistent with the slerp), z = third body axis.
 UavReference interpolate_uav_reference(const std::vector<UavReference>& refs, double dt, double tau);
 
 }  // namespace cablesim::nmpc

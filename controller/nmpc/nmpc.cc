@@ -1,0 +1,582 @@
+#include "controller/nmpc/nmpc.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <utility>
+
+#include "controller/nmpc/constraints.h"
+#include "controller/nmpc/cost.h"
+#include "controller/nmpc/model.h"
+#include "controller/qp/ocp_qp.h"
+
+namespace cablesim::nmpc {
+
+using namespace layout;
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+const char* to_string(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::success: return "success";
+    case SolveStatus::max_iterations: return "max_iterations";
+    case SolveStatus::qp_failure: return "qp_failure";
+    case SolveStatus::nan_detected: return "nan_detected";
+    case SolveStatus::infeasible: return "infeasible";
+  }
+  return "unknown";
+}
+
+const char* to_string(Fallback f) {
+  switch (f) {
+    case Fallback::none: return "none";
+    case Fallback::shifted_previous: return "shifted_previous";
+    case Fallback::hold_pose: return "hold_pose";
+  }
+  return "unknown";
+}
+
+Reference::Reference(const NmpcParams& params)
+    : x(params.nodes + 1, VectorXd::Zero(nx(params.model.num_cables()))),
+      u(params.nodes, VectorXd::Zero(nu(params.model.num_cables()))),
+      heading(params.model.num_cables(), 0.0) {
+  for (auto& xk : x) xk[kQ] = 1.0;
+}
+
+void Reference::set_constant(const Vec3& p, const Vec4& q, double tension) {
+  const int n = static_cast<int>(heading.size());
+  for (auto& xk : x) {
+    xk.setZero();
+    xk.segment<3>(kP) = p;
+    xk.segment<4>(kQ) = q;
+  }
+  for (auto& uk : u) {
+    uk.setZero();
+    for (int i = 0; i < n; ++i) uk[t(i)] = tension;
+  }
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+qp::OcpQpOptions qp_options(const SolverParams& s) {
+  qp::OcpQpOptions o;
+  o.max_iterations = s.qp_max_iterations;
+  o.tol_stationarity = o.tol_equality = o.tol_inequality = o.tol_complementarity = s.qp_tol;
+  o.regularization = s.qp_regularization;
+  o.warm_start = s.qp_warm_start;
+  return o;
+}
+
+const NmpcParams& validated(const NmpcParams& p) {
+  p.validate();
+  return p;
+}
+
+}  // namespace
+
+struct Nmpc::Impl {
+  explicit Impl(const NmpcParams& params);
+
+  // --- helpers (all allocation-free) ---
+  bool normalize_state(const Eigen::Ref<const VectorXd>& in, VectorXd& out) const;
+  void hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X, std::vector<VectorXd>& U);
+  void linearize();
+  double kkt_residual(double x0_residual);
+  double path_violation();
+  void step(const qp::OcpQpSolution& sol);
+  void shift_trajectory(std::vector<VectorXd>& X, std::vector<VectorXd>& U, double dt);
+  void shift_multipliers(int nodes);
+  void clear_multipliers();
+  void fill_penalties();
+  void set_output_from_iterate();
+  void build_uav_references();
+  SolveStats& fail(SolveStatus status);
+
+  NmpcParams p;
+  int n, N;
+  double dt;
+  LoadCableModel model;
+  Rk4 rk4;
+  TangentLinearization lin;
+  Constraints con;
+  TrackingCost cost;
+  UavReferenceBuilder uav_builder;
+  qp::OcpQpDims dims;
+  qp::OcpQpData data;
+  qp::OcpQpSolution sol;
+  qp::OcpQpSolver solver;
+
+  // iterate and reference
+  std::vector<VectorXd> xs, us, xs_tmp, us_tmp;
+  std::vector<VectorXd> xr, ur;
+  std::vector<double> heading;
+  // linearisation workspace
+  VectorXd phi, xtmp, dx0, gx, gu, xmeas, xlast;
+  Rk4Sensitivity sens;
+  std::vector<VectorXd> g;              // constraint values per node
+  VectorXd lower_s, upper_s, l1_s, quad_s, lower_t, upper_t, l1_t, quad_t;
+  // output
+  std::vector<VectorXd> out_x, out_u;
+  std::vector<std::vector<UavReference>> uav_refs;
+  // static tensions of the hold trajectory
+  Eigen::Matrix<double, 6, Eigen::Dynamic> eq_A;
+  MatrixXd eq_M;
+  VectorXd eq_rhs, eq_t;
+  Eigen::LLT<MatrixXd> eq_llt;
+
+  bool initialized = false;      // iterate valid
+  bool linearized = false;       // QP data built at the current iterate
+  bool reference_ok = true;      // last prepare() had a valid reference
+  bool reinit_pending = false;   // re-initialise from the next good measurement
+  bool have_measurement = false; // xlast holds a valid measurement
+  bool output_valid = false, output_hold = false;
+  double kkt_prepared = 0.0, cost_prepared = 0.0;
+  SolveStats stats;
+};
+
+Nmpc::Impl::Impl(const NmpcParams& params)
+    : p(validated(params)),
+      n(params.model.num_cables()),
+      N(params.nodes),
+      dt(params.horizon / params.nodes),
+      model(params.model),
+      rk4(model, params.solver.rk4_substeps),
+      lin(n),
+      con(model, params.constraints),
+      cost(model, params.weights),
+      uav_builder(model, params.nodes, dt),
+      dims(qp::OcpQpDims::uniform(N, ntx(n), nu(n), con.rows(false), con.rows(true))),
+      data(dims),
+      sol(dims),
+      solver(dims, qp_options(params.solver)),
+      xs(N + 1, VectorXd(nx(n))),
+      us(N, VectorXd(nu(n))),
+      xs_tmp(N + 1, VectorXd(nx(n))),
+      us_tmp(N, VectorXd(nu(n))),
+      xr(N + 1, VectorXd(nx(n))),
+      ur(N, VectorXd(nu(n))),
+      heading(n, 0.0),
+      phi(nx(n)),
+      xtmp(nx(n)),
+      dx0(ntx(n)),
+      gx(ntx(n)),
+      gu(nu(n)),
+      xmeas(nx(n)),
+      xlast(nx(n)),
+      sens(n),
+      lower_s(con.rows(false)),
+      upper_s(con.rows(false)),
+      l1_s(con.rows(false)),
+      quad_s(con.rows(false)),
+      lower_t(con.rows(true)),
+      upper_t(con.rows(true)),
+      l1_t(con.rows(true)),
+      quad_t(con.rows(true)),
+      out_x(N + 1, VectorXd::Zero(nx(n))),
+      out_u(N, VectorXd::Zero(nu(n))),
+      uav_refs(n, std::vector<UavReference>(N + 1)),
+      eq_A(6, n),
+      eq_M(n, n),
+      eq_rhs(n),
+      eq_t(n),
+      eq_llt(n) {
+  for (int k = 0; k <= N; ++k) g.emplace_back(con.rows(k == N));
+  const Reference ref(p);
+  for (int k = 0; k <= N; ++k) xr[k] = ref.x[k];
+  for (int k = 0; k < N; ++k) ur[k] = ref.u[k];
+  fill_penalties();
+  clear_multipliers();
+}
+
+// the constraint bounds enter the QP as lg = lower - g, ug = upper - g
+void Nmpc::Impl::fill_penalties() {
+  con.bounds(false, lower_s, upper_s, l1_s, quad_s);
+  con.bounds(true, lower_t, upper_t, l1_t, quad_t);
+  for (int k = 0; k <= N; ++k) {
+    const bool term = k == N;
+    data.zl[k] = data.zu[k] = term ? l1_t : l1_s;
+    data.Zl[k] = data.Zu[k] = term ? quad_t : quad_s;
+  }
+}
+
+bool Nmpc::Impl::normalize_state(const Eigen::Ref<const VectorXd>& in, VectorXd& out) const {
+  if (in.size() != nx(n) || !in.allFinite()) return false;
+  out = in;
+  const double nq = out.segment<4>(kQ).norm();
+  if (nq < 1e-6) return false;
+  out.segment<4>(kQ) /= nq;
+  for (int i = 0; i < n; ++i) {
+    const double ns = out.segment<3>(s(i)).norm();
+    if (ns < 1e-6) return false;
+    out.segment<3>(s(i)) /= ns;
+  }
+  return true;
+}
+
+// load at rest at the pose of x with the cables as measured and the tensions
+// of static equilibrium: min |A t - b|^2 + eps |t - t_mean|^2 with
+// A t = [sum t_j s_j; sum t_j (R^T s_j x rho_j)], b = [m g; 0]
+void Nmpc::Impl::hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X,
+                                 std::vector<VectorXd>& U) {
+  const ModelParams& mp = p.model;
+  const Mat3 R = quat_to_rot(x.segment<4>(kQ));
+  for (int j = 0; j < n; ++j) {
+    const Vec3 sj = x.segment<3>(s(j));
+    eq_A.block<3, 1>(0, j) = sj;
+    eq_A.block<3, 1>(3, j) = (R.transpose() * sj).cross(mp.attach[j]);
+  }
+  Eigen::Matrix<double, 6, 1> b;
+  b << mp.load_mass * mp.gravity, Vec3::Zero();
+  const double t_mean = mp.load_mass * mp.gravity.norm() / n;
+  const double eps = 1e-6;
+  eq_M.noalias() = eq_A.transpose() * eq_A;
+  eq_M.diagonal().array() += eps;
+  eq_rhs.noalias() = eq_A.transpose() * b;
+  eq_rhs.array() += eps * t_mean;
+  eq_llt.compute(eq_M);
+  eq_t = eq_llt.solve(eq_rhs);
+  for (int k = 0; k <= N; ++k) {
+    X[k] = x;
+    X[k].segment<3>(kV).setZero();
+    X[k].segment<3>(kW).setZero();
+    for (int j = 0; j < n; ++j) X[k].segment<6>(r(j)).setZero();
+  }
+  for (int k = 0; k < N; ++k) {
+    U[k].setZero();
+    for (int j = 0; j < n; ++j) U[k][t(j)] = std::max(eq_t[j], 0.0);
+  }
+}
+
+// QP data at the current iterate (everything but x0) and the KKT residual
+void Nmpc::Impl::linearize() {
+  double c = 0.0;
+  for (int k = 0; k < N; ++k) {
+    rk4.integrate(xs[k], us[k], dt, phi, &sens);
+    lin.compute(xs[k], xs[k + 1], phi, sens, data.A[k], data.B[k], data.b[k]);
+    c += cost.state_terms(xs[k], xr[k], dt, &data.Q[k], &data.q[k]);
+    c += cost.input_terms(us[k], ur[k], dt, &data.R[k], &data.r[k]);
+    con.evaluate(xs[k], us[k], false, g[k], &data.C[k], &data.D[k]);
+    data.lg[k] = lower_s - g[k];
+    data.ug[k] = upper_s - g[k];
+  }
+  c += cost.state_terms(xs[N], xr[N], 1.0, &data.Q[N], &data.q[N]);
+  con.evaluate(xs[N], us[N - 1], true, g[N], &data.C[N], nullptr);
+  data.lg[N] = lower_t - g[N];
+  data.ug[N] = upper_t - g[N];
+  cost_prepared = c;
+  linearized = true;
+}
+
+// inf-norm of the first-order optimality conditions of the soft-constrained
+// NLP at the current iterate, with the multipliers lam of the last QP and the
+// optimal slacks sl = max(0, lower - g), su = max(0, g - upper): stationarity,
+// shooting gaps, lam (g - lower + sl) = 0, (cap - lam) sl = 0 and
+// 0 <= lam <= cap = l1 + quadratic sl (same for the upper side). the
+// stationarity w.r.t. x_0 is excluded (its multiplier is free).
+double Nmpc::Impl::kkt_residual(double x0_residual) {
+  double res = x0_residual;
+  for (int k = 0; k <= N; ++k) {
+    const VectorXd& ll = sol.lam_lg[k];
+    const VectorXd& lu = sol.lam_ug[k];
+    // stationarity
+    if (k > 0) {
+      gx = data.q[k] - sol.pi[k - 1];
+      gx.noalias() += data.C[k].transpose() * (lu - ll);
+      if (k < N) gx.noalias() += data.A[k].transpose() * sol.pi[k];
+      res = std::max(res, gx.cwiseAbs().maxCoeff());
+    }
+    if (k < N) {
+      gu = data.r[k];
+      gu.noalias() += data.D[k].transpose() * (lu - ll);
+      gu.noalias() += data.B[k].transpose() * sol.pi[k];
+      res = std::max(res, gu.cwiseAbs().maxCoeff());
+      res = std::max(res, data.b[k].cwiseAbs().maxCoeff());
+    }
+    // complementarity and the bounds of the soft-row multipliers
+    for (int i = 0; i < data.lg[k].size(); ++i) {
+      const double lg = data.lg[k][i], ug = data.ug[k][i];
+      if (std::isfinite(lg)) {
+        const double sl = std::max(0.0, lg);
+        const double cap = data.zl[k][i] + data.Zl[k][i] * sl;
+        res = std::max({res, ll[i] * std::max(0.0, -lg), std::abs((cap - ll[i]) * sl),
+                        ll[i] - cap, -ll[i]});
+      }
+      if (std::isfinite(ug)) {
+        const double su = std::max(0.0, -ug);
+        const double cap = data.zu[k][i] + data.Zu[k][i] * su;
+        res = std::max({res, lu[i] * std::max(0.0, ug), std::abs((cap - lu[i]) * su),
+                        lu[i] - cap, -lu[i]});
+      }
+    }
+  }
+  return res;
+}
+
+// largest violation of the path constraints at the current iterate
+double Nmpc::Impl::path_violation() {
+  double v = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    const bool term = k == N;
+    con.evaluate(xs[k], us[std::min(k, N - 1)], term, g[k], nullptr, nullptr);
+    const VectorXd& lo = term ? lower_t : lower_s;
+    const VectorXd& hi = term ? upper_t : upper_s;
+    for (int i = 0; i < g[k].size(); ++i) v = std::max({v, lo[i] - g[k][i], g[k][i] - hi[i]});
+  }
+  return v;
+}
+
+void Nmpc::Impl::step(const qp::OcpQpSolution& s) {
+  for (int k = 0; k <= N; ++k) {
+    retract(xs[k], s.x[k], xtmp);
+    xs[k] = xtmp;
+    if (k < N) us[k] += s.u[k];
+  }
+}
+
+void Nmpc::Impl::shift_trajectory(std::vector<VectorXd>& X, std::vector<VectorXd>& U, double d) {
+  for (int k = 0; k <= N; ++k) {
+    const double tau = k * dt + d;
+    int j = std::min(static_cast<int>(std::floor(tau / dt + 1e-9)), N);
+    j = std::max(j, 0);
+    const double rest = tau - j * dt;
+    const VectorXd& uj = U[std::min(j, N - 1)];
+    if (rest > 1e-9 * dt)
+      rk4.integrate(X[j], uj, rest, xs_tmp[k]);
+    else
+      xs_tmp[k] = X[j];
+    if (k < N) us_tmp[k] = uj;
+  }
+  std::swap(X, xs_tmp);
+  std::swap(U, us_tmp);
+}
+
+void Nmpc::Impl::shift_multipliers(int m) {
+  if (m <= 0) return;
+  for (int k = 0; k <= N; ++k) {
+    const int j = std::min(k + m, N);
+    if (k < N) sol.pi[k] = sol.pi[std::min(j, N - 1)];
+    // the terminal node has other rows: keep its own multipliers
+    if (k < N && j < N) {
+      sol.lam_lg[k] = sol.lam_lg[j];
+      sol.lam_ug[k] = sol.lam_ug[j];
+      sol.sl[k] = sol.sl[j];
+      sol.su[k] = sol.su[j];
+    }
+  }
+}
+
+void Nmpc::Impl::clear_multipliers() {
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) sol.pi[k].setZero();
+    sol.lam_lg[k].setZero();
+    sol.lam_ug[k].setZero();
+  }
+  sol.lam_x0.setZero();
+}
+
+void Nmpc::Impl::build_uav_references() { uav_builder.build(out_x, out_u, heading, uav_refs); }
+
+void Nmpc::Impl::set_output_from_iterate() {
+  for (int k = 0; k <= N; ++k) out_x[k] = xs[k];
+  for (int k = 0; k < N; ++k) out_u[k] = us[k];
+  output_valid = true;
+  output_hold = false;
+  build_uav_references();
+}
+
+// failed step: keep the iterate, fall back on the output side
+SolveStats& Nmpc::Impl::fail(SolveStatus status) {
+  stats.status = status;
+  stats.consecutive_failures += 1;
+  clear_multipliers();
+  if (output_valid && !output_hold && stats.consecutive_failures <= p.solver.fallback_steps) {
+    stats.fallback = Fallback::shifted_previous;
+  } else if (output_hold) {
+    stats.fallback = Fallback::hold_pose;
+  } else if (have_measurement) {
+    hold_trajectory(xlast, out_x, out_u);
+    output_valid = output_hold = true;
+    build_uav_references();
+    stats.fallback = Fallback::hold_pose;
+  } else {
+    stats.fallback = Fallback::none;
+  }
+  if (stats.consecutive_failures > p.solver.fallback_steps) reinit_pending = true;
+  return stats;
+}
+
+// --- public interface ---------------------------------------------------------
+
+Nmpc::Nmpc(const NmpcParams& params) : impl_(std::make_unique<Impl>(params)) {}
+Nmpc::~Nmpc() = default;
+
+const NmpcParams& Nmpc::params() const { return impl_->p; }
+int Nmpc::num_cables() const { return impl_->n; }
+int Nmpc::nodes() const { return impl_->N; }
+double Nmpc::dt() const { return impl_->dt; }
+
+SolveStatus Nmpc::reset(const Eigen::Ref<const VectorXd>& x) {
+  Impl& m = *impl_;
+  if (!m.normalize_state(x, m.xmeas)) return SolveStatus::nan_detected;
+  m.hold_trajectory(m.xmeas, m.xs, m.us);
+  m.clear_multipliers();
+  m.initialized = true;
+  m.reinit_pending = false;
+  m.linearized = false;
+  return SolveStatus::success;
+}
+
+SolveStatus Nmpc::prepare(const Reference& ref) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  bool ok = static_cast<int>(ref.x.size()) == m.N + 1 && static_cast<int>(ref.u.size()) == m.N &&
+            static_cast<int>(ref.heading.size()) == m.n;
+  for (int k = 0; ok && k <= m.N; ++k) {
+    ok = ref.x[k].size() == nx(m.n) && ref.x[k].allFinite() && ref.x[k].segment<4>(kQ).norm() > 1e-6;
+    if (ok && k < m.N) ok = ref.u[k].size() == nu(m.n) && ref.u[k].allFinite();
+  }
+  for (int i = 0; ok && i < m.n; ++i) ok = std::isfinite(ref.heading[i]);
+  m.reference_ok = ok;
+  if (!ok) {
+    m.stats.prepare_time_s = seconds_since(t0);
+    return SolveStatus::nan_detected;
+  }
+  for (int k = 0; k <= m.N; ++k) {
+    m.xr[k] = ref.x[k];
+    m.xr[k].segment<4>(kQ).normalize();
+  }
+  for (int k = 0; k < m.N; ++k) m.ur[k] = ref.u[k];
+  m.heading = ref.heading;
+  if (m.initialized && !m.reinit_pending) {
+    m.linearize();
+    m.kkt_prepared = m.kkt_residual(0.0);
+  } else {
+    m.linearized = false;
+  }
+  m.stats.prepare_time_s = seconds_since(t0);
+  return SolveStatus::success;
+}
+
+SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
+  Impl& m = *impl_;
+  const auto t0 = Clock::now();
+  SolveStats& st = m.stats;
+  st.sqp_iterations = st.qp_iterations = st.qp_status = 0;
+  st.qp_time_s = 0.0;
+  const auto done = [&](SolveStats& s) {
+    s.feedback_time_s = seconds_since(t0);
+    return s;
+  };
+
+  if (!m.normalize_state(x, m.xmeas)) return done(m.fail(SolveStatus::nan_detected));
+  m.xlast = m.xmeas;
+  m.have_measurement = true;
+  if (!m.reference_ok) return done(m.fail(SolveStatus::nan_detected));
+  if (!m.con.bounds_consistent()) return done(m.fail(SolveStatus::infeasible));
+  // first call or after a long failure: start from the measured pose
+  if (!m.initialized || m.reinit_pending) {
+    m.hold_trajectory(m.xmeas, m.xs, m.us);
+    m.clear_multipliers();
+    m.initialized = true;
+    m.reinit_pending = false;
+    m.linearized = false;
+  }
+  if (!m.linearized) {
+    m.linearize();
+    m.kkt_prepared = m.kkt_residual(0.0);
+  }
+
+  const bool sqp = m.p.solver.mode == SolverMode::sqp;
+  local_coordinates(m.xs[0], m.xmeas, m.dx0);
+  double kkt = std::max(m.kkt_prepared, m.dx0.cwiseAbs().maxCoeff());
+  double cost_at = m.cost_prepared;
+  SolveStatus status = SolveStatus::success;
+  for (;;) {
+    if (sqp && kkt <= m.p.solver.tol_kkt) break;
+    if (sqp && st.sqp_iterations == m.p.solver.max_iterations) {
+      status = SolveStatus::max_iterations;
+      break;
+    }
+    // one QP at the current linearisation
+    m.data.x0 = m.dx0;
+    if (m.p.solver.qp_warm_start) {
+      for (int k = 0; k <= m.N; ++k) m.sol.x[k].setZero();
+      for (int k = 0; k < m.N; ++k) m.sol.u[k].setZero();
+      m.sol.x[0] = m.dx0;
+    }
+    const qp::OcpQpStatus qs = m.solver.solve(m.data, m.sol);
+    const qp::OcpQpStats& qst = m.solver.stats();
+    st.qp_status = static_cast<int>(qs);
+    st.qp_iterations += qst.iterations;
+    st.qp_time_s += qst.solve_time_s;
+    st.sqp_iterations += 1;
+    bool finite = true;
+    for (int k = 0; finite && k <= m.N; ++k)
+      finite = m.sol.x[k].allFinite() && (k == m.N || m.sol.u[k].allFinite());
+    if (qs == qp::OcpQpStatus::nan_detected || !finite) {
+      m.linearized = false;
+      return done(m.fail(SolveStatus::nan_detected));
+    }
+    if (qs != qp::OcpQpStatus::success) {
+      m.linearized = false;
+      return done(m.fail(SolveStatus::qp_failure));
+    }
+    m.step(m.sol);
+    if (!sqp) {
+      m.linearized = false;
+      break;
+    }
+    // re-linearise at the new iterate for the next iteration and the check
+    m.linearize();
+    local_coordinates(m.xs[0], m.xmeas, m.dx0);
+    kkt = m.kkt_residual(m.dx0.cwiseAbs().maxCoeff());
+    cost_at = m.cost_prepared;
+    m.kkt_prepared = kkt;
+  }
+  st.status = status;
+  st.kkt_residual = kkt;
+  st.cost = cost_at;
+  st.max_violation = m.path_violation();
+  st.consecutive_failures = 0;
+  st.fallback = Fallback::none;
+  m.set_output_from_iterate();
+  return done(st);
+}
+
+void Nmpc::shift() { shift(impl_->dt); }
+
+void Nmpc::shift(double d) {
+  Impl& m = *impl_;
+  if (!(d > 0) || !std::isfinite(d)) return;
+  if (m.initialized) {
+    m.shift_trajectory(m.xs, m.us, d);
+    m.shift_multipliers(static_cast<int>(std::lround(d / m.dt)));
+    m.linearized = false;
+  }
+  if (m.output_valid && !m.output_hold) {
+    m.shift_trajectory(m.out_x, m.out_u, d);
+    m.build_uav_references();
+  }
+}
+
+void Nmpc::set_constraint_bounds(const ConstraintParams& c) {
+  impl_->con.set_bounds(c);
+  impl_->fill_penalties();
+  impl_->linearized = false;
+}
+
+const VectorXd& Nmpc::state(int k) const { return impl_->out_x[k]; }
+const VectorXd& Nmpc::input(int k) const { return impl_->out_u[k]; }
+const UavReference& Nmpc::uav_reference(int i, int k) const { return impl_->uav_refs[i][k]; }
+UavReference Nmpc::uav_reference_at(int i, double tau) const {
+  return interpolate_uav_reference(impl_->uav_refs[i], impl_->dt, tau);
+}
+const SolveStats& Nmpc::stats() const { return impl_->stats; }
+
+}  // namespace cablesim::nmpc

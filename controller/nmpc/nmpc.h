@@ -1,0 +1,119 @@
+// centralized NMPC of the load-cable system (multiple shooting, RK4, soft path
+// constraints, Gauss-Newton SQP in the real-time iteration scheme).
+//
+// control step (allocation-free after construction, never throws):
+//   nmpc.shift();              // warm start: previous solution moved by one node (dt)
+//   nmpc.prepare(reference);   // linearise around it, build the QP (before the measurement)
+//   stats = nmpc.feedback(x);  // embed the measured state, solve the QP, update (latency)
+//   nmpc.uav_reference(i, 0) / uav_reference_at(i, tau)  ->  inner loops
+// before the first feedback the iterate is initialised from the measured state
+// (load held at rest); reset(x) does the same explicitly.
+//
+// failures (status other than success / max_iterations) do not apply the
+// failed QP to the iterate and switch the output trajectory (the one seen by the accessors) to
+//   1. the shifted previous solution, for solver.fallback_steps consecutive steps,
+//   2. then the load held at its current pose (latched at the switch),
+// until the next successful solve; SolveStats::fallback reports which.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "controller/nmpc/params.h"
+#include "controller/nmpc/uav_reference.h"
+
+namespace cablesim::nmpc {
+
+enum class SolveStatus {
+  success,         // rti: the QP was solved; sqp: KKT residual <= tol_kkt
+  max_iterations,  // sqp: iteration cap reached; the last iterate is used
+  qp_failure,      // the QP solver did not converge or failed
+  nan_detected,    // non-finite (or degenerate) measurement, reference or QP result
+  infeasible,      // contradictory constraint bounds
+};
+const char* to_string(SolveStatus s);
+
+// where the output trajectory comes from after a feedback
+enum class Fallback {
+  none,              // this step's solution (or nothing usable yet: no valid measurement ever)
+  shifted_previous,  // previous output, moved along by shift()
+  hold_pose,         // load held at rest at the pose of the switch, static cable tensions
+};
+const char* to_string(Fallback f);
+
+struct SolveStats {
+  SolveStatus status = SolveStatus::success;
+  Fallback fallback = Fallback::none;
+  int consecutive_failures = 0;  // failed feedbacks in a row, this one included
+  int sqp_iterations = 0;        // QPs solved in this feedback
+  int qp_iterations = 0;         // interior-point iterations, summed over the QPs
+  int qp_status = 0;             // qp::OcpQpStatus of the last QP (0 = success)
+  // NLP KKT residual (inf-norm of stationarity, shooting gaps, initial state,
+  // complementarity) at the point where the last QP was built: for rti the
+  // shifted warm start, for a converged sqp the solution.
+  double kkt_residual = 0.0;
+  double cost = 0.0;           // objective (without slack penalties) at that point
+  double max_violation = 0.0;  // largest path-constraint violation of the new iterate (row units)
+  double prepare_time_s = 0.0;   // last prepare()
+  double feedback_time_s = 0.0;  // this feedback() (measurement to command)
+  double qp_time_s = 0.0;        // QP solves within it
+};
+
+// reference over the horizon, ambient state layout (layout.h) per node.
+struct Reference {
+  explicit Reference(const NmpcParams& params);
+  std::vector<Eigen::VectorXd> x;  // N + 1 nodes: p, v, q (normalised on use), omega, s_i, r_i, rdot_i
+  std::vector<Eigen::VectorXd> u;  // N nodes: c_i, t_i
+  std::vector<double> heading;     // psi_i (rad) of every UAV, for the attitude references
+  // all nodes: position p (m, world), attitude q (w, x, y, z), every tension
+  // (N); all other entries zero (as in the paper).
+  void set_constant(const Vec3& p, const Vec4& q, double tension);
+};
+
+class Nmpc {
+ public:
+  // validates params (throws std::invalid_argument) and allocates everything.
+  explicit Nmpc(const NmpcParams& params);
+  ~Nmpc();
+  Nmpc(const Nmpc&) = delete;
+  Nmpc& operator=(const Nmpc&) = delete;
+
+  const NmpcParams& params() const;
+  int num_cables() const;
+  int nodes() const;
+  double dt() const;  // h / N (s)
+
+  // initialise the iterate at the load held at rest at the pose of x
+  // (returns nan_detected for a non-finite or degenerate x).
+  SolveStatus reset(const Eigen::Ref<const Eigen::VectorXd>& x);
+  // sets the reference (sizes as built by Reference(params)) and linearises.
+  // returns success or nan_detected (then the next feedback fails).
+  SolveStatus prepare(const Reference& reference);
+  // solves with the measured state x (ambient layout; q and s_i are normalised).
+  SolveStats feedback(const Eigen::Ref<const Eigen::VectorXd>& x);
+  // moves iterate, multipliers and output along the prediction by dt (s):
+  // node k takes the predicted state at k dt_node + dt (RK4 from the node
+  // before it), beyond the horizon with the last input.
+  void shift();
+  void shift(double dt);
+  // run-time change of bounds and slack penalties (enabled flags stay as
+  // constructed). not validated: contradictory bounds make the next feedback
+  // return infeasible until corrected. the QP is rebuilt at the next
+  // prepare() (or by the next feedback() if none is called).
+  void set_constraint_bounds(const ConstraintParams& constraints);
+
+  // output trajectory (solution or fallback), ambient layouts
+  const Eigen::VectorXd& state(int k) const;  // k = 0..N
+  const Eigen::VectorXd& input(int k) const;  // k = 0..N-1
+  // reference of UAV i at node k = 0..N, or at time tau (s) in [0, h]
+  const UavReference& uav_reference(int i, int k) const;
+  UavReference uav_reference_at(int i, double tau) const;
+  const SolveStats& stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cablesim::nmpc

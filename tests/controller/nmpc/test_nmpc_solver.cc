@@ -1,0 +1,476 @@
+// the NMPC on the paper's 4-UAV problem: full SQP convergence, RTI against it,
+// UAV references along the solution, status codes, fallbacks.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+
+#include "controller/nmpc/constraints.h"
+#include "controller/nmpc/model.h"
+#include "controller/nmpc/nmpc.h"
+#include "tests/controller/nmpc/nmpc_test_utils.h"
+
+using namespace cablesim;
+using namespace cablesim::nmpc;
+using namespace cablesim::nmpc::layout;
+using Eigen::VectorXd;
+
+namespace {
+
+const Vec4 kQref(0.6533, 0.2706, -0.2706, 0.6533);
+
+Reference paper_reference(const NmpcParams& p) {
+  Reference ref(p);
+  ref.set_constant(Vec3(10, 3, 5), kQref.normalized(), 9.8);
+  return ref;
+}
+
+// max over the nodes of the tangent inf-norm distance between two predictions
+double trajectory_distance(const Nmpc& a, const Nmpc& b) {
+  VectorXd d(ntx(a.num_cables()));
+  double m = 0.0;
+  for (int k = 0; k <= a.nodes(); ++k) {
+    local_coordinates(a.state(k), b.state(k), d);
+    m = std::max(m, d.cwiseAbs().maxCoeff());
+  }
+  for (int k = 0; k < a.nodes(); ++k)
+    m = std::max(m, (a.input(k) - b.input(k)).cwiseAbs().maxCoeff());
+  return m;
+}
+
+// the converged full-SQP solution of the paper's problem from rest (shared)
+class PaperProblem : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    NmpcParams p = test::paper_params();
+    p.solver.mode = SolverMode::sqp;
+    p.solver.max_iterations = 400;
+    sqp_ = new Nmpc(p);
+    sqp_->prepare(paper_reference(p));
+    stats_ = sqp_->feedback(test::rest_state(4));
+  }
+  static void TearDownTestSuite() { delete sqp_; }
+  static Nmpc* sqp_;
+  static SolveStats stats_;
+};
+Nmpc* PaperProblem::sqp_ = nullptr;
+SolveStats PaperProblem::stats_;
+
+}  // namespace
+
+TEST_F(PaperProblem, FullSqpConvergesFromRest) {
+  const SolveStats& st = stats_;
+  std::printf("sqp from rest: %s, %d SQP iterations, %d QP iterations, KKT %.3g, cost %.6g, "
+              "violation %.3g, %.2f s\n",
+              to_string(st.status), st.sqp_iterations, st.qp_iterations, st.kkt_residual, st.cost,
+              st.max_violation, st.feedback_time_s);
+  ASSERT_EQ(st.status, SolveStatus::success);
+  EXPECT_LT(st.kkt_residual, 1e-6);
+  EXPECT_GT(st.sqp_iterations, 1);
+  // with the default penalties the soft constraints hold (exact penalty)
+  EXPECT_LT(st.max_violation, 1e-6);
+  // the prediction starts at the measured state, the quaternion and the
+  // cables stay unit, and the load heads for the reference
+  const VectorXd x0 = test::rest_state(4);
+  VectorXd d(ntx(4));
+  local_coordinates(sqp_->state(0), x0, d);
+  EXPECT_LT(d.norm(), 1e-9);
+  for (int k = 0; k <= 20; ++k) {
+    EXPECT_NEAR(sqp_->state(k).segment<4>(kQ).norm(), 1.0, 1e-12);
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(sqp_->state(k).segment<3>(s(i)).norm(), 1.0, 1e-12);
+  }
+  const Vec3 target(10, 3, 5);
+  EXPECT_LT((sqp_->state(20).segment<3>(kP) - target).norm(), 0.6 * target.norm());
+  EXPECT_LT(quat_angle(sqp_->state(20).segment<4>(kQ), kQref.normalized()),
+            0.5 * quat_angle(Vec4(1, 0, 0, 0), kQref.normalized()));
+  // the shooting gaps are closed: the nodes follow the RK4 map
+  const NmpcParams& p = sqp_->params();
+  const LoadCableModel model(p.model);
+  Rk4 rk4(model, p.solver.rk4_substeps);
+  VectorXd xn(nx(4)), gap(ntx(4));
+  for (int k = 0; k < 20; ++k) {
+    rk4.integrate(sqp_->state(k), sqp_->input(k), sqp_->dt(), xn);
+    local_coordinates(sqp_->state(k + 1), xn, gap);
+    EXPECT_LT(gap.cwiseAbs().maxCoeff(), 1e-7) << k;
+  }
+  // a converged solver returns at once for the same state (0 iterations)
+  sqp_->prepare(paper_reference(p));
+  const SolveStats again = sqp_->feedback(x0);
+  EXPECT_EQ(again.status, SolveStatus::success);
+  EXPECT_EQ(again.sqp_iterations, 0);
+}
+
+TEST_F(PaperProblem, RealTimeIterationAgainstFullSqp) {
+  NmpcParams p = test::paper_params();
+  const Reference ref = paper_reference(p);
+  const VectorXd x0 = test::rest_state(4);
+
+  // first RTI step from rest: one Gauss-Newton step from the hold guess
+  Nmpc rti(p);
+  rti.prepare(ref);
+  SolveStats st = rti.feedback(x0);
+  ASSERT_EQ(st.status, SolveStatus::success);
+  EXPECT_EQ(st.sqp_iterations, 1);
+  const double d_first = trajectory_distance(rti, *sqp_);
+  std::printf("rti first step: distance to the sqp solution %.3g (first input %.3g)\n", d_first,
+              (rti.input(0) - sqp_->input(0)).cwiseAbs().maxCoeff());
+
+  // iterating the first step (prepare + feedback at the same state) is the
+  // SQP: it reaches the same answer
+  double d = d_first;
+  int steps = 1;
+  while (d > 1e-6 && steps < 400) {
+    rti.prepare(ref);
+    st = rti.feedback(x0);
+    ASSERT_EQ(st.status, SolveStatus::success);
+    d = trajectory_distance(rti, *sqp_);
+    ++steps;
+  }
+  std::printf("rti at the first state: distance %.3g after %d steps, KKT %.3g\n", d, steps,
+              st.kkt_residual);
+  EXPECT_LT(d, 1e-6);
+
+  // warm-started at the solution, one RTI step stays there (fixed point of
+  // the prepare / feedback split)
+  rti.prepare(ref);
+  st = rti.feedback(x0);
+  EXPECT_LT(trajectory_distance(rti, *sqp_), 1e-6);
+  EXPECT_LT(st.kkt_residual, 1e-5);
+}
+
+TEST_F(PaperProblem, UavReferencesAlongTheSolution) {
+  const NmpcParams& p = sqp_->params();
+  const LoadCableModel model(p.model);
+  VectorXd f(nx(4));
+  const double dt = sqp_->dt();
+  for (int i = 0; i < 4; ++i) {
+    for (int k = 0; k <= 20; ++k) {
+      const UavReference& r = sqp_->uav_reference(i, k);
+      const VectorXd& x = sqp_->state(k);
+      const VectorXd& u = sqp_->input(std::min(k, 19));
+      // kinematic constraint, thrust equation, attitude, cable force
+      const Mat3 R = quat_to_rot(x.segment<4>(kQ));
+      const Vec3 pi = x.segment<3>(kP) + R * p.model.attach[i] - 4.0 * x.segment<3>(s(i));
+      EXPECT_LT((r.p - pi).norm(), 1e-12);
+      model.dynamics(x, u, f);
+      const UavKinematics kin = uav_kinematics(p.model, x, u, f.segment<3>(kV), f.segment<3>(kW), i);
+      EXPECT_LT((r.thrust * r.z - kin.f).norm(), 1e-9);
+      EXPECT_LT((quat_to_rot(r.q).col(2) - r.z).norm(), 1e-9);
+      EXPECT_LT((r.cable_force - u[t(i)] * x.segment<3>(s(i))).norm(), 1e-12);
+      // position mode consistency: p_i(k+1) - p_i(k) is the trapezoid of v
+      if (k < 20) {
+        const UavReference& r1 = sqp_->uav_reference(i, k + 1);
+        EXPECT_LT((r1.p - r.p - 0.5 * dt * (r.v + r1.v)).norm(), 0.05) << i << " " << k;
+      }
+      // interpolation hits the nodes
+      const UavReference ri = sqp_->uav_reference_at(i, k * dt);
+      EXPECT_LT((ri.p - r.p).norm(), 1e-9);
+      EXPECT_LT(quat_angle(ri.q, r.q), 1e-6);
+      EXPECT_NEAR(ri.thrust, r.thrust, 1e-9);
+    }
+    // body rates integrate back to the attitudes: q(k+1) = q(k) (x) Exp(omega dt) + O(theta^3)
+    for (int k = 0; k < 20; ++k) {
+      const UavReference& a = sqp_->uav_reference(i, k);
+      const UavReference& b = sqp_->uav_reference(i, k + 1);
+      const double th = quat_angle(a.q, b.q);
+      const Vec4 pred = quat_mul(a.q, quat_exp(a.omega * dt));
+      EXPECT_LT(quat_angle(pred, b.q), th * th * th / 24 + 1e-9) << i << " " << k;
+    }
+    EXPECT_LT((sqp_->uav_reference(i, 20).omega - sqp_->uav_reference(i, 19).omega).norm(), 1e-15);
+    // between nodes
+    const UavReference mid = sqp_->uav_reference_at(i, 5.5 * dt);
+    const UavReference& a = sqp_->uav_reference(i, 5);
+    const UavReference& b = sqp_->uav_reference(i, 6);
+    EXPECT_NEAR(mid.thrust, 0.5 * (a.thrust + b.thrust), 1e-9);
+    EXPECT_LT((mid.p - 0.5 * (a.p + b.p)).norm(), 0.125 * dt * (a.v - b.v).norm() + 1e-9);
+    EXPECT_NEAR(quat_angle(mid.q, a.q), 0.5 * quat_angle(a.q, b.q), 1e-6);
+    EXPECT_LT((mid.omega - a.omega).norm(), 1e-15);
+  }
+}
+
+TEST(NmpcShift, MovesThePredictionByOneNode) {
+  NmpcParams p = test::paper_params();
+  p.horizon = 1.0;
+  p.nodes = 10;
+  p.solver.mode = SolverMode::sqp;
+  p.solver.max_iterations = 400;
+  Nmpc nmpc(p);
+  Reference ref(p);
+  ref.set_constant(Vec3(1, 0.5, 0.5), Vec4(1, 0, 0, 0), 9.8);
+  nmpc.prepare(ref);
+  ASSERT_EQ(nmpc.feedback(test::rest_state(4)).status, SolveStatus::success);
+  std::vector<VectorXd> before;
+  for (int k = 0; k <= 10; ++k) before.push_back(nmpc.state(k));
+  const UavReference u3 = nmpc.uav_reference(1, 3);
+  nmpc.shift();
+  VectorXd d(ntx(4));
+  for (int k = 0; k < 10; ++k) {
+    local_coordinates(before[k + 1], nmpc.state(k), d);
+    EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-7) << k;
+  }
+  EXPECT_LT((nmpc.uav_reference(1, 2).p - u3.p).norm(), 1e-6);
+  // half a node: the state between the nodes, from the model
+  nmpc.shift(0.5 * nmpc.dt());
+  const LoadCableModel model(p.model);
+  Rk4 rk4(model, 1);
+  VectorXd mid(nx(4));
+  rk4.integrate(before[1], nmpc.input(0), 0.5 * nmpc.dt(), mid);
+  local_coordinates(mid, nmpc.state(0), d);
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-7);
+}
+
+// --- status codes and fallbacks -------------------------------------------------
+
+namespace {
+
+NmpcParams small_problem() {
+  NmpcParams p = test::paper_params();
+  p.horizon = 1.0;
+  p.nodes = 10;
+  return p;
+}
+
+// a point near the rest state, on the way to the reference
+VectorXd moved_state(double dz) {
+  VectorXd x = test::rest_state(4);
+  x[kP + 2] = dz;
+  x[kV + 2] = 0.2;
+  return x;
+}
+
+}  // namespace
+
+TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
+  const NmpcParams p = small_problem();
+  Nmpc nmpc(p);
+  const Reference ref = paper_reference(p);
+  VectorXd bad = test::rest_state(4);
+  bad[kV] = std::numeric_limits<double>::quiet_NaN();
+  // nothing known yet: no fallback possible
+  nmpc.prepare(ref);
+  SolveStats st = nmpc.feedback(bad);
+  EXPECT_EQ(st.status, SolveStatus::nan_detected);
+  EXPECT_EQ(st.fallback, Fallback::none);
+  EXPECT_EQ(st.sqp_iterations, 0);
+  // first good measurement
+  st = nmpc.feedback(test::rest_state(4));
+  EXPECT_EQ(st.status, SolveStatus::success);
+  EXPECT_EQ(st.fallback, Fallback::none);
+  EXPECT_EQ(st.consecutive_failures, 0);
+  // NaN in flight, then good again
+  nmpc.shift();
+  nmpc.prepare(ref);
+  st = nmpc.feedback(bad);
+  EXPECT_EQ(st.status, SolveStatus::nan_detected);
+  EXPECT_EQ(st.fallback, Fallback::shifted_previous);
+  EXPECT_TRUE(nmpc.state(3).allFinite());
+  nmpc.shift();
+  nmpc.prepare(ref);
+  st = nmpc.feedback(moved_state(0.05));
+  EXPECT_EQ(st.status, SolveStatus::success);
+  EXPECT_EQ(st.fallback, Fallback::none);
+  EXPECT_NEAR(nmpc.state(0)[kP + 2], 0.05, 1e-12);
+  // a degenerate quaternion is invalid as well
+  VectorXd zero_q = test::rest_state(4);
+  zero_q.segment<4>(kQ).setZero();
+  EXPECT_EQ(nmpc.feedback(zero_q).status, SolveStatus::nan_detected);
+  EXPECT_EQ(nmpc.reset(zero_q), SolveStatus::nan_detected);
+}
+
+TEST(NmpcStatus, NanReferenceIsReported) {
+  const NmpcParams p = small_problem();
+  Nmpc nmpc(p);
+  Reference ref = paper_reference(p);
+  ASSERT_EQ(nmpc.prepare(ref), SolveStatus::success);
+  ASSERT_EQ(nmpc.feedback(test::rest_state(4)).status, SolveStatus::success);
+  ref.u[4][t(2)] = std::numeric_limits<double>::infinity();
+  nmpc.shift();
+  EXPECT_EQ(nmpc.prepare(ref), SolveStatus::nan_detected);
+  EXPECT_EQ(nmpc.feedback(moved_state(0.01)).status, SolveStatus::nan_detected);
+  nmpc.shift();
+  EXPECT_EQ(nmpc.prepare(paper_reference(p)), SolveStatus::success);
+  EXPECT_EQ(nmpc.feedback(moved_state(0.02)).status, SolveStatus::success);
+}
+
+TEST(NmpcStatus, ContradictoryBoundsAreInfeasibleUntilCorrected) {
+  const NmpcParams p = small_problem();
+  Nmpc nmpc(p);
+  const Reference ref = paper_reference(p);
+  nmpc.prepare(ref);
+  ASSERT_EQ(nmpc.feedback(test::rest_state(4)).status, SolveStatus::success);
+  ConstraintParams bad = p.constraints;
+  bad.tension.min = 30.0;
+  bad.tension.max = 20.0;
+  nmpc.set_constraint_bounds(bad);
+  nmpc.shift();
+  nmpc.prepare(ref);
+  SolveStats st = nmpc.feedback(moved_state(0.01));
+  EXPECT_EQ(st.status, SolveStatus::infeasible);
+  EXPECT_EQ(st.fallback, Fallback::shifted_previous);
+  // NaN bounds are contradictory too
+  bad = p.constraints;
+  bad.thrust.max = std::numeric_limits<double>::quiet_NaN();
+  nmpc.set_constraint_bounds(bad);
+  EXPECT_EQ(nmpc.feedback(moved_state(0.01)).status, SolveStatus::infeasible);
+  // corrected: back to normal (the bounds apply at the next QP build)
+  nmpc.set_constraint_bounds(p.constraints);
+  nmpc.shift();
+  nmpc.prepare(ref);
+  st = nmpc.feedback(moved_state(0.02));
+  EXPECT_EQ(st.status, SolveStatus::success);
+  EXPECT_EQ(st.fallback, Fallback::none);
+  // a tighter valid bound is honoured by the solution (soft, exact penalty)
+  ConstraintParams tight = p.constraints;
+  tight.tension.max = 12.0;
+  nmpc.set_constraint_bounds(tight);
+  for (int it = 0; it < 3; ++it) {
+    nmpc.prepare(ref);
+    st = nmpc.feedback(moved_state(0.02));
+  }
+  ASSERT_EQ(st.status, SolveStatus::success);
+  for (int k = 0; k < nmpc.nodes(); ++k)
+    for (int i = 0; i < 4; ++i) EXPECT_LT(nmpc.input(k)[t(i)], 12.0 + 1e-3) << k;
+}
+
+TEST(NmpcStatus, IterationCapIsReported) {
+  NmpcParams p = small_problem();
+  p.solver.mode = SolverMode::sqp;
+  p.solver.max_iterations = 1;
+  Nmpc nmpc(p);
+  const Reference ref = paper_reference(p);
+  nmpc.prepare(ref);
+  SolveStats st = nmpc.feedback(test::rest_state(4));
+  EXPECT_EQ(st.status, SolveStatus::max_iterations);
+  EXPECT_EQ(st.sqp_iterations, 1);
+  // the capped iterate is still used, and the next steps keep improving it
+  EXPECT_EQ(st.fallback, Fallback::none);
+  const double kkt1 = st.kkt_residual;
+  for (int it = 0; it < 40; ++it) {
+    nmpc.prepare(ref);
+    st = nmpc.feedback(test::rest_state(4));
+    EXPECT_EQ(st.status, SolveStatus::max_iterations);
+  }
+  EXPECT_LT(st.kkt_residual, kkt1);
+}
+
+TEST(NmpcStatus, QpFailureIsReported) {
+  NmpcParams p = small_problem();
+  p.solver.qp_max_iterations = 1;
+  Nmpc nmpc(p);
+  nmpc.prepare(paper_reference(p));
+  const SolveStats st = nmpc.feedback(test::rest_state(4));
+  EXPECT_EQ(st.status, SolveStatus::qp_failure);
+  EXPECT_EQ(st.qp_status, 1);  // qp::OcpQpStatus::max_iterations
+  // the measurement is known: the load is held at its pose
+  EXPECT_EQ(st.fallback, Fallback::hold_pose);
+}
+
+TEST(NmpcFallback, ShiftedPreviousThenHoldThenRecovery) {
+  NmpcParams p = small_problem();
+  p.solver.fallback_steps = 2;
+  Nmpc nmpc(p);
+  const Reference ref = paper_reference(p);
+  nmpc.prepare(ref);
+  const VectorXd x_good = moved_state(0.0);
+  ASSERT_EQ(nmpc.feedback(x_good).status, SolveStatus::success);
+  std::vector<VectorXd> sol;
+  for (int k = 0; k <= nmpc.nodes(); ++k) sol.push_back(nmpc.state(k));
+
+  VectorXd bad = x_good;
+  bad[kP] = std::numeric_limits<double>::quiet_NaN();
+  VectorXd d(ntx(4));
+  // steps 1, 2: the previous solution, one node further each time
+  for (int f = 1; f <= 2; ++f) {
+    nmpc.shift();
+    nmpc.prepare(ref);
+    const SolveStats st = nmpc.feedback(bad);
+    EXPECT_EQ(st.status, SolveStatus::nan_detected);
+    EXPECT_EQ(st.fallback, Fallback::shifted_previous) << f;
+    EXPECT_EQ(st.consecutive_failures, f);
+    local_coordinates(sol[f], nmpc.state(0), d);
+    EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-6) << f;
+  }
+  // steps 3, 4: hold the load at rest at the last measured pose
+  for (int f = 3; f <= 4; ++f) {
+    nmpc.shift();
+    nmpc.prepare(ref);
+    const SolveStats st = nmpc.feedback(bad);
+    EXPECT_EQ(st.fallback, Fallback::hold_pose) << f;
+    EXPECT_EQ(st.consecutive_failures, f);
+    for (int k = 0; k <= nmpc.nodes(); ++k) {
+      EXPECT_LT((nmpc.state(k).segment<3>(kP) - x_good.segment<3>(kP)).norm(), 1e-12);
+      EXPECT_LT(nmpc.state(k).segment<3>(kV).norm(), 1e-12);
+      EXPECT_LT(quat_angle(nmpc.state(k).segment<4>(kQ), x_good.segment<4>(kQ)), 1e-9);
+    }
+    // static tensions carry the load: sum t_i = m g for vertical cables
+    double sum_t = 0;
+    for (int i = 0; i < 4; ++i) sum_t += nmpc.input(0)[t(i)];
+    EXPECT_NEAR(sum_t, 4.0 * 9.81, 1e-3);
+    // the UAVs hover above the attach points
+    for (int i = 0; i < 4; ++i) {
+      const UavReference& r = nmpc.uav_reference(i, 5);
+      EXPECT_LT(r.v.norm(), 1e-12);
+      EXPECT_NEAR(r.thrust, 1.0 * 9.81 + 9.81, 1e-3);
+      EXPECT_LT((r.z - Vec3::UnitZ()).norm(), 1e-9);
+    }
+  }
+  // a good measurement again: normal operation from the measured state
+  nmpc.shift();
+  nmpc.prepare(ref);
+  const VectorXd x_new = moved_state(0.3);
+  const SolveStats st = nmpc.feedback(x_new);
+  EXPECT_EQ(st.status, SolveStatus::success);
+  EXPECT_EQ(st.fallback, Fallback::none);
+  EXPECT_EQ(st.consecutive_failures, 0);
+  local_coordinates(x_new, nmpc.state(0), d);
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(NmpcFallback, ZeroFallbackStepsHoldsAtOnce) {
+  NmpcParams p = small_problem();
+  p.solver.fallback_steps = 0;
+  Nmpc nmpc(p);
+  nmpc.prepare(paper_reference(p));
+  ASSERT_EQ(nmpc.feedback(moved_state(0.0)).status, SolveStatus::success);
+  VectorXd bad = moved_state(0.0);
+  bad[kW] = std::numeric_limits<double>::infinity();
+  nmpc.shift();
+  nmpc.prepare(paper_reference(p));
+  EXPECT_EQ(nmpc.feedback(bad).fallback, Fallback::hold_pose);
+}
+
+TEST(NmpcParams, ValidationNamesTheField) {
+  const auto message = [](const NmpcParams& p) {
+    try {
+      p.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  NmpcParams p = test::paper_params();
+  EXPECT_EQ(message(p), "");
+  NmpcParams q = p;
+  q.model.cable_length.pop_back();
+  EXPECT_NE(message(q).find("model.cable_length"), std::string::npos);
+  q = p;
+  q.constraints.tension.max = 1.0;
+  EXPECT_NE(message(q).find("constraints.tension.max"), std::string::npos);
+  q = p;
+  q.constraints.cable_z.s_z_max = 0.1;
+  EXPECT_NE(message(q).find("constraints.cable_z.s_z_max"), std::string::npos);
+  q = p;
+  q.weights.t = 0.0;
+  EXPECT_NE(message(q).find("weights.t"), std::string::npos);
+  q = p;
+  q.model.load_inertia(0, 0) = -1.0;
+  EXPECT_NE(message(q).find("model.load_inertia"), std::string::npos);
+  q = p;
+  q.nodes = 0;
+  EXPECT_NE(message(q).find("nodes"), std::string::npos);
+  q = p;
+  q.constraints.distance.slack.quadratic = 0.0;
+  EXPECT_NE(message(q).find("constraints.distance.slack.quadratic"), std::string::npos);
+  EXPECT_THROW(Nmpc{q}, std::invalid_argument);
+}
