@@ -381,6 +381,7 @@ void read_inner_loop(MapReader& r, Scenario& s) {
   il.mode = r.choice("mode", "attitude", {"position", "attitude"}) == "position" ? inner_loop::Mode::position
                                                                                  : inner_loop::Mode::attitude;
   il.rate = r.number("rate", il.rate, 1, 100000);
+  il.max_tilt = r.number("max_tilt", il.max_tilt, 1, 89);
   MapReader g(r.source(), r.take("gains"), r.path_of("gains"));
   il.gains.kx = g.number("kx", il.gains.kx, 0, 1e6);
   il.gains.kv = g.number("kv", il.gains.kv, 0, 1e6);
@@ -396,6 +397,7 @@ void read_inner_loop(MapReader& r, Scenario& s) {
     p.mode = il.mode;
     p.rate = il.rate;
     p.gains = il.gains;
+    p.max_tilt = il.max_tilt * kPi / 180;
     p.vehicle = {u.mass, Vec3(u.inertia[0], u.inertia[1], u.inertia[2]), u.arm_length, u.rotor_max_thrust,
                  u.yaw_moment_coefficient};
     validated(r, [&] { p.validate(); });
@@ -700,7 +702,8 @@ std::string to_yaml(const Scenario& s) {
     << YAML::Value << inner_loop::to_string(il.mode) << YAML::Key << "rate" << YAML::Value << il.rate << YAML::Key
     << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "kx" << YAML::Value << il.gains.kx
     << YAML::Key << "kv" << YAML::Value << il.gains.kv << YAML::Key << "kR" << YAML::Value << il.gains.kR
-    << YAML::Key << "kw" << YAML::Value << il.gains.kw << YAML::EndMap << YAML::EndMap;
+    << YAML::Key << "kw" << YAML::Value << il.gains.kw << YAML::EndMap << YAML::Key << "max_tilt" << YAML::Value
+    << il.max_tilt << YAML::EndMap;
   const auto& v = s.video;
   e << YAML::Key << "video" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
     << v.enabled << YAML::Key << "width" << YAML::Value << v.width << YAML::Key << "height" << YAML::Value

@@ -88,6 +88,7 @@ struct InnerLoopSpec {
   inner_loop::Mode mode = inner_loop::Mode::attitude;
   double rate = 500;                  // Hz
   inner_loop::Gains gains;
+  double max_tilt = 60;               // deg, position mode: largest tilt of the desired force
 };
 
 struct Scenario {
