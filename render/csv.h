@@ -23,7 +23,6 @@ class CsvReader {
   // a row of the wrong width or with a non-number sets error() and returns false.
   bool next(std::vector<double>& row);
   const std::string& error() const { return error_; }
-  long line() const { return line_; }
 
  private:
   bool read_line();

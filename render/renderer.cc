@@ -112,9 +112,10 @@ struct Renderer::Impl {
   char titles[256];
   char values[256];
 
-  void make_current() {
-    if (!OSMesaMakeCurrent(ctx, osmesa_buffer.data(), GL_UNSIGNED_BYTE, opt.width, opt.height))
-      throw std::runtime_error("render: OSMesaMakeCurrent failed");
+  long failed_frames = 0;
+
+  bool make_current() {
+    return OSMesaMakeCurrent(ctx, osmesa_buffer.data(), GL_UNSIGNED_BYTE, opt.width, opt.height);
   }
 
   void scan_model();
@@ -373,7 +374,11 @@ void Renderer::Impl::draw_text(const Overlay& ov) {
 }
 
 const std::vector<std::uint8_t>& Renderer::Impl::draw(const Overlay& ov) {
-  make_current();
+  // (cannot fail once the constructor made the context current; counted, never thrown)
+  if (!make_current()) {
+    ++failed_frames;
+    return frame;
+  }
   // positions, tendon paths, lights from qpos alone
   mj_kinematics(m, d);
   mj_comPos(m, d);
@@ -432,7 +437,12 @@ Renderer::Renderer(const mjModel* model, const VideoOptions& opt, const TensionS
     throw std::runtime_error("render: OSMesaCreateContextExt failed");
   }
   r.osmesa_buffer.assign(4 * static_cast<std::size_t>(opt.width) * opt.height, 0);
-  r.make_current();
+  if (!r.make_current()) {
+    OSMesaDestroyContext(r.ctx);
+    mj_deleteData(r.d);
+    mj_deleteModel(r.m);
+    throw std::runtime_error("render: OSMesaMakeCurrent failed");
+  }
   auto get_string = reinterpret_cast<GetStringFn>(OSMesaGetProcAddress("glGetString"));
   const unsigned char* name = get_string ? get_string(0x1F01 /* GL_RENDERER */) : nullptr;
   r.gl_renderer = name ? reinterpret_cast<const char*>(name) : "unknown";
@@ -467,7 +477,7 @@ Renderer::Renderer(const mjModel* model, const VideoOptions& opt, const TensionS
 
 Renderer::~Renderer() {
   Impl& r = *impl_;
-  OSMesaMakeCurrent(r.ctx, r.osmesa_buffer.data(), GL_UNSIGNED_BYTE, r.opt.width, r.opt.height);
+  r.make_current();
   mjr_freeContext(&r.con);
   mjv_freeScene(&r.scn);
   OSMesaDestroyContext(r.ctx);
@@ -513,6 +523,7 @@ bool Renderer::project(const double p[3], double* column, double* row) const {
   return true;
 }
 
+long Renderer::failed_frames() const { return impl_->failed_frames; }
 int Renderer::width() const { return impl_->opt.width; }
 int Renderer::height() const { return impl_->opt.height; }
 int Renderer::num_uavs() const { return static_cast<int>(impl_->uav_body.size()); }

@@ -33,8 +33,12 @@ class Renderer {
   // (kinematics are recomputed, so d may come straight from mj_step).
   // returns width*height*3 bytes RGB, top row first; valid until the next call.
   const std::vector<std::uint8_t>& render(const mjData* d, const Overlay& overlay);
-  // the same from a qpos vector (nq values); mocap bodies stay at their model pose
+  // the same from a qpos vector (nq values); mocap bodies keep their last pose (initially
+  // the model's)
   const std::vector<std::uint8_t>& render_qpos(const double* qpos, const Overlay& overlay);
+  // frames that could not be drawn (the GL context could not be made current): the previous
+  // frame was returned instead. never throws once constructed.
+  long failed_frames() const;
 
   // pixel (column from the left, row from the top) where the last frame's camera sees the
   // world point p (m); false if p is behind the camera.

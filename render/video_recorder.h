@@ -31,7 +31,6 @@ class OverlayColumns {
   void fill_log(const double* row, Overlay& ov) const;
   // predicted paths from `nodes` consecutive prediction rows
   void fill_prediction(const double* rows, int nodes, Overlay& ov) const;
-  int prediction_width() const { return pred_width_; }
 
  private:
   int pos_err_ = -1, att_err_ = -1, margin_ = -1;

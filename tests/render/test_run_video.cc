@@ -155,6 +155,7 @@ TEST(RunVideo, ShortRunHasDurationTimesFpsFramesAndReRendersToTheSameFrames) {
                       kDuration, run.log_cols, run.pred_cols);
     rec.on_frame = [&](long, double, const std::vector<std::uint8_t>& rgb) { online.push_back(rgb); };
     run.simulate(&rec);
+    EXPECT_EQ(rec.total_frames(), 30);
     EXPECT_EQ(rec.finish(), 0);
     EXPECT_EQ(rec.frames(), 30);
   }
