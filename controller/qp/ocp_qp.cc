@@ -243,7 +243,6 @@ struct Stage {
   // step
   VectorXd dz, dpi, dg;
   VectorXd dtl, dtu, dlaml, dlamu, dsl, dsu, dnl, dnu;
-  VectorXd cpl, cpu, cpsl, cpsu;  // affine products for the corrector
 
   void allocate(int nx_, int nu_, int ng_, int nx1_) {
     nx = nx_, nu = nu_, ng = ng_, nx1 = nx1_, nz = nu + nx;
@@ -255,7 +254,7 @@ struct Stage {
     for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu, &tl, &tu, &nl, &nuu,
                         &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &bl, &bu, &cl,
                         &cu, &e, &rcl, &rcu, &rcsl, &rcsu, &dg, &dtl, &dtu, &dlaml, &dlamu, &dsl,
-                        &dsu, &dnl, &dnu, &cpl, &cpu, &cpsl, &cpsu})
+                        &dsu, &dnl, &dnu})
       v->setZero(ng);
     nnz.assign(ng, 0);
     idx.assign(static_cast<size_t>(ng) * nz, 0);
@@ -288,7 +287,6 @@ struct Stage {
 
 struct OcpQpSolver::Workspace {
   std::vector<Stage> st;
-  double n_pairs = 0;  // number of complementarity pairs
 };
 
 OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
@@ -517,7 +515,6 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
     s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
     if (k < N) detect_panels(s);
   }
-  ws_->n_pairs = n_pairs;
 
   // ---------------------------------------------------------------- start point
   sol.x[0] = data.x0;
