@@ -1,7 +1,8 @@
 // timing of the NMPC real-time iteration for 2..10 UAVs (N = 20, h = 2 s),
 // single-threaded: one full RTI step (shift + prepare + feedback) and the
 // feedback alone (measurement to command), median and p99 over a closed loop
-// on the nominal model that flies the load from rest to the paper's set point.
+// on the nominal model that flies the load from rest to the paper's set point
+// (UAVs on a ring, see test::ring_params).
 //
 //   bench_nmpc [steps per size (default 200)] [sizes ...]
 #include <algorithm>
@@ -13,25 +14,12 @@
 
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "tests/controller/nmpc/nmpc_test_utils.h"
 
 using namespace cablesim;
 using namespace cablesim::nmpc;
 
 namespace {
-
-// n UAVs on a ring of radius 1 m, 1 kg of load per UAV, 4 m cables
-NmpcParams ring(int n) {
-  NmpcParams p;
-  p.model.load_mass = 1.0 * n;
-  p.model.load_inertia = Vec3(0.68, 0.68, 1.33).asDiagonal();
-  for (int i = 0; i < n; ++i) {
-    const double a = M_PI / n + i * 2 * M_PI / n;
-    p.model.attach.push_back(Vec3(std::cos(a), std::sin(a), 0.0));
-    p.model.cable_length.push_back(4.0);
-    p.model.uav_mass.push_back(1.0);
-  }
-  return p;
-}
 
 double quantile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
@@ -51,7 +39,7 @@ int main(int argc, char** argv) {
               "step p99", "fb med", "fb p99", "prep med", "qp med", "qp it", "failures",
               "(ms; qp it = median interior-point iterations)");
   for (const int n : sizes) {
-    const NmpcParams p = ring(n);
+    const NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
     Nmpc nmpc(p);
     Reference ref(p);
     ref.set_constant(Vec3(10, 3, 5), Vec4(0.6533, 0.2706, -0.2706, 0.6533).normalized(),
@@ -59,9 +47,7 @@ int main(int argc, char** argv) {
     // plant: the nominal model driven by the first input of every solution
     const LoadCableModel model(p.model);
     Rk4 plant(model, 4);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(layout::nx(n)), xn(layout::nx(n));
-    x[layout::kQ] = 1.0;
-    for (int i = 0; i < n; ++i) x.segment<3>(layout::s(i)) = Vec3(0, 0, -1);
+    Eigen::VectorXd x = test::rest_state(n), xn(layout::nx(n));
 
     std::vector<double> step_ms, fb_ms, prep_ms, qp_ms, qp_it;
     int failures = 0;

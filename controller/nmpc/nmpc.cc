@@ -121,6 +121,7 @@ struct Nmpc::Impl {
   Rk4Sensitivity sens;
   std::vector<VectorXd> g;              // constraint values per node
   VectorXd lower_s, upper_s, l1_s, quad_s, lower_t, upper_t, l1_t, quad_t;
+  VectorXd dlam_s, dlam_t;              // lam_ug - lam_lg of a node
   // output
   std::vector<VectorXd> out_x, out_u;
   std::vector<std::vector<UavReference>> uav_refs;
@@ -178,6 +179,8 @@ Nmpc::Impl::Impl(const NmpcParams& params)
       upper_t(con.rows(true)),
       l1_t(con.rows(true)),
       quad_t(con.rows(true)),
+      dlam_s(con.rows(false)),
+      dlam_t(con.rows(true)),
       out_x(N + 1, VectorXd::Zero(nx(n))),
       out_u(N, VectorXd::Zero(nu(n))),
       uav_refs(n, std::vector<UavReference>(N + 1)),
@@ -284,16 +287,18 @@ double Nmpc::Impl::kkt_residual(double x0_residual) {
   for (int k = 0; k <= N; ++k) {
     const VectorXd& ll = sol.lam_lg[k];
     const VectorXd& lu = sol.lam_ug[k];
+    VectorXd& dl = k == N ? dlam_t : dlam_s;
+    dl = lu - ll;
     // stationarity
     if (k > 0) {
       gx = data.q[k] - sol.pi[k - 1];
-      gx.noalias() += data.C[k].transpose() * (lu - ll);
+      gx.noalias() += data.C[k].transpose() * dl;
       if (k < N) gx.noalias() += data.A[k].transpose() * sol.pi[k];
       res = std::max(res, gx.cwiseAbs().maxCoeff());
     }
     if (k < N) {
       gu = data.r[k];
-      gu.noalias() += data.D[k].transpose() * (lu - ll);
+      gu.noalias() += data.D[k].transpose() * dl;
       gu.noalias() += data.B[k].transpose() * sol.pi[k];
       res = std::max(res, gu.cwiseAbs().maxCoeff());
       res = std::max(res, data.b[k].cwiseAbs().maxCoeff());

@@ -2,3 +2,9 @@
 cablesim_test(test_nmpc_derivatives SOURCES test_nmpc_derivatives.cc LIBS cablesim_nmpc)
 # SQP / RTI on the paper's 4-UAV problem, status codes and fallbacks
 cablesim_test(test_nmpc_solver SOURCES test_nmpc_solver.cc LIBS cablesim_nmpc)
+# control steps without heap allocation: the nmpc, qp and so3 sources are compiled
+# in with EIGEN_RUNTIME_NO_MALLOC and without NDEBUG (Eigen's check armed)
+cablesim_test(test_nmpc_nomalloc SOURCES test_nmpc_nomalloc.cc ${CABLESIM_NMPC_SOURCES}
+              ${CABLESIM_QP_SOURCES} ${CABLESIM_ROOT}/controller/so3.cc LIBS Eigen3::Eigen)
+target_compile_definitions(test_nmpc_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -63,14 +64,19 @@ inline NmpcParams paper_params() {
   return p;
 }
 
-// n UAVs evenly spread on a circle of radius 1 m around the CoM
+// n UAVs on 4 m cables evenly spread on a circle around the CoM, 1 kg of load
+// per UAV. the radius keeps neighbouring vertical cables 1.3 m apart (at least
+// 1 m radius), so the rest state respects the 1 m UAV-cable distance; the
+// inertia is the paper's load scaled with mass and radius^2.
 inline NmpcParams ring_params(int n) {
   NmpcParams p;
+  const double radius = std::max(1.0, 0.65 / std::sin(M_PI / n));
   p.model.load_mass = 1.0 * n;
-  p.model.load_inertia = Vec3(0.68, 0.68, 1.33).asDiagonal();
+  p.model.load_inertia =
+      (p.model.load_mass / 4.0 * radius * radius * Vec3(0.68, 0.68, 1.33)).asDiagonal();
   for (int i = 0; i < n; ++i) {
     const double a = M_PI / n + i * 2 * M_PI / n;
-    p.model.attach.push_back(Vec3(std::cos(a), std::sin(a), 0.0));
+    p.model.attach.push_back(radius * Vec3(std::cos(a), std::sin(a), 0.0));
     p.model.cable_length.push_back(4.0);
     p.model.uav_mass.push_back(1.0);
   }
