@@ -260,7 +260,7 @@ void Renderer::Impl::decorate(const Overlay& ov) {
       const auto rgba = tension_colour(ov.cable_tension[c], tension);
       std::copy(rgba.begin(), rgba.end(), g.rgba);
     }
-    if (g.objtype == mjOBJ_TENDON) {
+    if (g.type == mjGEOM_CAPSULE || g.type == mjGEOM_CYLINDER) {
       g.size[0] = std::max(g.size[0], min_radius);
       g.size[1] = std::max(g.size[1], min_radius);
     }
