@@ -7,11 +7,17 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iterator>
+#include <memory>
 #include <fstream>
 #include <vector>
 
+#include "bridge/bridge.h"
+#include "bridge/metrics.h"
+#include "sim/closed_loop.h"
 #include "sim/csv_log.h"
 #include "sim/json.h"
+#include "sim/run_metrics.h"
 
 namespace cablesim::sim {
 
@@ -46,10 +52,25 @@ std::vector<std::string> log_columns(const mjModel* m, const models::ModelIndex&
   for (int i = 0; i < ix.n_uavs(); ++i) {
     for (int k = 0; k < 4; ++k) c.push_back("uav" + std::to_string(i) + "_rotor" + std::to_string(k));
   }
+  // truth metrics and the reference
+  for (const char* f : {"ref_px", "ref_py", "ref_pz", "ref_qw", "ref_qx", "ref_qy", "ref_qz"}) c.push_back(f);
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    const std::string u = std::to_string(i);
+    c.push_back("uav" + u + "_thrust");
+    c.push_back("cable" + u + "_sz");
+    c.push_back("cable" + u + "_sigma");
+  }
+  for (int i = 0; i < ix.n_uavs(); ++i) {
+    for (int j = 0; j < ix.n_uavs(); ++j) {
+      if (i != j) c.push_back("dist_" + std::to_string(i) + "_" + std::to_string(j));
+    }
+  }
+  for (const char* f : {"dist_min", "pos_err", "att_err_deg", "margin_min"}) c.push_back(f);
   return c;
 }
 
-void fill_log_row(const mjModel* m, const mjData* d, const models::ModelIndex& ix, std::vector<double>& row) {
+void fill_log_row(const mjModel* m, const mjData* d, const models::ModelIndex& ix, const bridge::Truth& truth,
+                  const PoseRef& ref, double margin, std::vector<double>& row) {
   size_t k = 0;
   row[k++] = d->time;
   for (int b = 1; b < m->nbody; ++b) {
@@ -68,6 +89,36 @@ void fill_log_row(const mjModel* m, const mjData* d, const models::ModelIndex& i
   for (int i = 0; i < ix.n_uavs(); ++i) {
     for (int r = 0; r < 4; ++r) row[k++] = d->actuator_force[ix.rotor[i][r]];
   }
+  for (int j = 0; j < 3; ++j) row[k++] = ref.p[j];
+  for (int j = 0; j < 4; ++j) row[k++] = ref.q[j];
+  const int n = ix.n_uavs();
+  for (int i = 0; i < n; ++i) {
+    row[k++] = truth.thrust[i];
+    row[k++] = truth.s_z[i];
+    row[k++] = truth.sigma[i];
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j) row[k++] = truth.distance[i * n + j];
+    }
+  }
+  row[k++] = truth.distance_min;
+  row[k++] = truth.position_error;
+  row[k++] = truth.attitude_error * 180.0 / 3.14159265358979323846;
+  row[k++] = margin;
+}
+
+std::vector<std::string> nmpc_columns() {
+  return {"t", "apply_t", "status", "fallback", "sqp_iterations", "qp_iterations", "kkt_residual",
+          "max_violation", "cost", "prepare_ms", "feedback_ms", "qp_ms"};
+}
+
+std::vector<std::string> prediction_columns(int n) {
+  std::vector<std::string> c{"t", "k", "load_px", "load_py", "load_pz"};
+  for (int i = 0; i < n; ++i) {
+    for (const char* f : {"_px", "_py", "_pz"}) c.push_back("uav" + std::to_string(i) + f);
+  }
+  return c;
 }
 
 // the load or a UAV touching the floor, or two UAVs touching
@@ -133,11 +184,31 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   CsvLog qlog((dir / "qpos.csv").string(), qcols);
   std::vector<double> row(log.columns()), qrow(qlog.columns());
 
-  // stand-in flight: open-loop hover thrust (own weight plus static cable tension)
-  const std::vector<double> tension = static_tensions(s);
-  for (int i = 0; i < ix.n_uavs(); ++i) {
-    for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = (s.uavs[i].mass * kGravity + tension[i]) / 4;
+  // how the UAVs fly: the closed loop, or the open-loop hover stand-in
+  std::unique_ptr<ClosedLoop> loop;
+  std::unique_ptr<CsvLog> nlog, plog;
+  std::vector<double> nrow, prow;
+  if (s.controller == scenario::ControllerKind::nmpc) {
+    loop = std::make_unique<ClosedLoop>(s, phys);
+    nlog = std::make_unique<CsvLog>((dir / "nmpc.csv").string(), nmpc_columns());
+    plog = std::make_unique<CsvLog>((dir / "prediction.csv").string(), prediction_columns(ix.n_uavs()));
+    nrow.resize(nlog->columns());
+    prow.resize(plog->columns());
+  } else {
+    const std::vector<double> tension = static_tensions(s);
+    for (int i = 0; i < ix.n_uavs(); ++i) {
+      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = (s.uavs[i].mass * kGravity + tension[i]) / 4;
+    }
   }
+  // the truth is measured apart from the controllers' view of it
+  const bridge::Bridge truth_bridge(m, ix, s);
+  bridge::Measurement truth_meas = truth_bridge.make_measurement();
+  const bridge::TruthMetrics truth_metrics(ix);
+  bridge::Truth truth = truth_metrics.make_truth();
+  RunMetrics metrics(s);
+  const ReferenceTrajectory reference(s.reference);
+  const long pred_every = std::max(1L, std::lround(s.nmpc.rate / s.log.rate));
+  long solves = 0;
 
   RunResult res;
   const long steps = std::lround(s.duration / s.physics.timestep);
@@ -145,19 +216,53 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   const bool bar = opt.progress && isatty(STDERR_FILENO);
   const long bar_every = std::max(1L, steps / 200);
   for (long k = 0; k <= steps; ++k) {
-    if (phys.forward() != StepStatus::ok) {
+    StepStatus st = phys.forward();
+    if (st == StepStatus::ok && loop && loop->step(d)) st = phys.refresh_acceleration();
+    if (st != StepStatus::ok) {
       res.status = RunStatus::diverged;
       res.reason = "non-finite state or acceleration at t = " + std::to_string(d->time) + " s";
       break;
     }
+    // truth metrics of this instant
+    truth_bridge.measure(d, truth_meas);
+    const PoseRef ref = reference.at(d->time);
+    truth_metrics.compute(d, truth_meas, ref.p, ref.q, truth);
+    metrics.add(d->time, truth, truth_meas.load.v);
+    if (const SolveRecord* sr = loop ? loop->new_solve() : nullptr) {
+      metrics.add_solve(sr->stats);
+      const auto& t = sr->stats;
+      const double vals[] = {sr->t, sr->apply_t, static_cast<double>(t.status), static_cast<double>(t.fallback),
+                             static_cast<double>(t.sqp_iterations), static_cast<double>(t.qp_iterations),
+                             t.kkt_residual, t.max_violation, t.cost, 1e3 * t.prepare_time_s,
+                             1e3 * t.feedback_time_s, 1e3 * t.qp_time_s};
+      nlog->row(vals, std::size(vals));
+      // the predicted paths, at the log rate
+      if (solves++ % pred_every == 0) {
+        const auto& nm = loop->nmpc();
+        for (int node = 0; node <= nm.nodes(); ++node) {
+          size_t c = 0;
+          prow[c++] = sr->t;
+          prow[c++] = node;
+          for (int j = 0; j < 3; ++j) prow[c++] = nm.state(node)[j];
+          for (int i = 0; i < ix.n_uavs(); ++i) {
+            for (int j = 0; j < 3; ++j) prow[c++] = nm.uav_reference(i, node).p[j];
+          }
+          plog->row(prow.data(), prow.size());
+        }
+      }
+    }
     if (k % log_every == 0) {
-      fill_log_row(m, d, ix, row);
+      fill_log_row(m, d, ix, truth, ref, metrics.last_margin(), row);
       log.row(row.data(), row.size());
       qrow[0] = d->time;
       for (int i = 0; i < m->nq; ++i) qrow[1 + i] = d->qpos[i];
       qlog.row(qrow.data(), qrow.size());
       log.flush();
       qlog.flush();
+      if (nlog) {
+        nlog->flush();
+        plog->flush();
+      }
     }
     if (crashed(m, d, ix, res.reason)) {
       res.status = RunStatus::crashed;
@@ -179,6 +284,10 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   if (bar) progress(d->time, s.duration, true);
   log.flush();
   qlog.flush();
+  if (nlog) {
+    nlog->flush();
+    plog->flush();
+  }
 
   res.simulated_time = d->time;
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -191,7 +300,9 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   j.str("mujoco_version", mj_versionString());
   j.begin("warnings").num("total", res.warnings.total()).num("text", res.warnings.text);
   for (int w = 0; w < mjNWARNING; ++w) j.num(warning_name(w), res.warnings.by_type[w]);
-  j.end().end();
+  j.end();
+  metrics.write(j);
+  j.end();
   write_file_atomic((dir / "summary.json").string(), j.text());
   return res;
 }

@@ -1,0 +1,143 @@
+#include "sim/closed_loop.h"
+
+#include <cmath>
+
+#include "controller/nmpc/layout.h"
+
+namespace cablesim::sim {
+
+namespace {
+
+inner_loop::Params inner_params(const scenario::Scenario& s, int i) {
+  inner_loop::Params p;
+  p.mode = s.inner_loop.mode;
+  p.rate = s.inner_loop.rate;
+  p.gains = s.inner_loop.gains;
+  p.max_tilt = s.inner_loop.max_tilt * 3.14159265358979323846 / 180;
+  const auto& u = s.uavs[i];
+  p.vehicle = {u.mass, Vec3(u.inertia[0], u.inertia[1], u.inertia[2]), u.arm_length, u.rotor_max_thrust,
+               u.yaw_moment_coefficient};
+  return p;
+}
+
+long every(double rate, double dt) { return std::max(1L, std::lround(1.0 / (rate * dt))); }
+
+}  // namespace
+
+ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
+    : s_(s),
+      phys_(physics),
+      bridge_(physics.model(), physics.index(), s),
+      meas_(bridge_.make_measurement()),
+      nmpc_(std::make_unique<nmpc::Nmpc>(s.nmpc.params)),
+      nref_(s.nmpc.params),
+      ref_traj_(s.reference),
+      x_(Eigen::VectorXd::Zero(nmpc::layout::nx(static_cast<int>(s.uavs.size())))),
+      nmpc_every_(every(s.nmpc.rate, s.physics.timestep)),
+      inner_every_(every(s.inner_loop.rate, s.physics.timestep)) {
+  const int n = static_cast<int>(s.uavs.size());
+  for (int i = 0; i < n; ++i) {
+    inner_.emplace_back(inner_params(s, i));
+    nref_.heading[i] = s.uavs[i].heading;
+  }
+  // enough plans for the longest delay the run can produce (a measured delay
+  // is capped at the horizon)
+  const double max_delay = s.nmpc.delay_measured ? s.nmpc.params.horizon : s.nmpc.delay;
+  const int capacity = static_cast<int>(std::ceil(max_delay * s.nmpc.rate)) + 2;
+  plans_.resize(capacity);
+  for (auto& p : plans_) p.uav.assign(n, std::vector<nmpc::UavReference>(s.nmpc.params.nodes + 1));
+}
+
+const std::vector<std::vector<nmpc::UavReference>>& ClosedLoop::active_plan() const {
+  return plans_[active_ >= 0 ? active_ : 0].uav;
+}
+
+double ClosedLoop::active_plan_time() const { return active_ >= 0 ? plans_[active_].t0 : 0.0; }
+
+void ClosedLoop::fill_state(Eigen::VectorXd& x) const {
+  using namespace nmpc::layout;
+  x.segment<3>(kP) = meas_.load.p;
+  x.segment<3>(kV) = meas_.load.v;
+  x.segment<4>(kQ) = meas_.load.q;
+  x.segment<3>(kW) = meas_.load.omega;
+  for (int i = 0; i < bridge_.n_uavs(); ++i) {
+    x.segment<3>(s(i)) = meas_.cables[i].s;
+    x.segment<3>(r(i)) = meas_.cables[i].r;
+    x.segment<3>(rdot(i)) = meas_.cables[i].r_dot;
+  }
+}
+
+void ClosedLoop::solve(const mjData* d) {
+  // reference over the horizon from the current time
+  const double t = d->time, h = nmpc_->dt();
+  for (int k = 0; k <= nmpc_->nodes(); ++k) {
+    const PoseRef pr = ref_traj_.at(t + k * h);
+    auto& xk = nref_.x[k];
+    xk.setZero();
+    xk.segment<3>(nmpc::layout::kP) = pr.p;
+    xk.segment<4>(nmpc::layout::kQ) = pr.q;
+  }
+  for (auto& uk : nref_.u) {
+    uk.setZero();
+    for (int i = 0; i < bridge_.n_uavs(); ++i) uk[nmpc::layout::t(i)] = ref_traj_.tension();
+  }
+  // real-time iteration: shift the previous solution by one control period,
+  // linearise, then embed the measurement and solve
+  if (step_ > 0) nmpc_->shift(1.0 / s_.nmpc.rate);
+  nmpc_->prepare(nref_);
+  fill_state(x_);
+  last_solve_.stats = nmpc_->feedback(x_);
+  last_solve_.t = t;
+  const double delay = s_.nmpc.delay_measured ? std::min(last_solve_.stats.feedback_time_s, s_.nmpc.params.horizon)
+                                               : s_.nmpc.delay;
+  last_solve_.apply_t = t + delay;
+  solved_ = true;
+  // store the plan; it takes effect once its delay has passed
+  newest_ = (newest_ + 1) % static_cast<int>(plans_.size());
+  Plan& p = plans_[newest_];
+  p.t0 = t;
+  p.apply_t = last_solve_.apply_t;
+  for (int i = 0; i < bridge_.n_uavs(); ++i) {
+    for (int k = 0; k <= nmpc_->nodes(); ++k) p.uav[i][k] = nmpc_->uav_reference(i, k);
+  }
+}
+
+bool ClosedLoop::step(mjData* d) {
+  solved_ = false;
+  bridge_.measure(d, meas_);
+  if (step_ % nmpc_every_ == 0) solve(d);
+  // the newest plan whose delay has passed takes effect
+  const int cap = static_cast<int>(plans_.size());
+  for (int k = 0; k < cap && newest_ >= 0; ++k) {
+    const int idx = ((newest_ - k) % cap + cap) % cap;
+    if (idx == active_) break;
+    if (plans_[idx].apply_t <= d->time + 1e-12 && plans_[idx].t0 >= (active_ >= 0 ? plans_[active_].t0 : -1e300)) {
+      active_ = idx;
+      break;
+    }
+  }
+  bool changed = false;
+  if (step_ % inner_every_ == 0 && active_ >= 0) {
+    const Plan& p = plans_[active_];
+    const double tau = d->time - p.t0;
+    const auto& ix = phys_.index();
+    for (int i = 0; i < bridge_.n_uavs(); ++i) {
+      const nmpc::UavReference r = nmpc::interpolate_uav_reference(p.uav[i], nmpc_->dt(), tau);
+      il_ref_.p = r.p;
+      il_ref_.v = r.v;
+      il_ref_.a = r.a;
+      il_ref_.yaw = s_.uavs[i].heading;
+      il_ref_.cable_force = r.cable_force;
+      il_ref_.thrust = r.thrust;
+      il_ref_.q_d = r.q;
+      il_ref_.omega_d = r.omega;
+      inner_[i].step(meas_.uavs[i], il_ref_, il_out_);
+      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = il_out_.allocation.rotor_thrust[k];
+    }
+    changed = true;
+  }
+  ++step_;
+  return changed;
+}
+
+}  // namespace cablesim::sim

@@ -1,0 +1,74 @@
+// the closed loop: the bridge measures, the NMPC plans at its own rate, the
+// geometric inner loops fly every UAV at theirs. the NMPC's plans take effect
+// after the modelled computation delay and are interpolated along the
+// prediction in between. everything is allocated at construction.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "bridge/bridge.h"
+#include "controller/geometric.h"
+#include "controller/nmpc/nmpc.h"
+#include "scenarios/scenario.h"
+#include "sim/physics.h"
+#include "sim/reference.h"
+
+namespace cablesim::sim {
+
+// one NMPC solve as the run saw it
+struct SolveRecord {
+  double t = 0;                  // s, measurement time
+  double apply_t = 0;            // s, when its plan took effect
+  nmpc::SolveStats stats;
+};
+
+class ClosedLoop {
+ public:
+  ClosedLoop(const scenario::Scenario& s, const Physics& physics);
+
+  // called once per physics step after Physics::forward(), before integrating;
+  // writes the rotor commands into d->ctrl. returns true if ctrl changed (the
+  // caller then refreshes accelerations). never allocates, never throws.
+  bool step(mjData* d);
+
+  // the latest measurement (valid after the first step)
+  const bridge::Measurement& measurement() const { return meas_; }
+  // the NMPC solve of this step, if one was made
+  const SolveRecord* new_solve() const { return solved_ ? &last_solve_ : nullptr; }
+  // the plan in effect: node references of every UAV, and its start time
+  const std::vector<std::vector<nmpc::UavReference>>& active_plan() const;
+  double active_plan_time() const;
+  const nmpc::Nmpc& nmpc() const { return *nmpc_; }
+  const ReferenceTrajectory& reference() const { return ref_traj_; }
+  const std::vector<inner_loop::GeometricController>& inner_loops() const { return inner_; }
+
+ private:
+  struct Plan {
+    double t0 = 0, apply_t = 0;
+    std::vector<std::vector<nmpc::UavReference>> uav;  // [uav][node]
+  };
+  void solve(const mjData* d);
+  void fill_state(Eigen::VectorXd& x) const;
+
+  const scenario::Scenario& s_;
+  const Physics& phys_;
+  bridge::Bridge bridge_;
+  bridge::Measurement meas_;
+  std::unique_ptr<nmpc::Nmpc> nmpc_;
+  nmpc::Reference nref_;
+  ReferenceTrajectory ref_traj_;
+  Eigen::VectorXd x_;
+  std::vector<inner_loop::GeometricController> inner_;
+  inner_loop::Reference il_ref_;
+  inner_loop::Output il_out_;
+  // plans waiting for their delay to pass, and the one in effect (ring buffer)
+  std::vector<Plan> plans_;
+  int active_ = -1, newest_ = -1;
+  long nmpc_every_, inner_every_, step_ = 0;
+  bool solved_ = false;
+  SolveRecord last_solve_;
+};
+
+}  // namespace cablesim::sim

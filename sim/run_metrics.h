@@ -1,0 +1,57 @@
+// statistics of a run on the simulated truth, accumulated every physics step,
+// and the closed-loop part of summary.json.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "bridge/metrics.h"
+#include "controller/nmpc/nmpc.h"
+#include "scenarios/scenario.h"
+#include "sim/json.h"
+
+namespace cablesim::sim {
+
+// which constraint a normalised margin belongs to
+enum class Limit { tension, thrust, s_z, sigma, distance, count };
+const char* limit_name(Limit l);
+
+// normalised margins of one instant (>= 0 satisfied, < 0 violated), per limit
+// the smallest over cables, UAVs and pairs:
+//   tension (t - t_min)/t_min and (t_max - t)/t_max, thrust likewise,
+//   s_z (s_z_max - s_z)/|s_z_max|, sigma (sigma_max - sigma)/|sigma_max|,
+//   distance (d - d_min)/d_min. a disabled constraint has margin +inf.
+std::array<double, static_cast<int>(Limit::count)> margins(const bridge::Truth& t,
+                                                           const nmpc::ConstraintParams& c);
+
+class RunMetrics {
+ public:
+  explicit RunMetrics(const scenario::Scenario& s);
+  // one physics step at time t (s): truth and the load's CoM velocity (world)
+  void add(double t, const bridge::Truth& truth, const Vec3& load_velocity);
+  // one NMPC solve; wall time of prepare + feedback in s
+  void add_solve(const nmpc::SolveStats& st);
+  // the "tracking", "constraints" and "nmpc" objects of summary.json
+  void write(Json& j) const;
+  // the smallest margin of the last step (for the log)
+  double last_margin() const { return last_margin_; }
+
+ private:
+  const scenario::Scenario& s_;
+  long steps_ = 0, violating_steps_ = 0;
+  double dt_;
+  double pos_err_[4], att_err_[4];  // initial, t5, t10, final
+  bool have_t5_ = false, have_t10_ = false;
+  double vh_max_ = 0, vv_max_ = 0;
+  double t_min_, t_max_, f_min_, f_max_, sz_max_, sigma_max_, d_min_;
+  double margin_min_, last_margin_ = 0;
+  std::array<bool, static_cast<int>(Limit::count)> violated_{};
+  std::vector<bool> was_slack_;
+  long slack_events_ = 0, slack_steps_ = 0;
+  std::vector<double> solve_ms_;
+  std::array<long, 5> status_counts_{};  // by nmpc::SolveStatus
+  long fallbacks_ = 0;
+};
+
+}  // namespace cablesim::sim
