@@ -421,6 +421,7 @@ void read_video(MapReader& r, Scenario& s) {
   v.fixed_position = r.vec3("position", v.fixed_position, -1e4, 1e4);
   v.fixed_lookat = r.vec3("lookat", v.fixed_lookat, -1e4, 1e4);
   v.samples = r.integer("samples", v.samples, 0, 16);
+  v.shadows = r.boolean("shadows", v.shadows);
   v.crf = r.integer("crf", v.crf, 0, 51);
   v.preset = r.text("preset", v.preset);
   validated(r, [&] { v.validate(); });
@@ -716,7 +717,8 @@ std::string to_yaml(const Scenario& s) {
     e << YAML::Key << "lookat" << YAML::Value;
     seq(v.fixed_lookat);
   }
-  e << YAML::Key << "samples" << YAML::Value << v.samples << YAML::Key << "crf" << YAML::Value << v.crf
+  e << YAML::Key << "samples" << YAML::Value << v.samples << YAML::Key << "shadows" << YAML::Value << v.shadows
+    << YAML::Key << "crf" << YAML::Value << v.crf
     << YAML::Key << "preset" << YAML::Value << v.preset << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
