@@ -48,7 +48,7 @@ struct SolveStats {
   int consecutive_failures = 0;  // failed feedbacks in a row, this one included
   int sqp_iterations = 0;        // QPs solved in this feedback
   int qp_iterations = 0;         // interior-point iterations, summed over the QPs
-  int qp_status = 0;             // qp::OcpQpStatus of the last QP (0 = success)
+  int qp_status = 0;             // qp::OcpQpStatus of the last QP as int (0 = success)
   // NLP KKT residual (inf-norm of stationarity, shooting gaps, initial state,
   // complementarity) at the point where the last QP was built: for rti the
   // shifted warm start, for a converged sqp the solution.
@@ -90,11 +90,14 @@ class Nmpc {
   // sets the reference (sizes as built by Reference(params)) and linearises.
   // returns success or nan_detected (then the next feedback fails).
   SolveStatus prepare(const Reference& reference);
-  // solves with the measured state x (ambient layout; q and s_i are normalised).
+  // solves with the measured state x (ambient layout; q and s_i are
+  // normalised; non-finite, zero q or s_i, or a wrong size: nan_detected).
+  // without a prepare() since the last feedback it linearises itself.
   SolveStats feedback(const Eigen::Ref<const Eigen::VectorXd>& x);
   // moves iterate, multipliers and output along the prediction by dt (s):
   // node k takes the predicted state at k dt_node + dt (RK4 from the node
-  // before it), beyond the horizon with the last input.
+  // before it), beyond the horizon with the last input. dt <= 0: no-op. a
+  // hold-pose output is not moved.
   void shift();
   void shift(double dt);
   // run-time change of bounds and slack penalties (enabled flags stay as
