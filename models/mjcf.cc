@@ -177,8 +177,10 @@ std::string build_mjcf(const scenario::Scenario& s) {
     for (int i = 0; i < n; ++i) {
       x << "    <spatial name=\"cable" << i << "\" width=\"0.01\" rgba=\"0.1 0.1 0.1 1\"";
       if (s.cable.model == CableModel::rigid) {
+        // the limit engages 1 um before full length, so a cable that starts
+        // exactly taut carries its tension from the first step
         x << " limited=\"true\" range=\"0 " << num(s.uavs[i].cable_length)
-          << "\" solreflimit=\"0.002 1\" solimplimit=\"0.95 0.99 0.001\"";
+          << "\" margin=\"1e-6\" solreflimit=\"0.002 1\" solimplimit=\"0.95 0.99 0.001\"";
       }
       x << ">\n      <site site=\"uav" << i << "_com\"/>\n      <site site=\"attach" << i << "\"/>\n    </spatial>\n";
     }
