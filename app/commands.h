@@ -33,6 +33,9 @@ int cmd_run(const std::vector<std::string>& args);
 int cmd_check(const std::vector<std::string>& args);
 int cmd_render(const std::vector<std::string>& args);
 int cmd_plot(const std::vector<std::string>& args);
+// campaigns (FILE, merge, replay) and falsification: app/cmd_campaign.cc
+int cmd_campaign(const std::vector<std::string>& args);
+int cmd_falsify(const std::vector<std::string>& args);
 
 // renders run_dir's video (output empty: run_dir/video.mp4); 0 on success
 int render_video(const std::string& run_dir, const render::VideoOptions& opt, const std::string& output);

@@ -1,0 +1,257 @@
+// real campaigns through the cablesim binary: reruns, interruption and
+// resume, shards and merge give the same aggregate; crashing workers and bad
+// runs are recorded and the campaign goes on; runs and worst cases replay
+// exactly; the falsifier finds the known falling region of the hover scenario.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "campaign/executor.h"
+#include "campaign/falsify.h"
+#include "campaign/json_value.h"
+
+namespace cablesim::campaign {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kDir = std::string(CABLESIM_SOURCE_DIR) + "/tests/campaign/";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("cablesim_runs_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// campaign.json without its machine-dependent timing section
+JsonValue deterministic_aggregate(const fs::path& dir) {
+  JsonValue j = read_json_file((dir / "campaign.json").string());
+  for (size_t k = 0; k < j.keys.size(); ++k) {
+    if (j.keys[k] == "timing") {
+      j.keys.erase(j.keys.begin() + k);
+      j.items.erase(j.items.begin() + k);
+    }
+  }
+  return j;
+}
+
+bool same(const JsonValue& a, const JsonValue& b) {
+  if (a.type != b.type || a.keys != b.keys || a.items.size() != b.items.size()) return false;
+  if (a.type == JsonValue::Type::number && a.number != b.number) return false;
+  if (a.boolean != b.boolean || a.string != b.string) return false;
+  for (size_t k = 0; k < a.items.size(); ++k) {
+    if (!same(a.items[k], b.items[k])) return false;
+  }
+  return true;
+}
+
+// results.csv without the machine-dependent columns
+std::string deterministic_csv(const fs::path& dir) {
+  std::istringstream in(text(dir / "results.csv"));
+  std::string line, out;
+  std::vector<bool> keep;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    bool quoted = false;
+    for (char ch : line) {
+      if (ch == '"') quoted = !quoted;
+      if (ch == ',' && !quoted) {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += ch;
+      }
+    }
+    cells.push_back(cell);
+    if (keep.empty()) {
+      for (const auto& c : cells) keep.push_back(!is_timing_metric(c));
+    }
+    for (size_t k = 0; k < cells.size(); ++k) {
+      if (keep.at(k)) out += cells[k] + ",";
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+ExecOptions options(const fs::path& out, int jobs) {
+  ExecOptions o;
+  o.out_dir = out.string();
+  o.exe = CABLESIM_BINARY;
+  o.jobs = jobs;
+  return o;
+}
+
+TEST(CampaignRuns, SameAggregateTwiceAfterResumeAndFromShards) {
+  const Campaign c = load_campaign(kDir + "small.yaml");
+  // the reference, and a rerun with another number of workers
+  const fs::path a = scratch("a"), b = scratch("b");
+  const CampaignOutcome ra = run_campaign(c, options(a, 2));
+  EXPECT_EQ(ra.planned, 8);
+  EXPECT_EQ(ra.recorded, 8);
+  EXPECT_FALSE(ra.interrupted);
+  run_campaign(c, options(b, 1));
+  const auto records = read_records(a.string(), c.fingerprint());
+  ASSERT_EQ(records.size(), 8u);
+  for (const auto& r : records) {
+    EXPECT_EQ(r.status, "ok") << r.reason;
+    EXPECT_EQ(r.seed, *plan_run(c, r.run).seed);
+    EXPECT_NEAR(r.metric("simulated_time"), 0.2, 1e-9);
+  }
+  EXPECT_TRUE(same(deterministic_aggregate(a), deterministic_aggregate(b)));
+  EXPECT_EQ(deterministic_csv(a), deterministic_csv(b));
+  EXPECT_NE(text(a / "results.csv").find("load.mass"), std::string::npos);
+
+  // interrupted after three runs, then resumed with the same call
+  const fs::path r = scratch("resume");
+  std::atomic<bool> stop{false};
+  ExecOptions o = options(r, 2);
+  o.stop = &stop;
+  o.on_run = [&](const RunRecord&, int done, int) {
+    if (done == 3) stop = true;
+  };
+  const CampaignOutcome first = run_campaign(c, o);
+  EXPECT_TRUE(first.interrupted);
+  const int kept = static_cast<int>(read_records(r.string(), c.fingerprint()).size());
+  EXPECT_GE(kept, 3);
+  EXPECT_LT(kept, 8);
+  stop = false;
+  o.on_run = nullptr;
+  const CampaignOutcome second = run_campaign(c, o);
+  EXPECT_FALSE(second.interrupted);
+  EXPECT_EQ(second.skipped, kept);
+  EXPECT_EQ(second.recorded, 8 - kept);
+  EXPECT_TRUE(same(deterministic_aggregate(a), deterministic_aggregate(r)));
+  EXPECT_EQ(deterministic_csv(a), deterministic_csv(r));
+  // a finished campaign reruns nothing
+  EXPECT_EQ(run_campaign(c, o).recorded, 0);
+
+  // two shards, merged
+  const fs::path s1 = scratch("shard1"), s2 = scratch("shard2"), m = scratch("merged");
+  ExecOptions o1 = options(s1, 1), o2 = options(s2, 1);
+  o1.shard = 1;
+  o2.shard = 2;
+  o1.shards = o2.shards = 2;
+  EXPECT_EQ(run_campaign(c, o1).recorded, 4);
+  EXPECT_EQ(run_campaign(c, o2).recorded, 4);
+  EXPECT_FALSE(same(deterministic_aggregate(a), deterministic_aggregate(s1)));
+  EXPECT_EQ(merge_shards(c, {s1.string(), s2.string()}, m.string()), 8);
+  EXPECT_TRUE(same(deterministic_aggregate(a), deterministic_aggregate(m)));
+  EXPECT_EQ(deterministic_csv(a), deterministic_csv(m));
+  // the results of another campaign are refused
+  EXPECT_THROW(run_campaign(load_campaign(kDir + "small.yaml", {"seed=3"}), options(a, 1)), std::runtime_error);
+}
+
+TEST(CampaignRuns, CrashedAndInvalidRunsAreRecordedAndTheCampaignGoesOn) {
+  const fs::path d = scratch("crash");
+  // a heavy load on weak rotors falls on the floor (status crashed); a mass
+  // of normal spread goes negative in some runs (status error, no worker)
+  const std::string f = (d / "c.yaml").string();
+  std::ofstream(f) << "scenario: " << kDir << "hover_base.yaml\nruns: 12\nseed: 2\nset: {duration: 0.5, uav.rotor_max_thrust: 4}\n"
+                   << "parameters:\n  load.mass: {normal: [0, 1.6], relative: true}\n";
+  const Campaign c = load_campaign(f);
+  run_campaign(c, options(d / "out", 2));
+  int crashed = 0, error = 0, ok = 0;
+  for (const auto& r : read_records((d / "out").string(), c.fingerprint())) {
+    const double mass = std::stod(r.parameters[0].second);
+    if (mass <= 0.01) {
+      EXPECT_EQ(r.status, "error");
+      EXPECT_NE(r.reason.find("load.mass"), std::string::npos);
+    } else {
+      // above 2.53 kg the rotors saturate: it falls 0.2 m within 0.5 s above 3.8 kg
+      EXPECT_EQ(r.status, mass > 3.9 ? "crashed" : mass < 2.5 ? "ok" : r.status) << mass;
+    }
+    crashed += r.status == "crashed";
+    error += r.status == "error";
+    ok += r.status == "ok";
+  }
+  EXPECT_GT(crashed, 0);
+  EXPECT_GT(error, 0);
+  EXPECT_GT(ok, 0);
+  EXPECT_EQ(crashed + error + ok, 12);
+
+  // a worker that ends without a summary is recorded as crashed
+  ExecOptions broken = options(d / "broken", 2);
+  broken.exe = "/bin/false";
+  EXPECT_EQ(run_campaign(load_campaign(kDir + "small.yaml"), broken).recorded, 8);
+  for (const auto& r : read_records((d / "broken").string(), load_campaign(kDir + "small.yaml").fingerprint())) {
+    EXPECT_EQ(r.status, "crashed");
+    EXPECT_EQ(r.reason, "worker exited with status 1 without a summary");
+  }
+}
+
+TEST(CampaignRuns, ARunReplaysAloneFromItsIndex) {
+  const fs::path d = scratch("replay");
+  const Campaign c = load_campaign(kDir + "small.yaml");
+  ExecOptions o = options(d / "out", 2);
+  o.shard = 4;
+  o.shards = 8;  // run 3 only
+  run_campaign(c, o);
+  const auto recs = read_records((d / "out").string(), c.fingerprint());
+  ASSERT_EQ(recs.size(), 1u);
+  // the command line replay writes the run's scenario and runs it
+  const std::string cmd = std::string(CABLESIM_BINARY) + " campaign replay " + kDir + "small.yaml --run 3 --out " +
+                          (d / "again").string() + " --no-video 2> " + (d / "log.txt").string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << text(d / "log.txt");
+  EXPECT_EQ(text(d / "again" / "run.yaml"), text(fs::path(run_dir((d / "out").string(), 3)) / "run.yaml"));
+  std::map<std::string, double> replayed;
+  flatten_numbers(read_json_file((d / "again" / "summary.json").string()), "", replayed);
+  for (const auto& [k, v] : recs[0].metrics) {
+    if (is_timing_metric(k) || std::isnan(v)) continue;
+    EXPECT_EQ(replayed.at(k), v) << k;
+  }
+  EXPECT_EQ(text(d / "again" / "scenario.yaml"), text(fs::path(run_dir((d / "out").string(), 3)) / "scenario.yaml"));
+}
+
+TEST(Falsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
+  const fs::path d = scratch("falsify");
+  const Campaign c = load_campaign(kDir + "falsify_hover.yaml");
+  FalsifyOptions o;
+  o.out_dir = d.string();
+  o.exe = CABLESIM_BINARY;
+  o.jobs = 2;
+  const FalsifyReport rep = falsify(c, o);
+  ASSERT_GE(rep.search.best, 0);
+  EXPECT_LE(rep.search.evaluations(), c.search.budget);
+  const RunRecord& w = rep.search_runs[rep.search.best];
+  const double m = std::stod(w.parameters[0].second), f = std::stod(w.parameters[1].second);
+  // violated, inside the analytic region (falls before 0.49 s), near its worst corner
+  EXPECT_LT(rep.search.value(), 0);
+  EXPECT_EQ(w.status, "crashed");
+  EXPECT_LT(w.metric("simulated_time"), 0.49);
+  EXPECT_LT(f, (9.81 - 0.4 / (0.49 * 0.49)) * (4 + m) / 16);
+  const double v_star = 0.4 / 0.49, v_corner = std::sqrt(0.4 * (9.81 - 16 * 4.0 / (4 + 6.0)));
+  const double corner = (v_star - v_corner) / v_star;
+  EXPECT_LT(rep.search.value(), 0.7 * corner);
+  // random sampling had as many simulations
+  EXPECT_EQ(static_cast<int>(rep.random_runs.size()), rep.search.evaluations());
+  ASSERT_GE(rep.random_worst, 0);
+  std::printf("hover falsification: search margin %.4f at m = %.3f kg, f = %.3f N after %d simulations; "
+              "random margin %.4f; corner margin %.4f\n",
+              rep.search.value(), m, f, rep.search.evaluations(), rep.random_margins[rep.random_worst],
+              corner);
+  // the report and the worst case, which replays exactly
+  const JsonValue j = read_json_file((d / "falsify.json").string());
+  EXPECT_NEAR(j.find("search")->find("margin")->number, rep.search.value(), 1e-9);
+  EXPECT_EQ(j.find("random")->find("simulations")->number, rep.search.evaluations());
+  const std::string cmd = std::string(CABLESIM_BINARY) + " run " + (d / "worst_case.yaml").string() + " --out " +
+                          (d / "replay").string() + " --no-video 2> /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()) >> 8, 1);  // the run crashed
+  const JsonValue s = read_json_file((d / "replay" / "summary.json").string());
+  EXPECT_EQ(s.find("status")->string, "crashed");
+  EXPECT_EQ(s.find("simulated_time")->number, w.metric("simulated_time"));
+}
+
+}  // namespace
+}  // namespace cablesim::campaign
