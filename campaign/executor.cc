@@ -144,7 +144,9 @@ void nap() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
 
 void ExecOptions::validate() const {
   if (out_dir.empty()) throw std::invalid_argument("campaign: no output folder");
-  if (exe.empty() || access(exe.c_str(), X_OK) != 0) throw std::invalid_argument("campaign: cannot execute the worker binary '" + exe + "'");
+  if (exe.empty() || access(exe.c_str(), X_OK) != 0) {
+    throw std::invalid_argument("campaign: cannot execute the worker binary '" + exe + "'");
+  }
   if (jobs < 0) throw std::invalid_argument("campaign: jobs must be >= 0");
   if (shards < 1 || shard < 1 || shard > shards) throw std::invalid_argument("campaign: shard K/N needs 1 <= K <= N");
 }

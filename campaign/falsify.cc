@@ -70,12 +70,19 @@ FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
   Campaign fixed = c;
   fixed.seed_per_run = false;
   const fs::path out(opt.out_dir);
+  ExecOptions eo;  // the random sample's campaign, checked before any simulation
+  eo.out_dir = (out / "random").string();
+  eo.exe = opt.exe;
+  eo.jobs = opt.jobs;
+  eo.stop = opt.stop;
+  eo.validate();
   fs::remove_all(out / "search");
   fs::remove_all(out / "random");
   fs::create_directories(out);
 
   FalsifyReport rep;
   const std::string search_dir = (out / "search").string();
+  std::vector<std::vector<double>> points;  // of the search runs
   const Objective objective = [&](const std::vector<double>& x) {
     const RunPlan plan = plan_at(fixed, static_cast<int>(rep.search_runs.size()), x);
     auto r = execute_run(fixed, plan, run_dir(search_dir, plan.index), opt.exe, false, opt.stop);
@@ -84,20 +91,22 @@ FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
     r->metrics["margin"] = m;
     write_record(search_dir, *r);
     rep.search_runs.push_back(*r);
+    points.push_back(x);
     if (opt.on_run) opt.on_run("search", *r, m);
     return m;
   };
+  bool cut = false;
   try {
     rep.search = minimise(lo, hi, objective, c.search, opt.stop);
   } catch (const Interrupted&) {
-    rep.interrupted = true;
+    cut = true;
   }
-  rep.interrupted |= rep.search.stopped;
-  // the search's evaluations are the search runs, in order
-  if (rep.interrupted) {
+  rep.interrupted = cut || rep.search.stopped;
+  // a simulation cut short ends the search inside NLopt: its evaluations are the search runs
+  if (cut) {
     rep.search = SearchResult{};
     for (size_t k = 0; k < rep.search_runs.size(); ++k) {
-      rep.search.history.push_back({{}, rep.search_runs[k].metric("margin"), false});
+      rep.search.history.push_back({points[k], rep.search_runs[k].metric("margin"), false});
       if (rep.search.best < 0 || rep.search.history[k].value < rep.search.value()) rep.search.best = static_cast<int>(k);
     }
     rep.search.stopped = true;
@@ -108,11 +117,6 @@ FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
   if (n > 0 && !rep.interrupted) {
     Campaign rnd = fixed;
     rnd.runs = n;
-    ExecOptions eo;
-    eo.out_dir = (out / "random").string();
-    eo.exe = opt.exe;
-    eo.jobs = opt.jobs;
-    eo.stop = opt.stop;
     const auto outcome = run_campaign(rnd, eo);
     rep.interrupted = outcome.interrupted;
     rep.random_runs = read_records(eo.out_dir, rnd.fingerprint());

@@ -345,8 +345,9 @@ std::string campaign_json(const Campaign& c, const std::vector<RunRecord>& rs) {
   };
   j.num("solves", total("nmpc.solves"));
   j.begin("fallbacks").num("total", total("nmpc.fallbacks"));
-  j.num("runs_with_fallbacks",
-        static_cast<double>(std::count_if(rs.begin(), rs.end(), [](const RunRecord& r) { return r.metric("nmpc.fallbacks") > 0; })));
+  const auto with_fallbacks =
+      std::count_if(rs.begin(), rs.end(), [](const RunRecord& r) { return r.metric("nmpc.fallbacks") > 0; });
+  j.num("runs_with_fallbacks", static_cast<double>(with_fallbacks));
   j.end();
   distribution(j, "fallbacks_per_run", rs, "nmpc.fallbacks");
   j.begin("status_counts");

@@ -107,13 +107,17 @@ Parameter read_parameter(const Source& src, const YAML::Node& key_node, const YA
   const YAML::Mark m = key_node.Mark();
   p.line = m.line + 1;
   p.column = m.column + 1;
-  if (!spec.IsMap()) fail(src, spec, path, "expected a distribution: {uniform: [lo, hi]}, {normal: [mean, sd]}, {choice: [...]} or {grid: [...]}");
+  if (!spec.IsMap()) {
+    fail(src, spec, path,
+         "expected a distribution: {uniform: [lo, hi]}, {normal: [mean, sd]}, {choice: [...]} or {grid: [...]}");
+  }
   MapReader r(src, spec, path);
   for (const auto& kv : spec) {
     const std::string k = kv.first.Scalar();
     if (k != "uniform" && k != "normal" && k != "choice" && k != "grid" && k != "relative" && k != "within" &&
         k != "weights") {
-      fail(src, kv.first, r.path_of(k), "unknown key (a distribution takes uniform, normal, choice or grid, and relative, within, weights)");
+      fail(src, kv.first, r.path_of(k),
+           "unknown key (a distribution takes uniform, normal, choice or grid, and relative, within, weights)");
     }
   }
   int kinds = 0;
@@ -156,7 +160,8 @@ Parameter read_parameter(const Source& src, const YAML::Node& key_node, const YA
       for (int i = 0; i < count; ++i) p.values.push_back(format_number(from + (to - from) * i / (count - 1)));
     } else {
       if (!list.IsSequence() || list.size() == 0) {
-        fail(src, list, r.path_of(k), choice ? "expected a non-empty list of values" : "expected a non-empty list of values or {from, to, count}");
+        fail(src, list, r.path_of(k),
+             choice ? "expected a non-empty list of values" : "expected a non-empty list of values or {from, to, count}");
       }
       for (size_t i = 0; i < list.size(); ++i) p.values.push_back(value_text(list[i]));
     }
@@ -218,7 +223,6 @@ void read_falsify(MapReader& f, Campaign& c) {
         m.form = r.has("at_least") ? MarginSpec::Form::at_least : MarginSpec::Form::at_most;
         m.bound = r.number(r.has("at_least") ? "at_least" : "at_most", 0, -kBig, kBig);
       }
-      r.take(m.form == MarginSpec::Form::at_least ? "at_most" : "at_least");
       m.scale = r.number("scale", m.bound != 0 ? std::abs(m.bound) : 1.0, 0, kBig);
       if (!(m.scale > 0)) r.fail_at("scale", "must be positive");
       if (m.form == MarginSpec::Form::margin && r.has("scale")) r.fail_at("scale", "only at_least and at_most take a scale");
@@ -340,7 +344,9 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
       }
     }
     for (size_t j = 0; j < c.sets.size(); ++j) {
-      if (covers(c.sets[j].first, e.key) || covers(e.key, c.sets[j].first)) fail(src, nodes.set_keys[j], "set." + c.sets[j].first, std::string("the scenario is invalid: ") + e.what());
+      if (covers(c.sets[j].first, e.key) || covers(e.key, c.sets[j].first)) {
+        fail(src, nodes.set_keys[j], "set." + c.sets[j].first, std::string("the scenario is invalid: ") + e.what());
+      }
     }
     top.fail_at("scenario", std::string("the scenario is invalid: ") + e.what());
   };

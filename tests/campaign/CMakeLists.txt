@@ -5,3 +5,29 @@ cablesim_test(test_campaign_search SOURCES test_search.cc LIBS cablesim_campaign
 cablesim_test(test_campaign_runs SOURCES test_runs.cc LIBS cablesim_campaign)
 target_compile_definitions(test_campaign_runs PRIVATE CABLESIM_BINARY="$<TARGET_FILE:cablesim>")
 add_dependencies(test_campaign_runs cablesim)
+
+# the command line: a real SIGINT and a resume, shards merged, errors
+add_test(NAME campaign_cli_interrupt_resume COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/interrupt.sh $<TARGET_FILE:cablesim>
+         ${CMAKE_CURRENT_SOURCE_DIR}/small.yaml ${CMAKE_CURRENT_BINARY_DIR}/cli_interrupt)
+set_tests_properties(campaign_cli_interrupt_resume PROPERTIES PASS_REGULAR_EXPRESSION "resumed, same aggregate")
+
+set(_small ${CMAKE_CURRENT_SOURCE_DIR}/small.yaml)
+set(_out ${CMAKE_CURRENT_BINARY_DIR}/cli_shards)
+add_test(NAME campaign_cli_shards_merge COMMAND sh -c
+  "rm -rf ${_out} && $<TARGET_FILE:cablesim> campaign ${_small} --out ${_out}/1 --shard 1/2 2>/dev/null && \
+   $<TARGET_FILE:cablesim> campaign ${_small} --out ${_out}/2 --shard 2/2 2>/dev/null && \
+   $<TARGET_FILE:cablesim> campaign merge ${_small} --out ${_out}/all ${_out}/1 ${_out}/2 2>&1")
+set_tests_properties(campaign_cli_shards_merge PROPERTIES PASS_REGULAR_EXPRESSION "8 of 8 runs merged")
+
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml "scenario: ${CMAKE_CURRENT_SOURCE_DIR}/hover_base.yaml\nruns: 4\nparameters:\n  load.mass: {uniform: [1, 2], relativ: true}\n")
+add_test(NAME campaign_cli_bad_file COMMAND sh -c
+  "$<TARGET_FILE:cablesim> campaign ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml 2>&1; test $? -eq 3")
+set_tests_properties(campaign_cli_bad_file PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad_campaign.yaml:4:32: parameters.load.mass.relativ: unknown key")
+add_test(NAME campaign_cli_bad_usage COMMAND sh -c
+  "$<TARGET_FILE:cablesim> campaign ${_small} --shard 3/2 2>&1; test $? -eq 2")
+set_tests_properties(campaign_cli_bad_usage PROPERTIES PASS_REGULAR_EXPRESSION "--shard needs K/N")
+add_test(NAME campaign_cli_falsify_needs_uniform COMMAND sh -c
+  "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify 2>&1; test $? -eq 3")
+set_tests_properties(campaign_cli_falsify_needs_uniform PROPERTIES
+  PASS_REGULAR_EXPRESSION "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only")

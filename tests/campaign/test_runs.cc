@@ -158,7 +158,8 @@ TEST(CampaignRuns, CrashedAndInvalidRunsAreRecordedAndTheCampaignGoesOn) {
   // a heavy load on weak rotors falls on the floor (status crashed); a mass
   // of normal spread goes negative in some runs (status error, no worker)
   const std::string f = (d / "c.yaml").string();
-  std::ofstream(f) << "scenario: " << kDir << "hover_base.yaml\nruns: 12\nseed: 2\nset: {duration: 0.5, uav.rotor_max_thrust: 4}\n"
+  std::ofstream(f) << "scenario: " << kDir << "hover_base.yaml\nruns: 12\nseed: 2\n"
+                   << "set: {duration: 0.5, uav.rotor_max_thrust: 4}\n"
                    << "parameters:\n  load.mass: {normal: [0, 1.6], relative: true}\n";
   const Campaign c = load_campaign(f);
   run_campaign(c, options(d / "out", 2));
@@ -214,7 +215,7 @@ TEST(CampaignRuns, ARunReplaysAloneFromItsIndex) {
   EXPECT_EQ(text(d / "again" / "scenario.yaml"), text(fs::path(run_dir((d / "out").string(), 3)) / "scenario.yaml"));
 }
 
-TEST(Falsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
+TEST(CampaignFalsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
   const fs::path d = scratch("falsify");
   const Campaign c = load_campaign(kDir + "falsify_hover.yaml");
   FalsifyOptions o;

@@ -28,7 +28,7 @@ double distance_to_b(const std::vector<double>& x) {
 }
 const std::vector<double> kLo(3, 0.0), kHi(3, 1.0);
 
-TEST(Search, FindsTheViolatingRegionOfAToyMargin) {
+TEST(CampaignSearch, FindsTheViolatingRegionOfAToyMargin) {
   SearchOptions o;
   o.budget = 60;
   const SearchResult s = minimise(kLo, kHi, toy_margin, o);
@@ -58,7 +58,7 @@ TEST(Search, FindsTheViolatingRegionOfAToyMargin) {
               s.evaluations(), s.global_evaluations, s.local_evaluations, r.value());
 }
 
-TEST(Search, IsDeterministic) {
+TEST(CampaignSearch, IsDeterministic) {
   SearchOptions o;
   o.budget = 30;
   o.global = "GN_CRS2_LM";  // stochastic: seeded
@@ -70,7 +70,7 @@ TEST(Search, IsDeterministic) {
   EXPECT_NE(random_search(kLo, kHi, toy_margin, 1, 5).history[0].x, r1.history[0].x);
 }
 
-TEST(Search, StopsBelowAThreshold) {
+TEST(CampaignSearch, StopsBelowAThreshold) {
   SearchOptions o;
   o.budget = 200;
   o.stop_below = -0.1;
@@ -81,7 +81,7 @@ TEST(Search, StopsBelowAThreshold) {
   EXPECT_LT(s.evaluations(), o.budget);
 }
 
-TEST(Search, EveryAlgorithmReachesTheMinimumOfABowl) {
+TEST(CampaignSearch, EveryAlgorithmReachesTheMinimumOfABowl) {
   const std::vector<double> lo = {-1, -1}, hi = {2, 2};
   const auto bowl = [](const std::vector<double>& x) { return sq(x[0] - 1.3) + sq(x[1] + 0.4) - 0.01; };
   for (const char* g : {"GN_DIRECT", "GN_DIRECT_L", "GN_DIRECT_L_RAND", "GN_CRS2_LM", "GN_ISRES", "GN_ESCH"}) {
@@ -98,7 +98,7 @@ TEST(Search, EveryAlgorithmReachesTheMinimumOfABowl) {
   }
 }
 
-TEST(Search, RejectsBadOptionsAndObjectives) {
+TEST(CampaignSearch, RejectsBadOptionsAndObjectives) {
   SearchOptions o;
   o.global = "LN_SBPLX";
   EXPECT_THROW(o.validate(), std::invalid_argument);
@@ -122,7 +122,7 @@ TEST(Search, RejectsBadOptionsAndObjectives) {
   EXPECT_EQ(calls, 3);
 }
 
-TEST(Search, EndsWhenStopped) {
+TEST(CampaignSearch, EndsWhenStopped) {
   std::atomic<bool> stop{false};
   int calls = 0;
   const auto f = [&](const std::vector<double>& x) {

@@ -44,7 +44,7 @@ std::string load_error(const std::string& path, const std::vector<std::string>& 
   return "no error";
 }
 
-TEST(Json, ParsesNestedValuesInOrder) {
+TEST(CampaignJson, ParsesNestedValuesInOrder) {
   const JsonValue v = parse_json(R"({"a": {"b": [1, -2.5e3, true, null]}, "s": "x\"\u00e9\n", "z": false})", "t");
   ASSERT_EQ(v.type, JsonValue::Type::object);
   EXPECT_EQ(v.keys, (std::vector<std::string>{"a", "s", "z"}));
@@ -59,7 +59,7 @@ TEST(Json, ParsesNestedValuesInOrder) {
   EXPECT_EQ(flat.count("s"), 0u);
 }
 
-TEST(Json, IsStrictAndNamesLineAndColumn) {
+TEST(CampaignJson, IsStrictAndNamesLineAndColumn) {
   auto error = [](const std::string& text) {
     try {
       parse_json(text, "f.json");
@@ -98,6 +98,16 @@ TEST(CampaignFile, LoadsEveryDistribution) {
   EXPECT_NE(c.fingerprint(), load_campaign(kDir + "small.yaml", {"seed=12"}).fingerprint());
 }
 
+TEST(CampaignFile, ShippedCampaignsLoad) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(CABLESIM_SOURCE_DIR) + "/campaigns")) {
+    if (e.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW(load_campaign(e.path().string())) << e.path();
+    ++n;
+  }
+  EXPECT_GE(n, 2);
+}
+
 TEST(CampaignFile, RelativeBaseComesFromDefaultsToo) {
   const fs::path d = scratch("relative");
   // the base file does not give physics.timestep: its default (1 ms) is the base
@@ -112,14 +122,16 @@ TEST(CampaignFile, RelativeBaseComesFromDefaultsToo) {
         try {
           load_campaign(g);
         } catch (const scenario::ScenarioError& e) {
-          EXPECT_EQ(std::string(e.what()).rfind(g + ":4:3: parameters.uavs[1].cable_length: the scenario is invalid: --set:1:1: uavs[1]: no such list element", 0), 0u) << e.what();
+          const std::string expected = g + ":4:3: parameters.uavs[1].cable_length: the scenario is invalid: " +
+                                       "--set:1:1: uavs[1]: no such list element";
+          EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
           throw;
         }
       },
       scenario::ScenarioError);
 }
 
-TEST(Sampling, IsAPureFunctionOfSeedAndRun) {
+TEST(CampaignSampling, IsAPureFunctionOfSeedAndRun) {
   const Campaign c = load_campaign(kDir + "small.yaml");
   std::set<unsigned> seeds;
   int rigid = 0;
@@ -151,7 +163,7 @@ TEST(Sampling, IsAPureFunctionOfSeedAndRun) {
   EXPECT_NE(plan_run(c, 3).values[0], plan_run(other, 3).values[0]);
 }
 
-TEST(Sampling, GridsEnumerateEveryCombination) {
+TEST(CampaignSampling, GridsEnumerateEveryCombination) {
   const fs::path d = scratch("grid");
   const std::string f = write_campaign(
       d, "runs: 12\nparameters:\n  load.mass: {grid: {from: 1, to: 3, count: 3}}\n  uav.mass: {grid: [0.9, 1.1]}\n");
@@ -165,7 +177,7 @@ TEST(Sampling, GridsEnumerateEveryCombination) {
   EXPECT_EQ(plan_run(c, 7).values, plan_run(c, 1).values);
 }
 
-TEST(Sampling, RunYamlLoadsToExactlyTheRunsScenario) {
+TEST(CampaignSampling, RunYamlLoadsToExactlyTheRunsScenario) {
   const Campaign c = load_campaign(kDir + "small.yaml");
   for (int k = 0; k < 8; ++k) {
     const RunPlan p = plan_run(c, k);
@@ -176,7 +188,7 @@ TEST(Sampling, RunYamlLoadsToExactlyTheRunsScenario) {
   }
 }
 
-TEST(Sampling, PlanAtTakesChosenDraws) {
+TEST(CampaignSampling, PlanAtTakesChosenDraws) {
   const Campaign c = load_campaign(kDir + "falsify_hover.yaml");
   const RunPlan p = plan_at(c, 4, {5.5, 4.25});
   EXPECT_EQ(p.values, (std::vector<std::string>{"5.5", "4.25"}));
@@ -196,7 +208,8 @@ TEST(CampaignFile, ErrorsNameFileLineColumnAndKey) {
       {"runs: 8\nparameters:\n  load.mass: {unifrom: [1, 2]}\n", ":4:15: parameters.load.mass.unifrom: unknown key"},
       {"runs: 8\nparameters:\n  load.mass: {uniform: [1, 2], normal: [1, 2]}\n",
        ":4:24: parameters.load.mass.uniform: needs exactly one of uniform, normal, choice, grid"},
-      {"runs: 8\nparameters:\n  load.mass: {uniform: [2, 1]}\n", ":4:24: parameters.load.mass.uniform: needs [lo, hi] with lo <= hi"},
+      {"runs: 8\nparameters:\n  load.mass: {uniform: [2, 1]}\n",
+       ":4:24: parameters.load.mass.uniform: needs [lo, hi] with lo <= hi"},
       {"runs: 8\nparameters:\n  load.mass: {uniform: [1]}\n", ":4:24: parameters.load.mass.uniform: expected a list of 2 numbers"},
       {"runs: 8\nparameters:\n  load.mass: {normal: [1, 0.1], within: [5, 6]}\n",
        ":4:41: parameters.load.mass.within: holds less than 0.1 % of the distribution"},
@@ -210,7 +223,8 @@ TEST(CampaignFile, ErrorsNameFileLineColumnAndKey) {
        ":4:3: parameters.load.mass: at load.mass = -1 the scenario is invalid: "},
       {"runs: 8\nset:\n  load.mass: -3\n", ":4:3: set.load.mass: the scenario is invalid: "},
       {"runs: 8\nset:\n  seed: 3\n", ":4:3: set.seed: the campaign derives each run's seed from its own seed"},
-      {"runs: 8\nset: {load.mass: 3}\nparameters:\n  load.mass: {uniform: [1, 2]}\n", ":5:3: parameters.load.mass: is also fixed in set"},
+      {"runs: 8\nset: {load.mass: 3}\nparameters:\n  load.mass: {uniform: [1, 2]}\n",
+       ":5:3: parameters.load.mass: is also fixed in set"},
       {"runs: 7\nparameters:\n  load.mass: {grid: [1, 2]}\n", ":2:7: runs: must be a multiple of the number of grid points (2)"},
       {"runs: 8\nfalsify: {global: GN_NOPE}\n", ":3:19: falsify.global: global algorithm 'GN_NOPE' is not one of "},
       {"runs: 8\nfalsify: {margin: {metric: x, at_least: 1, at_most: 2}}\n",
@@ -260,7 +274,7 @@ RunRecord synthetic(int run, const std::string& status, double margin, bool tens
   return r;
 }
 
-TEST(Results, RecordsRoundTrip) {
+TEST(CampaignResults, RecordsRoundTrip) {
   RunRecord r = synthetic(3, "crashed", -0.25, true, 0.1);
   r.reason = "'uav0' hit the floor, \"badly\"";
   r.metrics["nan"] = NAN;
@@ -274,7 +288,7 @@ TEST(Results, RecordsRoundTrip) {
   EXPECT_THROW(parse_record(bad, "r.json"), std::runtime_error);
 }
 
-TEST(Results, WilsonAndPercentiles) {
+TEST(CampaignResults, WilsonAndPercentiles) {
   const Interval a = wilson95(0, 10), b = wilson95(5, 10), c = wilson95(10, 10);
   EXPECT_NEAR(a.low, 0.0, 1e-12);
   EXPECT_NEAR(a.high, 0.27753, 1e-5);
@@ -290,7 +304,7 @@ TEST(Results, WilsonAndPercentiles) {
   EXPECT_TRUE(std::isnan(percentile({}, 0.5)));
 }
 
-TEST(Results, AggregateOfFullSummaries) {
+TEST(CampaignResults, AggregateOfFullSummaries) {
   Campaign c = load_campaign(kDir + "small.yaml");
   c.runs = 6;
   std::vector<RunRecord> rs;
@@ -330,7 +344,7 @@ TEST(Results, AggregateOfFullSummaries) {
   EXPECT_GT(text.find("\"timing\""), text.find("\"nmpc\""));
 }
 
-TEST(Results, TablesDoNotDependOnCompletionOrder) {
+TEST(CampaignResults, TablesDoNotDependOnCompletionOrder) {
   Campaign c = load_campaign(kDir + "small.yaml");
   const fs::path a = scratch("order_a"), b = scratch("order_b");
   std::vector<RunRecord> rs;
@@ -349,7 +363,7 @@ TEST(Results, TablesDoNotDependOnCompletionOrder) {
   EXPECT_EQ(text(a / "results.csv").substr(0, 46), "run,seed,status,load.mass,wall_time,tracking.p");
 }
 
-TEST(Results, MergeChecksFingerprintsAndConflicts) {
+TEST(CampaignResults, MergeChecksFingerprintsAndConflicts) {
   const Campaign c = load_campaign(kDir + "small.yaml");
   const fs::path s1 = scratch("merge1"), s2 = scratch("merge2"), out = scratch("merge_out"), whole = scratch("merge_whole");
   for (int k = 0; k < 8; ++k) {
