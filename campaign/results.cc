@@ -123,6 +123,14 @@ void worst(sim::Json& j, const std::string& key, const std::vector<RunRecord>& r
   j.begin(key).str("metric", metric).num("value", best).num("run", run).end();
 }
 
+// control characters other than newlines would make the record unreadable
+std::string printable(std::string s) {
+  for (char& ch : s) {
+    if (static_cast<unsigned char>(ch) < 0x20 && ch != '\n') ch = ' ';
+  }
+  return s;
+}
+
 // the text of a record without its machine-dependent metrics
 std::string comparable(RunRecord r) {
   std::erase_if(r.metrics, [](const auto& kv) { return is_timing_metric(kv.first); });
@@ -139,11 +147,11 @@ double RunRecord::metric(const std::string& name) const {
 std::string record_json(const RunRecord& r) {
   sim::Json j;
   j.begin().num("run", r.run).num("seed", r.seed).str("fingerprint", r.fingerprint);
-  j.str("status", r.status).str("reason", r.reason);
+  j.str("status", r.status).str("reason", printable(r.reason));
   j.begin("parameters");
-  for (const auto& [k, v] : r.parameters) j.str(k, v);
+  for (const auto& [k, v] : r.parameters) j.str(printable(k), printable(v));
   j.end().begin("metrics");
-  for (const auto& [k, v] : r.metrics) j.num(k, v);
+  for (const auto& [k, v] : r.metrics) j.num(printable(k), v);
   j.end().end();
   return j.text();
 }

@@ -286,6 +286,9 @@ TEST(CampaignResults, RecordsRoundTrip) {
   std::string bad = record_json(r);
   bad.replace(bad.find("crashed"), 7, "melted");
   EXPECT_THROW(parse_record(bad, "r.json"), std::runtime_error);
+  // control characters in a reason (a worker's log line) keep the record readable
+  r.reason = "a\tb\x1b[0m\nc";
+  EXPECT_EQ(parse_record(record_json(r), "r.json").reason, "a b [0m\nc");
 }
 
 TEST(CampaignResults, WilsonAndPercentiles) {
