@@ -1,6 +1,6 @@
 // campaign runs in worker processes: each run is
 //   cablesim run OUT/runs/run-NNNNNN/run.yaml --out OUT/runs/run-NNNNNN --no-video
-// in its own process, so a crash or a hang ends only that run. a worker killed
+// in its own process, so a crash ends only that run. a worker killed
 // by a signal, or ending without a summary, is recorded as crashed; a run
 // whose scenario does not load is recorded as error without a worker; an
 // interrupted run is never recorded (a restart runs it again).
