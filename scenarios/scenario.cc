@@ -32,6 +32,13 @@ Arr4 unit_quaternion(MapReader& r, const std::string& key, const Arr4& def) {
   return q;
 }
 
+// principal moments of a physical rigid body
+void check_triangle(MapReader& r, const std::string& key, const Arr3& j) {
+  if (j[0] + j[1] < j[2] - 1e-12 || j[1] + j[2] < j[0] - 1e-12 || j[0] + j[2] < j[1] - 1e-12) {
+    r.fail_at(key, "principal moments violate the triangle inequality");
+  }
+}
+
 void read_uav_fields(MapReader& r, UavSpec& u) {
   u.mass = r.number("mass", u.mass, 0.05, 100);
   u.inertia = r.vec3("inertia", u.inertia, 1e-6, 100);
@@ -75,10 +82,7 @@ LoadSpec read_load(MapReader& r) {
     def = {0.1 * m * x * x, 0.1 * m * x * x, 0.1 * m * x * x};
   }
   l.inertia = r.vec3("inertia", def, 1e-6, 1e5);
-  const auto& j = l.inertia;
-  if (j[0] + j[1] < j[2] - 1e-12 || j[1] + j[2] < j[0] - 1e-12 || j[0] + j[2] < j[1] - 1e-12) {
-    r.fail_at("inertia", "principal moments violate the triangle inequality");
-  }
+  check_triangle(r, "inertia", l.inertia);
   l.com_offset = r.vec3("com_offset", l.com_offset, -50, 50);
   l.position = r.vec3("position", l.position, -1e4, 1e4);
   l.quaternion = unit_quaternion(r, "quaternion", l.quaternion);
@@ -294,6 +298,61 @@ void read_bounds(MapReader& r, const std::string& key, double& lo, double& hi, d
   hi = v[1];
 }
 
+// a list of exactly one entry per UAV under key, each read by item(node, path)
+template <class F>
+void per_uav(MapReader& r, const std::string& key, size_t n, F&& item) {
+  const YAML::Node list = r.take(key);
+  const std::string path = r.path_of(key);
+  if (!list.IsSequence() || list.size() != n) {
+    fail(r.source(), list, path, "expected a list of one entry per UAV (" + std::to_string(n) + ")");
+  }
+  for (size_t i = 0; i < n; ++i) item(list[i], path + "[" + std::to_string(i) + "]");
+}
+
+// nmpc.model: the NMPC's nominal values where they differ from the truth
+void read_model_overrides(MapReader& r, Scenario& s) {
+  ModelOverrides& o = s.nmpc.model;
+  const size_t n = s.uavs.size();
+  for (const auto& [a, b] : {std::pair{"load_mass", "load_mass_scale"}, std::pair{"load_inertia", "load_inertia_scale"},
+                             std::pair{"cable_length", "cable_length_scale"}}) {
+    if (r.has(a) && r.has(b)) r.fail_at(b, std::string("give either ") + a + " or " + b + ", not both");
+  }
+  auto opt_number = [&](const char* key, std::optional<double>& out, double lo, double hi) {
+    if (r.has(key)) out = r.number(key, 0, lo, hi);
+    else r.take(key);
+  };
+  opt_number("load_mass", o.load_mass, 0.01, 1e4);
+  opt_number("load_mass_scale", o.load_mass_scale, 0.1, 10);
+  opt_number("load_inertia_scale", o.load_inertia_scale, 0.1, 10);
+  opt_number("cable_length_scale", o.cable_length_scale, 0.5, 2);
+  if (r.has("load_inertia")) {
+    o.load_inertia = r.vec3("load_inertia", {}, 1e-6, 1e5);
+    check_triangle(r, "load_inertia", *o.load_inertia);
+  } else {
+    r.take("load_inertia");
+  }
+  if (r.has("com_offset")) o.com_offset = r.vec3("com_offset", {}, -50, 50);
+  else r.take("com_offset");
+  if (r.has("cable_length")) {
+    const auto v = as_numbers(r.source(), r.take("cable_length"), r.path_of("cable_length"), n, 0.05, 100);
+    o.cable_length.assign(v.begin(), v.end());
+  } else {
+    r.take("cable_length");
+  }
+  if (r.has("attach")) {
+    per_uav(r, "attach", n, [&](const YAML::Node& node, const std::string& path) {
+      const auto v = as_numbers(r.source(), node, path, 3, -100, 100);
+      o.attach.push_back({v[0], v[1], v[2]});
+    });
+  } else {
+    r.take("attach");
+  }
+  if (o.any() && s.controller != ControllerKind::nmpc) {
+    fail(r.source(), r.node(), r.path(), "the hover controller has no NMPC model to change");
+  }
+  r.finish();
+}
+
 void read_nmpc(MapReader& r, Scenario& s) {
   NmpcSpec& spec = s.nmpc;
   nmpc::NmpcParams& p = spec.params;
@@ -359,17 +418,30 @@ void read_nmpc(MapReader& r, Scenario& s) {
     o.fallback_steps = so.integer("fallback_steps", o.fallback_steps, 0, 1000);
     so.finish();
   }
-  // the NMPC's model is the simulated truth (stress tests may change it)
+  // the NMPC's model: the simulated truth, with the mismatch of nmpc.model
+  {
+    MapReader mr(r.source(), r.take("model"), r.path_of("model"));
+    read_model_overrides(mr, s);
+  }
+  const ModelOverrides& o = spec.model;
   auto& m = p.model;
-  m.load_mass = s.load.mass;
-  m.load_inertia = Vec3(s.load.inertia[0], s.load.inertia[1], s.load.inertia[2]).asDiagonal();
+  m.load_mass = o.load_mass ? *o.load_mass : s.load.mass * o.load_mass_scale.value_or(1.0);
+  Arr3 j = s.load.inertia;
+  for (double& c : j) c *= o.load_inertia_scale.value_or(1.0);
+  if (o.load_inertia) j = *o.load_inertia;
+  m.load_inertia = Vec3(j[0], j[1], j[2]).asDiagonal();
+  spec.com_offset = o.com_offset.value_or(s.load.com_offset);
+  spec.attach.clear();
   m.attach.clear();
   m.cable_length.clear();
   m.uav_mass.clear();
-  for (const auto& u : s.uavs) {
-    m.attach.emplace_back(u.attach[0] - s.load.com_offset[0], u.attach[1] - s.load.com_offset[1],
-                          u.attach[2] - s.load.com_offset[2]);
-    m.cable_length.push_back(u.cable_length);
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
+    const auto& u = s.uavs[i];
+    const Arr3 a = o.attach.empty() ? u.attach : o.attach[i];
+    spec.attach.push_back(a);
+    m.attach.emplace_back(a[0] - spec.com_offset[0], a[1] - spec.com_offset[1], a[2] - spec.com_offset[2]);
+    m.cable_length.push_back(o.cable_length.empty() ? u.cable_length * o.cable_length_scale.value_or(1.0)
+                                                    : o.cable_length[i]);
     m.uav_mass.push_back(u.mass);
   }
   validated(r, [&] { p.validate(); });
@@ -425,6 +497,211 @@ void read_video(MapReader& r, Scenario& s) {
   v.crf = r.integer("crf", v.crf, 0, 51);
   v.preset = r.text("preset", v.preset);
   validated(r, [&] { v.validate(); });
+  r.finish();
+}
+
+// ---- disturbances
+
+// a required index into [0, count)
+int read_index(MapReader& r, const std::string& key, int count, const std::string& what) {
+  if (!r.has(key)) r.fail_at(key, "required key is missing");
+  const int v = r.integer(key, 0, -1000000, 1000000);
+  if (v < 0 || v >= count) {
+    r.fail_at(key, what + " " + std::to_string(v) + " does not exist (0 to " + std::to_string(count - 1) + ")");
+  }
+  return v;
+}
+
+// a number for every component, or a list of 3
+Arr3 vec3_or_number(MapReader& r, const std::string& key, double lo, double hi) {
+  if (r.has(key) && r.node()[key].IsScalar()) {
+    const double v = r.number(key, 0, lo, hi);
+    return {v, v, v};
+  }
+  return r.vec3(key, {0, 0, 0}, lo, hi);
+}
+
+// the start of an event: within the run, else it would never happen
+double event_start(MapReader& r, const Scenario& s) {
+  const double t = r.required_number("start", 0, 3600);
+  if (t >= s.duration) {
+    std::ostringstream o;
+    o << "starts at " << t << " s, not before the end of the run (duration " << s.duration << " s)";
+    r.fail_at("start", o.str());
+  }
+  return t;
+}
+
+// a list of maps (absent or null: empty), each read by item(reader)
+template <class F>
+void each_entry(MapReader& r, const std::string& key, F&& item) {
+  const YAML::Node list = r.take(key);
+  if (!list.IsDefined() || list.IsNull()) return;
+  const std::string path = r.path_of(key);
+  if (!list.IsSequence()) fail(r.source(), list, path, "expected a list");
+  for (size_t i = 0; i < list.size(); ++i) {
+    MapReader e(r.source(), list[i], path + "[" + std::to_string(i) + "]");
+    item(e);
+    e.finish();
+  }
+}
+
+void read_actuators(MapReader& r, const Scenario& s, ActuatorDisturbances& a) {
+  const int n = static_cast<int>(s.uavs.size());
+  each_entry(r, "loss_of_effectiveness", [&](MapReader& e) {
+    RotorLoss l;
+    l.uav = read_index(e, "uav", n, "UAV");
+    if (!e.has("rotors")) e.fail_at("rotors", "required key is missing (a list of rotor indices 0 to 3)");
+    const YAML::Node rotors = e.take("rotors");
+    if (!rotors.IsSequence() || rotors.size() == 0) e.fail_at("rotors", "expected a non-empty list of rotor indices 0 to 3");
+    const auto v = as_numbers(e.source(), rotors, e.path_of("rotors"), rotors.size(), -1e6, 1e6);
+    for (size_t k = 0; k < v.size(); ++k) {
+      const std::string path = e.path_of("rotors") + "[" + std::to_string(k) + "]";
+      if (v[k] != std::floor(v[k]) || v[k] < 0 || v[k] > 3) {
+        fail(e.source(), rotors[k], path, "rotor " + rotors[k].Scalar() + " does not exist (0 to 3)");
+      }
+      const int rotor = static_cast<int>(v[k]);
+      for (int q : l.rotors) {
+        if (q == rotor) fail(e.source(), rotors[k], path, "rotor " + std::to_string(rotor) + " is listed twice");
+      }
+      for (const auto& other : a.loss_of_effectiveness) {
+        for (int q : other.rotors) {
+          if (other.uav == l.uav && q == rotor) {
+            fail(e.source(), rotors[k], path,
+                 "rotor " + std::to_string(rotor) + " of UAV " + std::to_string(l.uav) +
+                     " already has a loss of effectiveness");
+          }
+        }
+      }
+      l.rotors.push_back(rotor);
+    }
+    l.effectiveness = e.required_number("effectiveness", 0, 1);
+    l.start = event_start(e, s);
+    a.loss_of_effectiveness.push_back(l);
+  });
+  each_entry(r, "dropout", [&](MapReader& e) {
+    Dropout d;
+    d.uav = read_index(e, "uav", n, "UAV");
+    d.start = event_start(e, s);
+    d.duration = e.required_number("duration", 0, 3600);
+    if (d.duration < s.physics.timestep) {
+      e.fail_at("duration", "shorter than one physics timestep: the dropout could fall between two steps");
+    }
+    a.dropout.push_back(d);
+  });
+  r.finish();
+}
+
+void read_aerodynamics(MapReader& r, const Scenario& s, AeroDisturbances& a) {
+  const double dt = s.physics.timestep;
+  a.density = r.number("density", a.density, 0, 2000);
+  a.viscosity = r.number("viscosity", a.viscosity, 0, 1);
+  a.wind = r.vec3("wind", a.wind, -100, 100);
+  each_entry(r, "gusts", [&](MapReader& e) {
+    Gust g;
+    g.start = event_start(e, s);
+    g.duration = e.required_number("duration", 0, 60);
+    if (g.duration < 2 * dt) e.fail_at("duration", "a gust needs at least two physics timesteps");
+    if (g.start + g.duration > s.duration + 1e-9) {
+      std::ostringstream o;
+      o << "the gust ends at " << g.start + g.duration << " s, after the end of the run (" << s.duration << " s)";
+      e.fail_at("duration", o.str());
+    }
+    if (!e.has("amplitude")) e.fail_at("amplitude", "required key is missing");
+    g.amplitude = e.vec3("amplitude", g.amplitude, -100, 100);
+    if (norm3(g.amplitude) == 0) e.fail_at("amplitude", "a gust of zero amplitude");
+    a.gusts.push_back(g);
+  });
+  if (r.has("turbulence")) {
+    MapReader t(r.source(), r.take("turbulence"), r.path_of("turbulence"));
+    Turbulence& tb = a.turbulence;
+    tb.enabled = true;
+    for (const char* key : {"intensity", "length_scale", "airspeed"}) {
+      if (!t.has(key)) t.fail_at(key, "required key is missing");
+    }
+    tb.intensity = vec3_or_number(t, "intensity", 0, 50);
+    if (norm3(tb.intensity) == 0) t.fail_at("intensity", "all zero: omit turbulence instead");
+    tb.length_scale = vec3_or_number(t, "length_scale", 0.1, 1e4);
+    tb.airspeed = t.number("airspeed", 0, 0.1, 200);
+    for (int k = 0; k < 3; ++k) {
+      if (tb.intensity[k] > 0 && tb.length_scale[k] / tb.airspeed < dt) {
+        std::ostringstream o;
+        o << "correlation time length_scale / airspeed = " << tb.length_scale[k] / tb.airspeed
+          << " s is shorter than the physics timestep (" << dt << " s)";
+        t.fail_at("length_scale", o.str());
+      }
+    }
+    t.finish();
+  } else {
+    r.take("turbulence");
+  }
+  // MuJoCo's wind acts only through the fluid forces
+  if (a.density == 0 && a.viscosity == 0) {
+    const char* why = "wind acts only through the fluid forces: set density (air: 1.2 kg/m^3) or viscosity";
+    if (norm3(a.wind) > 0) r.fail_at("wind", why);
+    if (!a.gusts.empty()) r.fail_at("gusts", why);
+    if (a.turbulence.enabled) r.fail_at("turbulence", why);
+  }
+  r.finish();
+}
+
+void read_sensing(MapReader& r, const Scenario& s, SensingDisturbances& sn) {
+  sn.delay = r.number("delay", sn.delay, 0, 1);
+  if (sn.delay > 0 && std::lround(sn.delay / s.physics.timestep) == 0) {
+    r.fail_at("delay", "shorter than half a physics timestep: it would round to no delay");
+  }
+  MapReader nr(r.source(), r.take("noise"), r.path_of("noise"));
+  if (nr.node().IsMap()) {
+    std::string names;
+    for (int k = 0; k < kMeasuredStates; ++k) names += std::string(k ? ", " : "") + measured_state_name(MeasuredState(k));
+    for (const auto& kv : nr.node()) {
+      bool known = false;
+      for (int k = 0; k < kMeasuredStates; ++k) known |= kv.first.Scalar() == measured_state_name(MeasuredState(k));
+      if (!known) fail(r.source(), kv.first, nr.path_of(kv.first.Scalar()), "no such measured state (" + names + ")");
+    }
+  }
+  for (int k = 0; k < kMeasuredStates; ++k) {
+    const MeasuredState m = MeasuredState(k);
+    const char* key = measured_state_name(m);
+    MapReader e(r.source(), nr.take(key), nr.path_of(key));
+    // angles (rad) at most pi; other states within 1e3 of their unit
+    const bool angle = m == MeasuredState::load_q || m == MeasuredState::uav_q || m == MeasuredState::cable_s;
+    const double lim = angle ? kPi : 1e3;
+    sn.noise[k].bias = vec3_or_number(e, "bias", -lim, lim);
+    sn.noise[k].sigma = vec3_or_number(e, "std", 0, lim);
+    e.finish();
+  }
+  nr.finish();
+  r.finish();
+}
+
+void read_disturbances(MapReader& r, Scenario& s) {
+  Disturbances& d = s.disturbances;
+  {
+    MapReader a(r.source(), r.take("actuators"), r.path_of("actuators"));
+    read_actuators(a, s, d.actuators);
+  }
+  {
+    MapReader a(r.source(), r.take("aerodynamics"), r.path_of("aerodynamics"));
+    read_aerodynamics(a, s, d.aerodynamics);
+  }
+  const bool hover = s.controller == ControllerKind::hover;
+  {
+    MapReader a(r.source(), r.take("sensing"), r.path_of("sensing"));
+    read_sensing(a, s, d.sensing);
+    bool noisy = d.sensing.delay > 0;
+    for (const auto& ns : d.sensing.noise) noisy |= ns.any();
+    if (hover && noisy) fail(r.source(), a.node(), a.path(), "the hover controller measures nothing: sensing would be ignored");
+  }
+  {
+    MapReader a(r.source(), r.take("computation"), r.path_of("computation"));
+    d.computation.skip_probability = a.number("skip_probability", 0, 0, 1);
+    if (d.computation.skip_probability >= 1) a.fail_at("skip_probability", "must be below 1 (1 would never update the plan)");
+    if (hover && d.computation.skip_probability > 0) {
+      a.fail_at("skip_probability", "the hover controller has no NMPC updates to skip");
+    }
+    a.finish();
+  }
   r.finish();
 }
 
@@ -494,6 +771,10 @@ Scenario parse(const YAML::Node& root, Source& src) {
     read_inner_loop(r, s);
   }
   {
+    MapReader r(src, top.take("disturbances"), "disturbances");
+    read_disturbances(r, s);
+  }
+  {
     MapReader r(src, top.take("video"), "video");
     read_video(r, s);
   }
@@ -545,6 +826,34 @@ Scenario load_node(YAML::Node root, const std::string& file, const std::vector<s
 
 }  // namespace
 
+bool ModelOverrides::any() const {
+  return load_mass || load_mass_scale || load_inertia || load_inertia_scale || com_offset || !cable_length.empty() ||
+         cable_length_scale || !attach.empty();
+}
+
+const char* measured_state_name(MeasuredState m) {
+  static const char* names[kMeasuredStates] = {"load_p",     "load_v",  "load_q",  "load_omega",
+                                               "cable_s",    "cable_r", "cable_rdot", "uav_p",
+                                               "uav_v",      "uav_q",   "uav_omega"};
+  const int k = static_cast<int>(m);
+  return k >= 0 && k < kMeasuredStates ? names[k] : "unknown";
+}
+
+bool NoiseSpec::any() const {
+  for (int k = 0; k < 3; ++k) {
+    if (bias[k] != 0 || sigma[k] != 0) return true;
+  }
+  return false;
+}
+
+bool Disturbances::any() const {
+  bool noisy = sensing.delay > 0;
+  for (const auto& n : sensing.noise) noisy |= n.any();
+  const auto& a = aerodynamics;
+  return noisy || !actuators.loss_of_effectiveness.empty() || !actuators.dropout.empty() || a.density > 0 ||
+         a.viscosity > 0 || !a.gusts.empty() || a.turbulence.enabled || computation.skip_probability > 0;
+}
+
 std::vector<Arr3> initial_attach_positions(const Scenario& s) {
   std::vector<Arr3> out;
   for (const auto& u : s.uavs) {
@@ -577,6 +886,73 @@ Scenario load_file(const std::string& path, const std::vector<std::string>& over
   buf << in.rdbuf();
   return load_node(parse_yaml(buf.str(), path), path, overrides);
 }
+
+namespace {
+
+void emit_vec(YAML::Emitter& e, const Arr3& a) {
+  e << YAML::Flow << YAML::BeginSeq << a[0] << a[1] << a[2] << YAML::EndSeq;
+}
+
+// every disturbance, its defaults filled in (noise only where it is on)
+void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
+  e << YAML::Key << "disturbances" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "actuators" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "loss_of_effectiveness" << YAML::Value << YAML::BeginSeq;
+  for (const auto& l : d.actuators.loss_of_effectiveness) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "uav" << YAML::Value << l.uav << YAML::Key << "rotors"
+      << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (int r : l.rotors) e << r;
+    e << YAML::EndSeq << YAML::Key << "effectiveness" << YAML::Value << l.effectiveness << YAML::Key << "start"
+      << YAML::Value << l.start << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  e << YAML::Key << "dropout" << YAML::Value << YAML::BeginSeq;
+  for (const auto& o : d.actuators.dropout) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "uav" << YAML::Value << o.uav << YAML::Key << "start"
+      << YAML::Value << o.start << YAML::Key << "duration" << YAML::Value << o.duration << YAML::EndMap;
+  }
+  e << YAML::EndSeq << YAML::EndMap;
+  const auto& a = d.aerodynamics;
+  e << YAML::Key << "aerodynamics" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "density" << YAML::Value << a.density << YAML::Key << "viscosity" << YAML::Value << a.viscosity
+    << YAML::Key << "wind" << YAML::Value;
+  emit_vec(e, a.wind);
+  e << YAML::Key << "gusts" << YAML::Value << YAML::BeginSeq;
+  for (const auto& g : a.gusts) {
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "start" << YAML::Value << g.start << YAML::Key << "duration"
+      << YAML::Value << g.duration << YAML::Key << "amplitude" << YAML::Value;
+    emit_vec(e, g.amplitude);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndSeq;
+  if (a.turbulence.enabled) {
+    e << YAML::Key << "turbulence" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "intensity"
+      << YAML::Value;
+    emit_vec(e, a.turbulence.intensity);
+    e << YAML::Key << "length_scale" << YAML::Value;
+    emit_vec(e, a.turbulence.length_scale);
+    e << YAML::Key << "airspeed" << YAML::Value << a.turbulence.airspeed << YAML::EndMap;
+  }
+  e << YAML::EndMap;
+  e << YAML::Key << "sensing" << YAML::Value << YAML::BeginMap << YAML::Key << "delay" << YAML::Value
+    << d.sensing.delay << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+  for (int k = 0; k < kMeasuredStates; ++k) {
+    const NoiseSpec& n = d.sensing.noise[k];
+    if (!n.any()) continue;
+    e << YAML::Key << measured_state_name(MeasuredState(k)) << YAML::Value << YAML::Flow << YAML::BeginMap
+      << YAML::Key << "bias" << YAML::Value;
+    emit_vec(e, n.bias);
+    e << YAML::Key << "std" << YAML::Value;
+    emit_vec(e, n.sigma);
+    e << YAML::EndMap;
+  }
+  e << YAML::EndMap << YAML::EndMap;
+  e << YAML::Key << "computation" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "skip_probability"
+    << YAML::Value << d.computation.skip_probability << YAML::EndMap;
+  e << YAML::EndMap;
+}
+
+}  // namespace
 
 std::string to_yaml(const Scenario& s) {
   YAML::Emitter e;
@@ -697,6 +1073,34 @@ std::string to_yaml(const Scenario& s) {
     << YAML::Value << o.rk4_substeps << YAML::Key << "qp_max_iterations" << YAML::Value << o.qp_max_iterations
     << YAML::Key << "qp_tol" << YAML::Value << o.qp_tol << YAML::Key << "qp_warm_start" << YAML::Value
     << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::EndMap;
+  // the model mismatch as given (unset fields follow the truth)
+  const auto& mo = s.nmpc.model;
+  e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;
+  auto opt = [&](const char* key, const std::optional<double>& v) {
+    if (v) e << YAML::Key << key << YAML::Value << *v;
+  };
+  opt("load_mass", mo.load_mass);
+  opt("load_mass_scale", mo.load_mass_scale);
+  if (mo.load_inertia) {
+    e << YAML::Key << "load_inertia" << YAML::Value;
+    seq(*mo.load_inertia);
+  }
+  opt("load_inertia_scale", mo.load_inertia_scale);
+  if (mo.com_offset) {
+    e << YAML::Key << "com_offset" << YAML::Value;
+    seq(*mo.com_offset);
+  }
+  if (!mo.cable_length.empty()) {
+    e << YAML::Key << "cable_length" << YAML::Value;
+    seq(mo.cable_length);
+  }
+  opt("cable_length_scale", mo.cable_length_scale);
+  if (!mo.attach.empty()) {
+    e << YAML::Key << "attach" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& a : mo.attach) seq(a);
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
   e << YAML::EndMap;
   const auto& il = s.inner_loop;
   e << YAML::Key << "inner_loop" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mode"
@@ -705,6 +1109,7 @@ std::string to_yaml(const Scenario& s) {
     << YAML::Key << "kv" << YAML::Value << il.gains.kv << YAML::Key << "kR" << YAML::Value << il.gains.kR
     << YAML::Key << "kw" << YAML::Value << il.gains.kw << YAML::EndMap << YAML::Key << "max_tilt" << YAML::Value
     << il.max_tilt << YAML::EndMap;
+  emit_disturbances(e, s.disturbances);
   const auto& v = s.video;
   e << YAML::Key << "video" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "enabled" << YAML::Value
     << v.enabled << YAML::Key << "width" << YAML::Value << v.width << YAML::Key << "height" << YAML::Value

@@ -77,11 +77,31 @@ struct ReferenceSpec {
   double tension = 0;                 // N, reference of every cable's tension
 };
 
+// the NMPC's nominal model where it differs from the simulated truth (model
+// mismatch, key nmpc.model). an unset field is the truth; a value and its
+// scale factor exclude each other. kept as given so that to_yaml writes it back.
+struct ModelOverrides {
+  std::optional<double> load_mass;           // kg
+  std::optional<double> load_mass_scale;     // times the true mass
+  std::optional<Arr3> load_inertia;          // kg m^2, principal moments about the CoM (load axes)
+  std::optional<double> load_inertia_scale;  // times the true inertia
+  std::optional<Arr3> com_offset;            // m, CoM in the load frame
+  std::vector<double> cable_length;          // m, one per UAV; empty: the truth
+  std::optional<double> cable_length_scale;  // times every true length
+  std::vector<Arr3> attach;                  // m, load frame, one per UAV; empty: the truth
+  bool any() const;
+};
+
 struct NmpcSpec {
   double rate = 100;                  // Hz
   bool delay_measured = false;        // apply each solution after its real solve time
   double delay = 0;                   // s, fixed delay (when not measured)
-  nmpc::NmpcParams params;            // model filled from the scenario's truth
+  ModelOverrides model;               // as given in nmpc.model
+  // the NMPC's load geometry (load frame, from the geometric centre): the
+  // truth unless nmpc.model overrides it; the controllers' bridge uses it
+  Arr3 com_offset{0, 0, 0};           // m
+  std::vector<Arr3> attach;           // m, per UAV
+  nmpc::NmpcParams params;            // model: the truth with the overrides applied
 };
 
 struct InnerLoopSpec {
@@ -89,6 +109,92 @@ struct InnerLoopSpec {
   double rate = 500;                  // Hz
   inner_loop::Gains gains;
   double max_tilt = 60;               // deg, position mode: largest tilt of the desired force
+};
+
+// ---- disturbances: unmodelled dynamics for stress tests, all off by default.
+// times are simulated time (s); uav and rotor indices as in docs/conventions.md.
+
+// rotors of one UAV that keep only a fraction of their thrust from `start` on
+struct RotorLoss {
+  int uav = 0;
+  std::vector<int> rotors;            // 0..3, distinct
+  double effectiveness = 1.0;         // thrust kept, [0, 1]
+  double start = 0;                   // s
+};
+
+// every rotor of one UAV commanded to zero on [start, start + duration)
+struct Dropout {
+  int uav = 0;
+  double start = 0;                   // s
+  double duration = 0;                // s
+};
+
+struct ActuatorDisturbances {
+  std::vector<RotorLoss> loss_of_effectiveness;
+  std::vector<Dropout> dropout;
+};
+
+// a 1-cosine gust: amplitude (1 - cos(2 pi (t - start) / duration)) / 2 on
+// [start, start + duration], zero outside
+struct Gust {
+  double start = 0;                   // s
+  double duration = 1;                // s
+  Arr3 amplitude{0, 0, 0};            // m/s, world, peak wind
+};
+
+// Dryden-type turbulence, per world axis a first-order Gauss-Markov process
+// with standard deviation `intensity` and correlation time length_scale / airspeed
+struct Turbulence {
+  bool enabled = false;
+  Arr3 intensity{0, 0, 0};            // m/s, standard deviation per world axis
+  Arr3 length_scale{0, 0, 0};         // m, Dryden length scale per axis
+  double airspeed = 0;                // m/s, airspeed that carries the frozen field past the vehicle
+};
+
+// MuJoCo's fluid model (inertia-box approximation of every body) in a medium
+struct AeroDisturbances {
+  double density = 0;                 // kg/m^3 (mjOption.density)
+  double viscosity = 0;               // Pa s (mjOption.viscosity)
+  Arr3 wind{0, 0, 0};                 // m/s, world, constant part
+  std::vector<Gust> gusts;
+  Turbulence turbulence;
+};
+
+// the measured states the bridge hands to the NMPC (load, cables) and the inner
+// loops (UAVs). units and frames of the bias and std of each:
+//   load_p m, load_v m/s (world); load_q rad (rotation vector, load frame);
+//   load_omega rad/s (load frame); cable_s added to s before normalising
+//   (world, rad for small values); cable_r rad/s, cable_rdot rad/s^2 (world);
+//   uav_p m, uav_v m/s (world); uav_q rad (body frame); uav_omega rad/s (body)
+enum class MeasuredState { load_p, load_v, load_q, load_omega, cable_s, cable_r, cable_rdot,
+                           uav_p, uav_v, uav_q, uav_omega, count };
+inline constexpr int kMeasuredStates = static_cast<int>(MeasuredState::count);
+// the key of a measured state in disturbances.sensing.noise
+const char* measured_state_name(MeasuredState m);
+
+// Gaussian noise: every sample is bias + sigma * N(0, 1) per component, drawn
+// independently every physics step
+struct NoiseSpec {
+  Arr3 bias{0, 0, 0};
+  Arr3 sigma{0, 0, 0};                // standard deviation (key `std`)
+  bool any() const;
+};
+
+struct SensingDisturbances {
+  double delay = 0;                   // s, age of every measurement (rounded to whole physics steps)
+  std::array<NoiseSpec, kMeasuredStates> noise{};  // by MeasuredState
+};
+
+struct ComputationDisturbances {
+  double skip_probability = 0;        // chance that an NMPC update is skipped, [0, 1)
+};
+
+struct Disturbances {
+  ActuatorDisturbances actuators;
+  AeroDisturbances aerodynamics;
+  SensingDisturbances sensing;
+  ComputationDisturbances computation;
+  bool any() const;
 };
 
 struct Scenario {
@@ -108,6 +214,7 @@ struct Scenario {
   ReferenceSpec reference;
   NmpcSpec nmpc;
   InnerLoopSpec inner_loop;
+  Disturbances disturbances;
   render::VideoOptions video;
 };
 

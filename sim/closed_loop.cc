@@ -22,13 +22,26 @@ inner_loop::Params inner_params(const scenario::Scenario& s, int i) {
 
 long every(double rate, double dt) { return std::max(1L, std::lround(1.0 / (rate * dt))); }
 
+// the scenario as the controllers believe it: the NMPC's nominal CoM offset and
+// attach points in place of the truth (the bridge computes the CoM state and
+// the cable directions from them)
+scenario::Scenario nominal(const scenario::Scenario& s) {
+  scenario::Scenario v = s;
+  v.load.com_offset = s.nmpc.com_offset;
+  for (size_t i = 0; i < v.uavs.size(); ++i) v.uavs[i].attach = s.nmpc.attach[i];
+  return v;
+}
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
     : s_(s),
       phys_(physics),
-      bridge_(physics.model(), physics.index(), s),
+      bridge_(physics.model(), physics.index(), nominal(s)),
+      clean_(bridge_.make_measurement()),
       meas_(bridge_.make_measurement()),
+      sensors_(s.disturbances.sensing, s.seed, s.physics.timestep, clean_),
+      skips_(s.disturbances.computation.skip_probability, s.seed),
       nmpc_(std::make_unique<nmpc::Nmpc>(s.nmpc.params)),
       nref_(s.nmpc.params),
       ref_traj_(s.reference),
@@ -81,9 +94,10 @@ void ClosedLoop::solve(const mjData* d) {
     uk.setZero();
     for (int i = 0; i < bridge_.n_uavs(); ++i) uk[nmpc::layout::t(i)] = ref_traj_.tension();
   }
-  // real-time iteration: shift the previous solution by one control period,
-  // linearise, then embed the measurement and solve
-  if (step_ > 0) nmpc_->shift(1.0 / s_.nmpc.rate);
+  // real-time iteration: shift the previous solution by the control periods
+  // since it was made, linearise, then embed the measurement and solve
+  if (step_ > 0) nmpc_->shift(periods_since_solve_ / s_.nmpc.rate);
+  periods_since_solve_ = 0;
   nmpc_->prepare(nref_);
   fill_state(x_);
   last_solve_.stats = nmpc_->feedback(x_);
@@ -104,8 +118,17 @@ void ClosedLoop::solve(const mjData* d) {
 
 bool ClosedLoop::step(mjData* d) {
   solved_ = false;
-  bridge_.measure(d, meas_);
-  if (step_ % nmpc_every_ == 0) solve(d);
+  if (sensors_.active()) {
+    bridge_.measure(d, clean_);
+    sensors_.process(clean_, meas_);
+  } else {
+    bridge_.measure(d, meas_);
+  }
+  // a due update is made unless skipped; the first one always (no plan before it)
+  if (step_ % nmpc_every_ == 0) {
+    ++periods_since_solve_;
+    if (step_ == 0 || !skips_.skip()) solve(d);
+  }
   // the newest plan whose delay has passed takes effect
   const int cap = static_cast<int>(plans_.size());
   for (int k = 0; k < cap && newest_ >= 0; ++k) {

@@ -2,6 +2,9 @@
 // geometric inner loops fly every UAV at theirs. the NMPC's plans take effect
 // after the modelled computation delay and are interpolated along the
 // prediction in between. everything is allocated at construction.
+// disturbances: the controllers' bridge uses the NMPC's nominal load geometry
+// (nmpc.model), its measurements pass the sensors (delay, noise), and NMPC
+// updates may be skipped (the previous plan keeps running).
 #pragma once
 
 #include <Eigen/Core>
@@ -11,6 +14,8 @@
 #include "bridge/bridge.h"
 #include "controller/geometric.h"
 #include "controller/nmpc/nmpc.h"
+#include "disturbances/computation.h"
+#include "disturbances/sensing.h"
 #include "scenarios/scenario.h"
 #include "sim/physics.h"
 #include "sim/reference.h"
@@ -33,8 +38,11 @@ class ClosedLoop {
   // caller then refreshes accelerations). never allocates, never throws.
   bool step(mjData* d);
 
-  // the latest measurement (valid after the first step)
+  // the latest measurement the controllers saw (valid after the first step)
   const bridge::Measurement& measurement() const { return meas_; }
+  // NMPC updates that were due and skipped (disturbances.computation)
+  long skipped_updates() const { return skips_.skipped(); }
+  const disturbances::Sensors& sensors() const { return sensors_; }
   // the NMPC solve of this step, if one was made
   const SolveRecord* new_solve() const { return solved_ ? &last_solve_ : nullptr; }
   // the plan in effect: node references of every UAV, and its start time
@@ -55,7 +63,9 @@ class ClosedLoop {
   const scenario::Scenario& s_;
   const Physics& phys_;
   bridge::Bridge bridge_;
-  bridge::Measurement meas_;
+  bridge::Measurement clean_, meas_;
+  disturbances::Sensors sensors_;
+  disturbances::UpdateSkips skips_;
   std::unique_ptr<nmpc::Nmpc> nmpc_;
   nmpc::Reference nref_;
   ReferenceTrajectory ref_traj_;
@@ -67,6 +77,7 @@ class ClosedLoop {
   std::vector<Plan> plans_;
   int active_ = -1, newest_ = -1;
   long nmpc_every_, inner_every_, step_ = 0;
+  long periods_since_solve_ = 0;  // NMPC periods since the last solve (skips)
   bool solved_ = false;
   SolveRecord last_solve_;
 };

@@ -47,7 +47,18 @@ Physics::Physics(const scenario::Scenario& s) : xml_(models::build_mjcf(s)) {
     throw std::runtime_error("MuJoCo could not allocate mjData");
   }
   ix_ = models::ModelIndex::resolve(m_, static_cast<int>(s.uavs.size()));
+  // the fluid medium of MuJoCo's inertia-box drag model, and its constant wind
+  const auto& aero = s.disturbances.aerodynamics;
+  m_->opt.density = aero.density;
+  m_->opt.viscosity = aero.viscosity;
+  set_wind(aero.wind[0], aero.wind[1], aero.wind[2]);
   g_text_warnings = 0;
+}
+
+void Physics::set_wind(double wx, double wy, double wz) {
+  m_->opt.wind[0] = wx;
+  m_->opt.wind[1] = wy;
+  m_->opt.wind[2] = wz;
 }
 
 Physics::~Physics() {

@@ -1,5 +1,6 @@
-// the simulated world: an immutable mjModel and its mutable mjData, stepped
-// without MuJoCo's automatic reset. every MuJoCo warning is counted.
+// the simulated world: an mjModel (immutable but for the wind, see set_wind)
+// and its mutable mjData, stepped without MuJoCo's automatic reset. every
+// MuJoCo warning is counted.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -42,6 +43,11 @@ class Physics {
   StepStatus refresh_acceleration();
   // advance one timestep from the last forward()/refresh_acceleration()
   StepStatus integrate();
+
+  // the one run-time change of the environment: the wind (m/s, world) that
+  // MuJoCo's fluid forces see from the next forward() on. the medium's density
+  // and viscosity (scenario disturbances.aerodynamics) are set at construction.
+  void set_wind(double wx, double wy, double wz);
 
   WarningCounts warnings() const;
   double time() const { return d_->time; }

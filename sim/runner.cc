@@ -14,6 +14,8 @@
 
 #include "bridge/bridge.h"
 #include "bridge/metrics.h"
+#include "disturbances/actuators.h"
+#include "disturbances/wind.h"
 #include "sim/closed_loop.h"
 #include "sim/csv_log.h"
 #include "sim/json.h"
@@ -66,6 +68,8 @@ std::vector<std::string> log_columns(const mjModel* m, const models::ModelIndex&
     }
   }
   for (const char* f : {"dist_min", "pos_err", "att_err_deg", "margin_min"}) c.push_back(f);
+  // the wind MuJoCo's fluid forces saw (disturbances.aerodynamics)
+  for (const char* f : {"wind_x", "wind_y", "wind_z"}) c.push_back(f);
   return c;
 }
 
@@ -106,7 +110,23 @@ void fill_log_row(const mjModel* m, const mjData* d, const models::ModelIndex& i
   row[k++] = truth.position_error;
   row[k++] = truth.attitude_error * 180.0 / 3.14159265358979323846;
   row[k++] = margin;
+  for (int j = 0; j < 3; ++j) row[k++] = m->opt.wind[j];
 }
+
+// what the disturbances did over the run (summary.json "disturbances")
+struct DisturbanceRecord {
+  long steps = 0;
+  double wind_speed_sum = 0, wind_speed_max = 0;
+  long degraded_steps = 0;  // steps with a rotor below full effectiveness
+  void add(const mjModel* m, int degraded_rotors) {
+    const double* w = m->opt.wind;
+    const double speed = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    ++steps;
+    wind_speed_sum += speed;
+    wind_speed_max = std::max(wind_speed_max, speed);
+    degraded_steps += degraded_rotors > 0;
+  }
+};
 
 std::vector<std::string> nmpc_columns() {
   return {"t", "apply_t", "status", "fallback", "sqp_iterations", "qp_iterations", "kkt_residual",
@@ -207,6 +227,10 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   bridge::Truth truth = truth_metrics.make_truth();
   RunMetrics metrics(s);
   const ReferenceTrajectory reference(s.reference);
+  // unmodelled dynamics acting on the truth: wind, actuator faults
+  disturbances::Wind wind(s.disturbances.aerodynamics, s.seed, s.physics.timestep);
+  disturbances::ActuatorFaults faults(s.disturbances.actuators, ix);
+  DisturbanceRecord drec;
   const long pred_every = std::max(1L, std::lround(s.nmpc.rate / s.log.rate));
   long solves = 0;
 
@@ -216,8 +240,18 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   const bool bar = opt.progress && isatty(STDERR_FILENO);
   const long bar_every = std::max(1L, steps / 200);
   for (long k = 0; k <= steps; ++k) {
+    if (wind.varies()) {
+      const Vec3& w = wind.step(d->time);
+      phys.set_wind(w[0], w[1], w[2]);
+    }
     StepStatus st = phys.forward();
-    if (st == StepStatus::ok && loop && loop->step(d)) st = phys.refresh_acceleration();
+    if (st == StepStatus::ok) {
+      // new commands from the closed loop (the hover commands were set before
+      // the first step), then the actuator faults between them and the motors
+      const bool fresh = loop ? loop->step(d) : k == 0;
+      const bool faulted = faults.apply(d->time, fresh, d);
+      if ((loop && fresh) || faulted) st = phys.refresh_acceleration();
+    }
     if (st != StepStatus::ok) {
       res.status = RunStatus::diverged;
       res.reason = "non-finite state or acceleration at t = " + std::to_string(d->time) + " s";
@@ -228,6 +262,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     const PoseRef ref = reference.at(d->time);
     truth_metrics.compute(d, truth_meas, ref.p, ref.q, truth);
     metrics.add(d->time, truth, truth_meas.load.v);
+    drec.add(m, faults.degraded_rotors());
     if (const SolveRecord* sr = loop ? loop->new_solve() : nullptr) {
       metrics.add_solve(sr->stats);
       const auto& t = sr->stats;
@@ -302,6 +337,19 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   for (int w = 0; w < mjNWARNING; ++w) j.num(warning_name(w), res.warnings.by_type[w]);
   j.end();
   metrics.write(j);
+  if (s.disturbances.any() || s.nmpc.model.any()) {
+    j.begin("disturbances");
+    j.boolean("nmpc_model_mismatch", s.nmpc.model.any());
+    j.num("wind_speed_mean", drec.steps ? drec.wind_speed_sum / drec.steps : 0.0);
+    j.num("wind_speed_max", drec.wind_speed_max);
+    j.num("actuator_fault_time", drec.degraded_steps * s.physics.timestep);
+    if (loop) {
+      j.num("measurement_delay", loop->sensors().delay());
+      j.num("skipped_updates", static_cast<double>(loop->skipped_updates()));
+      j.num("nmpc_updates", static_cast<double>(solves));
+    }
+    j.end();
+  }
   j.end();
   write_file_atomic((dir / "summary.json").string(), j.text());
   return res;

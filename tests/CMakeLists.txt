@@ -10,7 +10,7 @@ function(cablesim_test name)
 endfunction()
 include(GoogleTest)
 
-foreach(dir scenarios models controller bridge sim render campaign app)
+foreach(dir scenarios models controller bridge disturbances sim render campaign app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

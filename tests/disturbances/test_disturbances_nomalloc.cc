@@ -1,0 +1,98 @@
+// nothing allocates in a disturbed step: every malloc of the statically linked
+// code (our libraries, the Eigen and standard-library code they instantiate)
+// is counted through the linker's --wrap, and operator new is counted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "bridge/bridge.h"
+#include "disturbances/actuators.h"
+#include "disturbances/wind.h"
+#include "scenarios/scenario.h"
+#include "sim/closed_loop.h"
+#include "sim/physics.h"
+
+// the replaced operators pair malloc with free on purpose
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* __real_malloc(size_t n);
+void* __real_calloc(size_t n, size_t s);
+void* __real_realloc(void* p, size_t n);
+void* __wrap_malloc(size_t n) {
+  if (g_counting) ++g_allocations;
+  return __real_malloc(n);
+}
+void* __wrap_calloc(size_t n, size_t s) {
+  if (g_counting) ++g_allocations;
+  return __real_calloc(n, s);
+}
+void* __wrap_realloc(void* p, size_t n) {
+  if (g_counting) ++g_allocations;
+  return __real_realloc(p, n);
+}
+}
+
+void* operator new(size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = __real_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
+
+using namespace cablesim;
+
+TEST(DisturbancesNoMalloc, DisturbedStepsAllocateNothing) {
+  const auto s = scenario::load_file(
+      std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+      {"disturbances={actuators: {loss_of_effectiveness: [{uav: 0, rotors: [1, 3], effectiveness: 0.6, start: 0.035}],"
+       " dropout: [{uav: 2, start: 0.04, duration: 0.005}]},"
+       " aerodynamics: {density: 1.2, wind: [1, 0, 0], gusts: [{start: 0.03, duration: 0.5, amplitude: [0, 2, 0]}],"
+       " turbulence: {intensity: 0.5, length_scale: 2, airspeed: 5}},"
+       " sensing: {delay: 0.004, noise: {load_p: {std: 0.01}, load_q: {std: 0.01}, cable_s: {std: 0.01},"
+       " cable_r: {std: 0.01}, uav_q: {std: 0.01}, uav_omega: {std: 0.01}}},"
+       " computation: {skip_probability: 0.5}}",
+       "nmpc.model.load_mass_scale=1.1"});
+  sim::Physics phys(s);
+  sim::ClosedLoop loop(s, phys);
+  disturbances::Wind wind(s.disturbances.aerodynamics, s.seed, s.physics.timestep);
+  disturbances::ActuatorFaults faults(s.disturbances.actuators, phys.index());
+  mjData* d = phys.data();
+  auto step = [&] {
+    const Vec3& w = wind.step(d->time);
+    phys.set_wind(w[0], w[1], w[2]);
+    ASSERT_EQ(phys.forward(), sim::StepStatus::ok);
+    const bool fresh = loop.step(d);
+    if (faults.apply(d->time, fresh, d) || fresh) {
+      ASSERT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    }
+    ASSERT_EQ(phys.integrate(), sim::StepStatus::ok);
+  };
+  // warm up: the first solves initialise the NMPC's iterate
+  for (int k = 0; k < 30; ++k) step();
+  g_allocations = 0;
+  g_counting = true;
+  // 30 steps: NMPC ticks (some skipped), inner loops, a rotor loss starting,
+  // a dropout starting and ending, the gust and turbulence
+  for (int k = 0; k < 30; ++k) step();
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(loop.skipped_updates(), 0);
+}
+
+TEST(DisturbancesNoMalloc, TheCounterSeesAnAllocation) {
+  g_allocations = 0;
+  g_counting = true;
+  std::vector<double>* v = new std::vector<double>(100);
+  g_counting = false;
+  EXPECT_GE(g_allocations.load(), 2);
+  delete v;
+}
