@@ -897,7 +897,8 @@ void emit_vec(YAML::Emitter& e, const Arr3& a) {
 void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
   e << YAML::Key << "disturbances" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "actuators" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "loss_of_effectiveness" << YAML::Value << YAML::BeginSeq;
+  // lists in flow style, so that an empty one reads []
+  e << YAML::Key << "loss_of_effectiveness" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const auto& l : d.actuators.loss_of_effectiveness) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "uav" << YAML::Value << l.uav << YAML::Key << "rotors"
       << YAML::Value << YAML::Flow << YAML::BeginSeq;
@@ -906,7 +907,7 @@ void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
       << YAML::Value << l.start << YAML::EndMap;
   }
   e << YAML::EndSeq;
-  e << YAML::Key << "dropout" << YAML::Value << YAML::BeginSeq;
+  e << YAML::Key << "dropout" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const auto& o : d.actuators.dropout) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "uav" << YAML::Value << o.uav << YAML::Key << "start"
       << YAML::Value << o.start << YAML::Key << "duration" << YAML::Value << o.duration << YAML::EndMap;
@@ -917,7 +918,7 @@ void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
   e << YAML::Key << "density" << YAML::Value << a.density << YAML::Key << "viscosity" << YAML::Value << a.viscosity
     << YAML::Key << "wind" << YAML::Value;
   emit_vec(e, a.wind);
-  e << YAML::Key << "gusts" << YAML::Value << YAML::BeginSeq;
+  e << YAML::Key << "gusts" << YAML::Value << YAML::Flow << YAML::BeginSeq;
   for (const auto& g : a.gusts) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "start" << YAML::Value << g.start << YAML::Key << "duration"
       << YAML::Value << g.duration << YAML::Key << "amplitude" << YAML::Value;
@@ -935,7 +936,11 @@ void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
   }
   e << YAML::EndMap;
   e << YAML::Key << "sensing" << YAML::Value << YAML::BeginMap << YAML::Key << "delay" << YAML::Value
-    << d.sensing.delay << YAML::Key << "noise" << YAML::Value << YAML::BeginMap;
+    << d.sensing.delay << YAML::Key << "noise" << YAML::Value;
+  bool noisy = false;
+  for (const auto& n : d.sensing.noise) noisy |= n.any();
+  if (!noisy) e << YAML::Flow;
+  e << YAML::BeginMap;
   for (int k = 0; k < kMeasuredStates; ++k) {
     const NoiseSpec& n = d.sensing.noise[k];
     if (!n.any()) continue;
