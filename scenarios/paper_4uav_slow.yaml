@@ -37,7 +37,15 @@ nmpc:
   nodes: 20
   delay: 0
   weights: {p: 200, v: 200, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
-  constraints: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10,
-                min_distance: 1.0, cable_jerk_max: 50}
+  # the paper's nominal limits: tension [5, 40] N, thrust [2, 40] N, s_z <= -0.3,
+  # sigma <= -10 N, UAV-cable distance >= 1 m, jerk 50 rad/s^3. the NMPC plans
+  # with back-offs so that the simulated truth (inner-loop lag during the
+  # aggressive start) keeps its margins: tension min 5 -> 7 N (truth dipped to
+  # 0 N at 0.9 s), thrust max 40 -> 39 N (truth peaked at 40.2 N), distance
+  # 1 -> 1.03 m (truth dipped to 0.94 m at 0.55 s); s_z and sigma as in the
+  # paper. the state-only rows (s_z, distance) are enforced from node 2 on
+  # (NmpcParams default constraints.state_first_node = 2).
+  constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
+                min_distance: 1.03, cable_jerk_max: 50}
 inner_loop: {mode: position, rate: 500}
 video: {enabled: true, width: 1280, height: 720, fps: 30, camera: follow}

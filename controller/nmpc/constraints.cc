@@ -23,8 +23,8 @@ Constraints::Constraints(const LoadCableModel& model, const ConstraintParams& pa
       F_(3, model.ntx() + model.nu()) {
   const int n = n_;
   rows_terminal_ = (p_.cable_z.enabled ? n : 0) + (p_.distance.enabled ? n * (n - 1) : 0);
-  rows_stage_ = rows_terminal_ + (p_.thrust.enabled ? n : 0) + (p_.sigma.enabled ? n : 0) +
-                (p_.tension.enabled ? n : 0) + (p_.cable_jerk.enabled ? 3 * n : 0);
+  rows_input_ = (p_.tension.enabled ? n : 0) + (p_.cable_jerk.enabled ? 3 * n : 0);
+  rows_stage_ = rows_terminal_ + (p_.thrust.enabled ? n : 0) + (p_.sigma.enabled ? n : 0) + rows_input_;
 }
 
 void Constraints::set_bounds(const ConstraintParams& params) {

@@ -24,6 +24,12 @@ class Constraints {
   Constraints(const LoadCableModel& model, const ConstraintParams& params);
 
   int rows(bool terminal) const { return terminal ? rows_terminal_ : rows_stage_; }
+  // the rows that depend on the state only (cable_z, distance): contiguous,
+  // from state_rows_begin(terminal), state_rows() of them
+  int state_rows_begin(bool terminal) const {
+    return terminal ? 0 : rows_stage_ - rows_input_ - rows_terminal_;
+  }
+  int state_rows() const { return rows_terminal_; }
 
   // replaces bounds and slack penalties (the enabled flags of the construction
   // are kept). no validation: see bounds_consistent().
@@ -42,7 +48,7 @@ class Constraints {
  private:
   const LoadCableModel& model_;
   ConstraintParams p_;
-  int n_, rows_stage_, rows_terminal_;
+  int n_, rows_stage_, rows_terminal_, rows_input_;  // rows_input_: tension and jerk rows
   Eigen::VectorXd xdot_;
   DynamicsJacobian jac_;
   Eigen::Matrix<double, 6, Eigen::Dynamic> G_;  // d(v_dot, omega_dot) / d(dx, u)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "controller/nmpc/constraints.h"
@@ -87,6 +88,7 @@ struct Nmpc::Impl {
   bool normalize_state(const Eigen::Ref<const VectorXd>& in, VectorXd& out) const;
   void hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X, std::vector<VectorXd>& U);
   void linearize();
+  void release_state_rows(int k);
   double kkt_residual(double x0_residual);
   double path_violation();
   void step(const qp::OcpQpSolution& sol);
@@ -267,13 +269,23 @@ void Nmpc::Impl::linearize() {
     con.evaluate(xs[k], us[k], false, g[k], &data.C[k], &data.D[k]);
     data.lg[k] = lower_s - g[k];
     data.ug[k] = upper_s - g[k];
+    release_state_rows(k);
   }
   c += cost.state_terms(xs[N], xr[N], 1.0, &data.Q[N], &data.q[N]);
   con.evaluate(xs[N], us[N - 1], true, g[N], &data.C[N], nullptr);
   data.lg[N] = lower_t - g[N];
   data.ug[N] = upper_t - g[N];
+  release_state_rows(N);
   cost_prepared = c;
   linearized = true;
+}
+
+// before constraints.state_first_node the state-only rows are left free
+void Nmpc::Impl::release_state_rows(int k) {
+  if (k >= p.constraints.state_first_node) return;
+  const int b = con.state_rows_begin(k == N), m = con.state_rows();
+  data.lg[k].segment(b, m).setConstant(-std::numeric_limits<double>::infinity());
+  data.ug[k].segment(b, m).setConstant(std::numeric_limits<double>::infinity());
 }
 
 // inf-norm of the first-order optimality conditions of the soft-constrained
@@ -323,7 +335,7 @@ double Nmpc::Impl::kkt_residual(double x0_residual) {
   return res;
 }
 
-// largest violation of the path constraints at the current iterate
+// largest violation of the enforced path constraints at the current iterate
 double Nmpc::Impl::path_violation() {
   double v = 0.0;
   for (int k = 0; k <= N; ++k) {
@@ -331,7 +343,12 @@ double Nmpc::Impl::path_violation() {
     con.evaluate(xs[k], us[std::min(k, N - 1)], term, g[k], nullptr, nullptr);
     const VectorXd& lo = term ? lower_t : lower_s;
     const VectorXd& hi = term ? upper_t : upper_s;
-    for (int i = 0; i < g[k].size(); ++i) v = std::max({v, lo[i] - g[k][i], g[k][i] - hi[i]});
+    const int b = con.state_rows_begin(term);
+    const int e = k < p.constraints.state_first_node ? b + con.state_rows() : b;
+    for (int i = 0; i < g[k].size(); ++i) {
+      if (i >= b && i < e) continue;
+      v = std::max({v, lo[i] - g[k][i], g[k][i] - hi[i]});
+    }
   }
   return v;
 }

@@ -5,3 +5,4 @@ cablesim_test(test_step_nomalloc SOURCES test_step_nomalloc.cc LIBS cablesim_sim
 target_compile_definitions(test_step_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_step_nomalloc PRIVATE -UNDEBUG)
 target_link_options(test_step_nomalloc PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+cablesim_test(test_paper_closed_loop SOURCES test_paper_closed_loop.cc LIBS cablesim_sim LABELS integration)

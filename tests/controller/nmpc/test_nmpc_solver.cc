@@ -474,3 +474,44 @@ TEST(NmpcParams, ValidationNamesTheField) {
   EXPECT_NE(message(q).find("constraints.distance.slack.quadratic"), std::string::npos);
   EXPECT_THROW(Nmpc{q}, std::invalid_argument);
 }
+
+// a measured UAV-cable distance below its bound (UAV 0 moved 0.5 m towards
+// cable 1: 0.91 m from its line) is corrected over several intervals, not by
+// the jerk of the first one: the state-only rows start at state_first_node.
+TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
+  const auto first_jerk = [](int first_node, double* distance_at_1) {
+    NmpcParams p = small_problem();
+    p.constraints.state_first_node = first_node;
+    Nmpc nmpc(p);
+    Reference ref(p);
+    ref.set_constant(Vec3::Zero(), Vec4(1, 0, 0, 0), 9.81);
+    VectorXd x = test::rest_state(4);
+    x.segment<3>(s(0)) = Vec3(0.5, 0.0, -4.0).normalized();
+    nmpc.prepare(ref);
+    const SolveStats st = nmpc.feedback(x);
+    EXPECT_EQ(st.status, SolveStatus::success);
+    // distance of UAV 0 from the line of cable 1 at node 1
+    const VectorXd& x1 = nmpc.state(1);
+    const Vec3 s0 = x1.segment<3>(s(0)), s1 = x1.segment<3>(s(1));
+    const Vec3 rd = p.model.attach[0] - p.model.attach[1];  // attitude stays ~identity
+    *distance_at_1 = (rd.cross(s1) - 4.0 * s0.cross(s1)).norm();
+    return nmpc.input(0).segment<3>(c(0)).norm();
+  };
+  double d1_strict = 0, d1_spread = 0;
+  const double strict = first_jerk(1, &d1_strict), spread = first_jerk(2, &d1_spread);
+  // enforced at node 1: the first interval's jerk tries to restore 1 m at once
+  EXPECT_GT(d1_strict, d1_spread);
+  EXPECT_LT(spread, 0.5 * strict);
+  // the measurement itself is never counted as a violation of the plan
+  NmpcParams p = small_problem();
+  p.constraints.state_first_node = p.nodes + 1;
+  Nmpc free_rows(p);
+  Reference ref(p);
+  ref.set_constant(Vec3::Zero(), Vec4(1, 0, 0, 0), 9.81);
+  VectorXd x = test::rest_state(4);
+  x.segment<3>(s(0)) = Vec3(0.5, 0.0, -4.0).normalized();
+  free_rows.prepare(ref);
+  const SolveStats st = free_rows.feedback(x);
+  EXPECT_EQ(st.status, SolveStatus::success);
+  EXPECT_LT(st.max_violation, 1e-3);
+}
