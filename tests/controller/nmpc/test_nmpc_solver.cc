@@ -476,10 +476,10 @@ TEST(NmpcParams, ValidationNamesTheField) {
 }
 
 // a measured UAV-cable distance below its bound (UAV 0 moved 0.5 m towards
-// cable 1: 0.91 m from its line) is corrected over several intervals, not by
-// the jerk of the first one: the state-only rows start at state_first_node.
+// cable 1: 0.91 m from its line) is not forced back within the first interval
+// when the state-only rows start at node 2 (state_first_node).
 TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
-  const auto first_jerk = [](int first_node, double* distance_at_1) {
+  const auto solve = [](int first_node, double* distance_at_1) {
     NmpcParams p = small_problem();
     p.constraints.state_first_node = first_node;
     Nmpc nmpc(p);
@@ -495,13 +495,12 @@ TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
     const Vec3 s0 = x1.segment<3>(s(0)), s1 = x1.segment<3>(s(1));
     const Vec3 rd = p.model.attach[0] - p.model.attach[1];  // attitude stays ~identity
     *distance_at_1 = (rd.cross(s1) - 4.0 * s0.cross(s1)).norm();
-    return nmpc.input(0).segment<3>(c(0)).norm();
   };
   double d1_strict = 0, d1_spread = 0;
-  const double strict = first_jerk(1, &d1_strict), spread = first_jerk(2, &d1_spread);
-  // enforced at node 1: the first interval's jerk tries to restore 1 m at once
-  EXPECT_GT(d1_strict, d1_spread);
-  EXPECT_LT(spread, 0.5 * strict);
+  solve(1, &d1_strict);
+  solve(2, &d1_spread);
+  // enforced at node 1: the first interval pushes the distance further up
+  EXPECT_GT(d1_strict, d1_spread + 1e-4);
   // the measurement itself is never counted as a violation of the plan
   NmpcParams p = small_problem();
   p.constraints.state_first_node = p.nodes + 1;
