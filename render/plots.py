@@ -21,7 +21,7 @@ Inputs: log.csv (columns t, <body>_px.._wz with world positions, w x y z quatern
 velocities and world angular velocities, cable<i>_tension, uav<i>_rotor<k>, ref_px..ref_qz,
 uav<i>_thrust, cable<i>_sz, cable<i>_sigma, dist_<i>_<j>, dist_min), nmpc.csv (time_ms, or
 prepare_ms + feedback_ms, per solve), scenario.yaml (load shape, com_offset, attach points,
-nmpc.constraints: tension [min, max], thrust [min, max], s_z_max, sigma_max, min_distance;
+limits (or nmpc.constraints): tension [min, max], thrust [min, max], s_z_max, sigma_max, min_distance;
 a constraint that is off is `false`).
 
 Exit status: 0 when every run could be read, 1 otherwise, 2 for bad usage.
@@ -107,8 +107,9 @@ class Run:
                 self.scenario = yaml.safe_load(f) or {}
         else:
             note("%s: no scenario.yaml: no constraint limits, load drawn as a point" % self.name)
+        # the safety limits the truth is judged by (older runs: the NMPC's bounds)
         nmpc = self.scenario.get("nmpc") or {}
-        self.constraints = nmpc.get("constraints") or {}
+        self.constraints = self.scenario.get("limits") or nmpc.get("constraints") or {}
         load = self.scenario.get("load") or {}
         self.com_offset = np.array(load.get("com_offset", [0, 0, 0]), dtype=float)
         shape = load.get("shape") or {}

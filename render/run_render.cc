@@ -35,14 +35,15 @@ RunSettings read_scenario(const std::string& path) {
   try {
     const YAML::Node root = YAML::LoadFile(path);
     if (root["duration"]) s.duration = root["duration"].as<double>();
-    // nmpc.constraints.tension: [min, max] (N), or false when the constraint is off
-    const YAML::Node c = root["nmpc"] ? root["nmpc"]["constraints"] : YAML::Node();
+    // limits.tension: [min, max] (N), the safety limits of the truth (older runs:
+    // nmpc.constraints.tension), or false when the constraint is off
+    const YAML::Node c = root["limits"] ? root["limits"] : root["nmpc"] ? root["nmpc"]["constraints"] : YAML::Node();
     const YAML::Node t = c ? c["tension"] : YAML::Node();
     if (t && t.IsSequence() && t.size() == 2) {
       s.tension.t_min = t[0].as<double>();
       s.tension.t_max = t[1].as<double>();
     } else {
-      std::fprintf(stderr, "render: %s has no nmpc.constraints.tension [min, max]: "
+      std::fprintf(stderr, "render: %s has no limits.tension [min, max]: "
                    "taut cables are drawn green\n", path.c_str());
     }
   } catch (const std::exception& e) {

@@ -353,6 +353,24 @@ void read_model_overrides(MapReader& r, Scenario& s) {
   r.finish();
 }
 
+// the constraint keys shared by nmpc.constraints and limits
+void read_constraints(MapReader& c, nmpc::ConstraintParams& k, bool with_jerk) {
+  k.tension.enabled = constraint_on(c, "tension");
+  read_bounds(c, "tension", k.tension.min, k.tension.max, 1e5);
+  k.thrust.enabled = constraint_on(c, "thrust");
+  read_bounds(c, "thrust", k.thrust.min, k.thrust.max, 1e5);
+  k.cable_z.enabled = constraint_on(c, "s_z_max");
+  k.cable_z.s_z_max = c.number("s_z_max", k.cable_z.s_z_max, -1, 1);
+  k.sigma.enabled = constraint_on(c, "sigma_max");
+  k.sigma.sigma_max = c.number("sigma_max", k.sigma.sigma_max, -1e5, 1e5);
+  k.distance.enabled = constraint_on(c, "min_distance");
+  k.distance.min_distance = c.number("min_distance", k.distance.min_distance, 0, 100);
+  if (with_jerk) {
+    k.cable_jerk.enabled = constraint_on(c, "cable_jerk_max");
+    k.cable_jerk.max = c.number("cable_jerk_max", k.cable_jerk.max, 0, 1e6);
+  }
+}
+
 void read_nmpc(MapReader& r, Scenario& s) {
   NmpcSpec& spec = s.nmpc;
   nmpc::NmpcParams& p = spec.params;
@@ -381,19 +399,7 @@ void read_nmpc(MapReader& r, Scenario& s) {
   }
   {
     MapReader c(r.source(), r.take("constraints"), r.path_of("constraints"));
-    auto& k = p.constraints;
-    k.tension.enabled = constraint_on(c, "tension");
-    read_bounds(c, "tension", k.tension.min, k.tension.max, 1e5);
-    k.thrust.enabled = constraint_on(c, "thrust");
-    read_bounds(c, "thrust", k.thrust.min, k.thrust.max, 1e5);
-    k.cable_z.enabled = constraint_on(c, "s_z_max");
-    k.cable_z.s_z_max = c.number("s_z_max", k.cable_z.s_z_max, -1, 1);
-    k.sigma.enabled = constraint_on(c, "sigma_max");
-    k.sigma.sigma_max = c.number("sigma_max", k.sigma.sigma_max, -1e5, 1e5);
-    k.distance.enabled = constraint_on(c, "min_distance");
-    k.distance.min_distance = c.number("min_distance", k.distance.min_distance, 0, 100);
-    k.cable_jerk.enabled = constraint_on(c, "cable_jerk_max");
-    k.cable_jerk.max = c.number("cable_jerk_max", k.cable_jerk.max, 0, 1e6);
+    read_constraints(c, p.constraints, true);
     c.finish();
   }
   {
@@ -767,6 +773,14 @@ Scenario parse(const YAML::Node& root, Source& src) {
     read_nmpc(r, s);
   }
   {
+    // the safety limits the simulated truth is judged by (summary, margins);
+    // the NMPC may plan with tighter ones in nmpc.constraints
+    MapReader r(src, top.take("limits"), "limits");
+    read_constraints(r, s.limits, false);
+    validated(r, [&] { s.limits.validate(); });
+    r.finish();
+  }
+  {
     MapReader r(src, top.take("inner_loop"), "inner_loop");
     read_inner_loop(r, s);
   }
@@ -957,6 +971,29 @@ void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
   e << YAML::EndMap;
 }
 
+// the constraint keys of nmpc.constraints and limits, inside an open map
+void emit_constraints(YAML::Emitter& e, const nmpc::ConstraintParams& k, bool with_jerk) {
+  auto bounds = [&](const char* key, bool on, double lo, double hi) {
+    e << YAML::Key << key << YAML::Value;
+    if (!on) {
+      e << false;
+      return;
+    }
+    e << YAML::Flow << YAML::BeginSeq << lo << hi << YAML::EndSeq;
+  };
+  auto value = [&](const char* key, bool on, double v) {
+    e << YAML::Key << key << YAML::Value;
+    if (on) e << v;
+    else e << false;
+  };
+  bounds("tension", k.tension.enabled, k.tension.min, k.tension.max);
+  bounds("thrust", k.thrust.enabled, k.thrust.min, k.thrust.max);
+  value("s_z_max", k.cable_z.enabled, k.cable_z.s_z_max);
+  value("sigma_max", k.sigma.enabled, k.sigma.sigma_max);
+  value("min_distance", k.distance.enabled, k.distance.min_distance);
+  if (with_jerk) value("cable_jerk_max", k.cable_jerk.enabled, k.cable_jerk.max);
+}
+
 }  // namespace
 
 std::string to_yaml(const Scenario& s) {
@@ -1049,25 +1086,7 @@ std::string to_yaml(const Scenario& s) {
     << YAML::Key << "rdot" << YAML::Value << w.rdot << YAML::Key << "c" << YAML::Value << w.c << YAML::Key << "t"
     << YAML::Value << w.t << YAML::EndMap;
   e << YAML::Key << "constraints" << YAML::Value << YAML::Flow << YAML::BeginMap;
-  auto bounds = [&](const char* key, bool on, double lo, double hi) {
-    e << YAML::Key << key << YAML::Value;
-    if (!on) {
-      e << false;
-      return;
-    }
-    e << YAML::Flow << YAML::BeginSeq << lo << hi << YAML::EndSeq;
-  };
-  auto value = [&](const char* key, bool on, double v) {
-    e << YAML::Key << key << YAML::Value;
-    if (on) e << v;
-    else e << false;
-  };
-  bounds("tension", k.tension.enabled, k.tension.min, k.tension.max);
-  bounds("thrust", k.thrust.enabled, k.thrust.min, k.thrust.max);
-  value("s_z_max", k.cable_z.enabled, k.cable_z.s_z_max);
-  value("sigma_max", k.sigma.enabled, k.sigma.sigma_max);
-  value("min_distance", k.distance.enabled, k.distance.min_distance);
-  value("cable_jerk_max", k.cable_jerk.enabled, k.cable_jerk.max);
+  emit_constraints(e, k, true);
   e << YAML::EndMap;
   e << YAML::Key << "slack" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "l1" << YAML::Value
     << k.tension.slack.l1 << YAML::Key << "quadratic" << YAML::Value << k.tension.slack.quadratic << YAML::EndMap;
@@ -1106,6 +1125,9 @@ std::string to_yaml(const Scenario& s) {
     e << YAML::EndSeq;
   }
   e << YAML::EndMap;
+  e << YAML::EndMap;
+  e << YAML::Key << "limits" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  emit_constraints(e, s.limits, false);
   e << YAML::EndMap;
   const auto& il = s.inner_loop;
   e << YAML::Key << "inner_loop" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mode"

@@ -213,6 +213,11 @@ struct Scenario {
   ControllerKind controller = ControllerKind::nmpc;
   ReferenceSpec reference;
   NmpcSpec nmpc;
+  // safety limits the simulated truth is judged by (summary violations and
+  // margins, plots, video colours): the paper's values unless given. the NMPC
+  // may plan with backed-off bounds in nmpc.constraints. (the slack and jerk
+  // fields are unused here.)
+  nmpc::ConstraintParams limits;
   InnerLoopSpec inner_loop;
   Disturbances disturbances;
   render::VideoOptions video;

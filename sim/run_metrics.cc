@@ -92,7 +92,7 @@ void RunMetrics::add(double t, const bridge::Truth& truth, const Vec3& v) {
   }
   if (any_slack) ++slack_steps_;
   d_min_ = std::min(d_min_, truth.distance_min);
-  const auto m = margins(truth, s_.nmpc.params.constraints);
+  const auto m = margins(truth, s_.limits);
   last_margin_ = *std::min_element(m.begin(), m.end());
   margin_min_ = std::min(margin_min_, last_margin_);
   bool violating = false;
