@@ -50,5 +50,7 @@ nmpc:
   constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
                 min_distance: 1.03, cable_jerk_max: 50}
   model: {com_offset: [0.08, -0.06, 0]}
+# the safety limits the simulated truth is judged by: the paper's values
+limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
 inner_loop: {mode: attitude, rate: 500}
 video: {enabled: true, width: 1280, height: 720, fps: 30, camera: follow}

@@ -49,6 +49,8 @@ nmpc:
   # (NmpcParams default constraints.state_first_node = 2).
   constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
                 min_distance: 1.03, cable_jerk_max: 50}
+# the safety limits the simulated truth is judged by: the paper's values
+limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
 inner_loop: {mode: attitude, rate: 500}
 disturbances:
   sensing:
