@@ -670,9 +670,10 @@ void read_sensing(MapReader& r, const Scenario& s, SensingDisturbances& sn) {
     const MeasuredState m = MeasuredState(k);
     const char* key = measured_state_name(m);
     MapReader e(r.source(), nr.take(key), nr.path_of(key));
-    // angles (rad) at most pi; other states within 1e3 of their unit
-    const bool angle = m == MeasuredState::load_q || m == MeasuredState::uav_q || m == MeasuredState::cable_s;
-    const double lim = angle ? kPi : 1e3;
+    // rotation vectors (rad) at most pi; the tilt of a cable direction at most
+    // 0.5 (s + e stays far from zero); other states within 1e3 of their unit
+    const bool rotation = m == MeasuredState::load_q || m == MeasuredState::uav_q;
+    const double lim = rotation ? kPi : m == MeasuredState::cable_s ? 0.5 : 1e3;
     sn.noise[k].bias = vec3_or_number(e, "bias", -lim, lim);
     sn.noise[k].sigma = vec3_or_number(e, "std", 0, lim);
     e.finish();

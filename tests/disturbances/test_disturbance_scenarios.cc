@@ -215,6 +215,8 @@ TEST(DisturbanceScenarioErrors, Sensing) {
            "out of range");
   rejected("disturbances: {sensing: {noise: {load_q: {std: 4}}}}\n", "disturbances.sensing.noise.load_q.std",
            "out of range");
+  rejected("disturbances: {sensing: {noise: {cable_s: {bias: [0, 0.6, 0]}}}}\n",
+           "disturbances.sensing.noise.cable_s.bias[1]", "out of range [-0.5, 0.5]");
   rejected("disturbances: {sensing: {noise: {uav_v: {std: [0.1, 0.1]}}}}\n", "disturbances.sensing.noise.uav_v.std",
            "expected a list of 3 numbers");
   rejected("disturbances: {sensing: {noise: {uav_v: {sigma: 0.1}}}}\n", "disturbances.sensing.noise.uav_v.sigma",
