@@ -10,6 +10,11 @@ function(cablesim_test name)
 endfunction()
 include(GoogleTest)
 
+# count every malloc of a test executable's statically linked code (tests/alloc_counter.h)
+function(cablesim_count_allocations name)
+  target_link_options(${name} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+endfunction()
+
 foreach(dir scenarios models controller bridge disturbances sim render campaign app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -3,50 +3,16 @@
 // is counted through the linker's --wrap, and operator new is counted.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "bridge/bridge.h"
 #include "disturbances/actuators.h"
 #include "disturbances/wind.h"
 #include "scenarios/scenario.h"
 #include "sim/closed_loop.h"
 #include "sim/physics.h"
+#include "tests/alloc_counter.h"
 
-// the replaced operators pair malloc with free on purpose
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __real_malloc(size_t n);
-void* __real_calloc(size_t n, size_t s);
-void* __real_realloc(void* p, size_t n);
-void* __wrap_malloc(size_t n) {
-  if (g_counting) ++g_allocations;
-  return __real_malloc(n);
-}
-void* __wrap_calloc(size_t n, size_t s) {
-  if (g_counting) ++g_allocations;
-  return __real_calloc(n, s);
-}
-void* __wrap_realloc(void* p, size_t n) {
-  if (g_counting) ++g_allocations;
-  return __real_realloc(p, n);
-}
-}
-
-void* operator new(size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = __real_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+using cablesim::testing::g_allocations;
+using cablesim::testing::g_counting;
 
 using namespace cablesim;
 

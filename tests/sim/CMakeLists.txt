@@ -4,5 +4,5 @@ cablesim_test(test_model_vs_mujoco SOURCES test_model_vs_mujoco.cc LIBS cablesim
 cablesim_test(test_step_nomalloc SOURCES test_step_nomalloc.cc LIBS cablesim_sim)
 target_compile_definitions(test_step_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_step_nomalloc PRIVATE -UNDEBUG)
-target_link_options(test_step_nomalloc PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+cablesim_count_allocations(test_step_nomalloc)
 cablesim_test(test_paper_closed_loop SOURCES test_paper_closed_loop.cc LIBS cablesim_sim LABELS integration)

@@ -4,46 +4,15 @@
 // --wrap, operator new is counted, and Eigen's own check is armed too.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "bridge/bridge.h"
 #include "bridge/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/closed_loop.h"
 #include "sim/physics.h"
+#include "tests/alloc_counter.h"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __real_malloc(size_t n);
-void* __real_calloc(size_t n, size_t s);
-void* __real_realloc(void* p, size_t n);
-void* __wrap_malloc(size_t n) {
-  if (g_counting) ++g_allocations;
-  return __real_malloc(n);
-}
-void* __wrap_calloc(size_t n, size_t s) {
-  if (g_counting) ++g_allocations;
-  return __real_calloc(n, s);
-}
-void* __wrap_realloc(void* p, size_t n) {
-  if (g_counting) ++g_allocations;
-  return __real_realloc(p, n);
-}
-}
-
-void* operator new(size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = __real_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, size_t) noexcept { std::free(p); }
+using cablesim::testing::g_allocations;
+using cablesim::testing::g_counting;
 
 using namespace cablesim;
 
@@ -58,7 +27,9 @@ TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
   mjData* d = phys.data();
   auto step = [&] {
     ASSERT_EQ(phys.forward(), sim::StepStatus::ok);
-    if (loop.step(d)) ASSERT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    if (loop.step(d)) {
+      ASSERT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    }
     truth_bridge.measure(d, meas);
     metrics.compute(d, meas, Vec3(10, 3, 5), Vec4(1, 0, 0, 0), truth);
     ASSERT_EQ(phys.integrate(), sim::StepStatus::ok);
