@@ -2,6 +2,7 @@
 // truth): tracking and the truth's constraint figures of summary.json.
 // integration test (about a minute of wall time).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -42,7 +43,9 @@ class PaperClosedLoop : public ::testing::Test {
     // the whole manoeuvre: the late-time stability of the final pose is part of the test
     const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
                                        {"video.enabled=false"});
-    const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_paper_closed_loop";
+    // one folder per process: ctest runs every test of this suite in its own process, in parallel
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("cablesim_test_paper_closed_loop_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir);
     sim::RunOptions o;
     o.out_dir = dir.string();
