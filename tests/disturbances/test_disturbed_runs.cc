@@ -13,6 +13,7 @@
 #include "sim/closed_loop.h"
 #include "sim/physics.h"
 #include "sim/runner.h"
+#include "tests/test_util.h"
 
 using namespace cablesim;
 
@@ -29,12 +30,7 @@ const std::vector<std::string> kHeavy = {
     " sensing: {delay: 0.003, noise: {load_p: {std: 0.01}, cable_s: {std: 0.01}, uav_v: {std: 0.02}}},"
     " computation: {skip_probability: 0.3}}"};
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream b;
-  b << f.rdbuf();
-  return b.str();
-}
+using cablesim::testing::slurp;
 
 // the log as rows of numbers, and the index of a column
 struct Csv {

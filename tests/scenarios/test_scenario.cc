@@ -4,6 +4,7 @@
 #include <string>
 
 #include "scenarios/scenario.h"
+#include "tests/test_util.h"
 
 using namespace cablesim::scenario;
 
@@ -22,15 +23,7 @@ uavs:
 )";
 
 // the error of loading yaml (with overrides); fails the test if it loads
-ScenarioError error_of(const std::string& yaml, const std::vector<std::string>& sets = {}) {
-  try {
-    load_string(yaml, "s.yaml", sets);
-  } catch (const ScenarioError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "scenario loaded but should not";
-  return ScenarioError("", 0, 0, "", "");
-}
+using cablesim::testing::error_of;
 
 std::string with(const std::string& extra) { return std::string(kBase) + extra; }
 

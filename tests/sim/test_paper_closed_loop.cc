@@ -12,17 +12,13 @@
 
 #include "scenarios/scenario.h"
 #include "sim/runner.h"
+#include "tests/test_util.h"
 
 using namespace cablesim;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream b;
-  b << f.rdbuf();
-  return b.str();
-}
+using cablesim::testing::slurp;
 
 // the number of "key": inside the object "section": of a summary (the first
 // occurrence after the section's key); NaN when absent or null

@@ -6,17 +6,13 @@
 
 #include "scenarios/scenario.h"
 #include "sim/runner.h"
+#include "tests/test_util.h"
 
 using namespace cablesim;
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream f(p);
-  std::stringstream b;
-  b << f.rdbuf();
-  return b.str();
-}
+using cablesim::testing::slurp;
 
 }  // namespace
 
