@@ -124,6 +124,9 @@ void OcpQpOptions::validate() const {
   require(tau > 0 && tau < 1, "tau must be in (0, 1)");
   require(init_value > 0 && finite(init_value), "init_value must be finite and > 0");
   require(warm_start_min > 0 && finite(warm_start_min), "warm_start_min must be finite and > 0");
+  require(rt_sigma > 0 && rt_sigma <= 1, "rt_sigma must be in (0, 1]");
+  require(rt_mu_min >= 0 && finite(rt_mu_min), "rt_mu_min must be finite and >= 0");
+  require(rt_lift > 0 && finite(rt_lift), "rt_lift must be finite and > 0");
 }
 
 const char* to_string(OcpQpStatus s) {
@@ -285,8 +288,37 @@ struct Stage {
   }
 };
 
+// the interior-point machinery on the stages. one Newton system is
+// factor() + backward() + forward(); see solve(), prepare() and feedback().
 struct OcpQpSolver::Workspace {
   std::vector<Stage> st;
+  double n_pairs = 0;     // interior-point pairs (complementarity products)
+  bool prepared = false;  // real-time mode: prepare() done, feedback() pending
+  VectorXd dx0;           // real-time mode: step of x_0 to the measurement
+
+  int N() const { return static_cast<int>(st.size()) - 1; }
+  // stacks the data, masks and sparsity; success, nan_detected or invalid_input
+  OcpQpStatus load(const OcpQpOptions& o, const OcpQpData& data);
+  // start point: x_0 = x0, the rest from sol (warm) or cold; slacks interior.
+  // v0: lift of a warm start, value of a cold one
+  void start(const VectorXd& x0, OcpQpSolution& sol, bool warm, double v0);
+  // residuals of the iterate and the stats; returns mu
+  double residuals(const OcpQpSolution& sol, OcpQpStats& stats);
+  // eliminates slacks and duals, Riccati factorisation. x0_gain: also the
+  // feedback gain of x_0 at stage 0 (needed when x_0 changes after it).
+  // returns false if an M_uu is not positive definite.
+  bool factor(const OcpQpSolution& sol, bool x0_gain);
+  // complementarity right-hand sides lam t - smu (smu = 0: affine predictor)
+  void complementarity_rhs(const OcpQpSolution& sol, double smu);
+  // Mehrotra corrector: adds the second-order term of the affine step
+  void corrector_rhs(double smu);
+  // newton step, vector part: backward sweep (independent of x_0), then the
+  // forward sweep from the step dx0 of x_0 (nullptr: zero)
+  void backward(const OcpQpSolution& sol);
+  void forward(const OcpQpSolution& sol, const VectorXd* dx0);
+  double step_bound(const OcpQpSolution& sol) const;  // largest step in [0, 1] staying interior
+  double complementarity_after(const OcpQpSolution& sol, double alpha) const;
+  void update(OcpQpSolution& sol, double alpha);
 };
 
 OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
@@ -295,6 +327,7 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   options_.validate();
   const int N = dims_.N;
   ws_->st.resize(N + 1);
+  ws_->dx0.setZero(dims_.nx[0]);
   for (int k = 0; k <= N; ++k)
     ws_->st[k].allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
 }
@@ -439,27 +472,12 @@ bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
 
 }  // namespace
 
-// ---------------------------------------------------------------- solve
+// ---------------------------------------------------------------- interior point
 
-OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
-  const auto t_start = std::chrono::steady_clock::now();
-  const OcpQpOptions& o = options_;
-  const int N = dims_.N;
-  std::vector<Stage>& st = ws_->st;
-  stats_ = OcpQpStats{};
-
-  auto finish = [&](OcpQpStatus s) {
-    stats_.status = s;
-    stats_.solve_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-    return s;
-  };
-
-  if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
-
-  // stack the data, build masks, check bounds and penalties
-  double n_pairs = 0;
-  for (int k = 0; k <= N; ++k) {
+OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData& data) {
+  const int n_stages = N();
+  n_pairs = 0;
+  for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
     const int nu = s.nu, nx = s.nx;
     s.H.topLeftCorner(nu, nu) = data.R[k];
@@ -470,7 +488,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
     s.H.diagonal().array() += o.regularization;
     s.gz.head(nu) = data.r[k];
     s.gz.tail(nx) = data.q[k];
-    if (k < N) {
+    if (k < n_stages) {
       s.BA.leftCols(nu) = data.B[k];
       s.BA.rightCols(nx) = data.A[k];
       s.bk = data.b[k];
@@ -480,14 +498,14 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
     long dense_cost = 0;
     for (int i = 0; i < s.ng; ++i) {
       const double lo = data.lg[k][i], up = data.ug[k][i];
-      if (std::isnan(lo) || std::isnan(up)) return finish(OcpQpStatus::nan_detected);
-      if (lo == kInf || up == -kInf || lo > up) return finish(OcpQpStatus::invalid_input);
+      if (std::isnan(lo) || std::isnan(up)) return OcpQpStatus::nan_detected;
+      if (lo == kInf || up == -kInf || lo > up) return OcpQpStatus::invalid_input;
       const bool hard = data.hard[k][i];
       const double pen[4] = {data.zl[k][i], data.zu[k][i], data.Zl[k][i], data.Zu[k][i]};
       if (!hard)
         for (double v : pen) {
-          if (std::isnan(v)) return finish(OcpQpStatus::nan_detected);
-          if (!(v >= 0) || !finite(v)) return finish(OcpQpStatus::invalid_input);
+          if (std::isnan(v)) return OcpQpStatus::nan_detected;
+          if (!(v >= 0) || !finite(v)) return OcpQpStatus::invalid_input;
         }
       s.ml[i] = finite(lo) ? 1.0 : 0.0;
       s.mu[i] = finite(up) ? 1.0 : 0.0;
@@ -513,28 +531,30 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
     }
     // row-wise accumulation pays off when the rows are sparse
     s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
-    if (k < N) detect_panels(s);
+    if (k < n_stages) detect_panels(s);
   }
+  return OcpQpStatus::success;
+}
 
-  // ---------------------------------------------------------------- start point
-  sol.x[0] = data.x0;
-  for (int k = 0; k <= N; ++k) {
+void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, bool warm, double v0) {
+  const int n_stages = N();
+  sol.x[0] = x0;
+  for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
-    if (!o.warm_start) {
+    if (!warm) {
       if (k > 0) sol.x[k].setZero();
       sol.u[k].setZero();
-      if (k < N) sol.pi[k].setZero();
+      if (k < n_stages) sol.pi[k].setZero();
     }
     s.z.head(s.nu) = sol.u[k];
     s.z.tail(s.nx) = sol.x[k];
     cd_mul(s, s.z, s.g);
-    const double v0 = o.warm_start ? o.warm_start_min : o.init_value;
     for (int i = 0; i < s.ng; ++i) {
       double& sl = sol.sl[k][i];
       double& su = sol.su[k][i];
       double& ll = sol.lam_lg[k][i];
       double& lu = sol.lam_ug[k][i];
-      if (o.warm_start) {
+      if (warm) {
         sl = s.msl[i] > 0 ? std::max(sl, v0) : 0.0;
         su = s.msu[i] > 0 ? std::max(su, v0) : 0.0;
         ll = s.ml[i] > 0 ? std::max(ll, v0) : 0.0;
@@ -551,267 +571,341 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       s.nuu[i] = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
     }
   }
+}
 
-  // ---------------------------------------------------------------- residuals
-  // fills rz, rb, rtl, rtu, rsl, rsu and the stats; returns mu.
-  auto residuals = [&]() {
-    double rs = 0, re = 0, ri = 0, viol = 0, comp = 0;
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st[k];
-      s.z.head(s.nu) = sol.u[k];
-      s.z.tail(s.nx) = sol.x[k];
-      cd_mul(s, s.z, s.g);
-      s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
-      s.rz.noalias() = s.H * s.z;
-      s.rz += s.gz;
-      cdt_add(s, s.dlam, s.rz);
-      if (k < N) {
-        bat_add(s, sol.pi[k], s.rz, s.nz);
-        s.rb.setZero();
-        ba_mul_add(s, s.z, s.rb);
-        s.rb += s.bk - sol.x[k + 1];
-        re = std::max(re, inf_norm(s.rb));
-      }
-      if (k > 0) {
-        s.rz.tail(s.nx) -= sol.pi[k - 1];
-        rs = std::max(rs, inf_norm(s.rz));
-      } else {
-        rs = std::max(rs, inf_norm(s.rz.head(s.nu)));
-      }
-      const auto& sl = sol.sl[k];
-      const auto& su = sol.su[k];
-      const auto& ll = sol.lam_lg[k];
-      const auto& lu = sol.lam_ug[k];
-      s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - s.tl);
-      s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - s.tu);
-      s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - s.nl);
-      s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - s.nuu);
-      rs = std::max({rs, inf_norm(s.rsl), inf_norm(s.rsu)});
-      ri = std::max({ri, inf_norm(s.rtl), inf_norm(s.rtu)});
-      comp += s.ml.dot(ll.cwiseProduct(s.tl)) + s.mu.dot(lu.cwiseProduct(s.tu)) +
-              s.msl.dot(s.nl.cwiseProduct(sl)) + s.msu.dot(s.nuu.cwiseProduct(su));
-      for (int i = 0; i < s.ng; ++i) {
-        if (s.ml[i] > 0) viol = std::max(viol, s.lgm[i] - s.g[i]);
-        if (s.mu[i] > 0) viol = std::max(viol, s.g[i] - s.ugm[i]);
-      }
+double OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol, OcpQpStats& stats) {
+  const int n_stages = N();
+  double rs = 0, re = 0, ri = 0, viol = 0, comp = 0;
+  for (int k = 0; k <= n_stages; ++k) {
+    Stage& s = st[k];
+    s.z.head(s.nu) = sol.u[k];
+    s.z.tail(s.nx) = sol.x[k];
+    cd_mul(s, s.z, s.g);
+    s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
+    s.rz.noalias() = s.H * s.z;
+    s.rz += s.gz;
+    cdt_add(s, s.dlam, s.rz);
+    if (k < n_stages) {
+      bat_add(s, sol.pi[k], s.rz, s.nz);
+      s.rb.setZero();
+      ba_mul_add(s, s.z, s.rb);
+      s.rb += s.bk - sol.x[k + 1];
+      re = std::max(re, inf_norm(s.rb));
     }
-    const double mu = n_pairs > 0 ? comp / n_pairs : 0.0;
-    stats_.res_stationarity = rs;
-    stats_.res_equality = re;
-    stats_.res_inequality = ri;
-    stats_.res_complementarity = mu;
-    stats_.max_violation = viol;
-    return mu;
-  };
+    if (k > 0) {
+      s.rz.tail(s.nx) -= sol.pi[k - 1];
+      rs = std::max(rs, inf_norm(s.rz));
+    } else {
+      rs = std::max(rs, inf_norm(s.rz.head(s.nu)));
+    }
+    const auto& sl = sol.sl[k];
+    const auto& su = sol.su[k];
+    const auto& ll = sol.lam_lg[k];
+    const auto& lu = sol.lam_ug[k];
+    s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - s.tl);
+    s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - s.tu);
+    s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - s.nl);
+    s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - s.nuu);
+    rs = std::max({rs, inf_norm(s.rsl), inf_norm(s.rsu)});
+    ri = std::max({ri, inf_norm(s.rtl), inf_norm(s.rtu)});
+    comp += s.ml.dot(ll.cwiseProduct(s.tl)) + s.mu.dot(lu.cwiseProduct(s.tu)) +
+            s.msl.dot(s.nl.cwiseProduct(sl)) + s.msu.dot(s.nuu.cwiseProduct(su));
+    for (int i = 0; i < s.ng; ++i) {
+      if (s.ml[i] > 0) viol = std::max(viol, s.lgm[i] - s.g[i]);
+      if (s.mu[i] > 0) viol = std::max(viol, s.g[i] - s.ugm[i]);
+    }
+  }
+  const double mu = n_pairs > 0 ? comp / n_pairs : 0.0;
+  stats.res_stationarity = rs;
+  stats.res_equality = re;
+  stats.res_inequality = ri;
+  stats.res_complementarity = mu;
+  stats.max_violation = viol;
+  return mu;
+}
 
-  // ---------------------------------------------------------------- factorisation
-  // eliminates slacks and duals (weights Wt), then the Riccati recursion on
-  // the stage hessians H + CD^T Wt CD. returns false if M_uu is not PD.
-  auto factor = [&]() {
-    for (int k = N; k >= 0; --k) {
-      Stage& s = st[k];
-      const auto& sl = sol.sl[k];
-      const auto& su = sol.su[k];
+bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
+  const int n_stages = N();
+  for (int k = n_stages; k >= 0; --k) {
+    Stage& s = st[k];
+    const auto& sl = sol.sl[k];
+    const auto& su = sol.su[k];
+    for (int i = 0; i < s.ng; ++i) {
+      double w = 0;
+      if (s.ml[i] > 0) {
+        s.Wl[i] = sol.lam_lg[k][i] / s.tl[i];
+        if (s.msl[i] > 0) {
+          s.Vl[i] = s.Zl[i] + s.Wl[i] + s.nl[i] / sl[i];
+          w += s.Wl[i] * (s.Zl[i] + s.nl[i] / sl[i]) / s.Vl[i];
+        } else {
+          w += s.Wl[i];
+        }
+      }
+      if (s.mu[i] > 0) {
+        s.Wu[i] = sol.lam_ug[k][i] / s.tu[i];
+        if (s.msu[i] > 0) {
+          s.Vu[i] = s.Zu[i] + s.Wu[i] + s.nuu[i] / su[i];
+          w += s.Wu[i] * (s.Zu[i] + s.nuu[i] / su[i]) / s.Vu[i];
+        } else {
+          w += s.Wu[i];
+        }
+      }
+      s.Wt[i] = w;
+    }
+    // stage hessian (lower triangle)
+    s.M.triangularView<Eigen::Lower>() = s.H;
+    if (s.sparse_rows) {
       for (int i = 0; i < s.ng; ++i) {
-        double w = 0;
-        if (s.ml[i] > 0) {
-          s.Wl[i] = sol.lam_lg[k][i] / s.tl[i];
-          if (s.msl[i] > 0) {
-            s.Vl[i] = s.Zl[i] + s.Wl[i] + s.nl[i] / sl[i];
-            w += s.Wl[i] * (s.Zl[i] + s.nl[i] / sl[i]) / s.Vl[i];
-          } else {
-            w += s.Wl[i];
-          }
-        }
-        if (s.mu[i] > 0) {
-          s.Wu[i] = sol.lam_ug[k][i] / s.tu[i];
-          if (s.msu[i] > 0) {
-            s.Vu[i] = s.Zu[i] + s.Wu[i] + s.nuu[i] / su[i];
-            w += s.Wu[i] * (s.Zu[i] + s.nuu[i] / su[i]) / s.Vu[i];
-          } else {
-            w += s.Wu[i];
-          }
-        }
-        s.Wt[i] = w;
-      }
-      // stage hessian (lower triangle)
-      s.M.triangularView<Eigen::Lower>() = s.H;
-      if (s.sparse_rows) {
-        for (int i = 0; i < s.ng; ++i) {
-          const int n = s.nnz[i];
-          if (n == 0 || s.Wt[i] == 0.0) continue;
-          const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-          const double* v = &s.val[static_cast<size_t>(i) * s.nz];
-          for (int a = 0; a < n; ++a) {
-            const double wa = s.Wt[i] * v[a];
-            for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
-          }
-        }
-      } else if (s.ng > 0) {
-        s.WCD = s.Wt.cwiseSqrt().asDiagonal() * s.CD;
-        lower_add(s.M, s.WCD.transpose(), s.WCD);
-      }
-      if (k == N) {
-        s.P = s.M;
-        symmetrize(s.P);
-        continue;
-      }
-      const Stage& n1 = st[k + 1];
-      const int nu = s.nu, nx = s.nx;
-      // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, panel by panel
-      // (at k = 0 only the input columns: x_0 is fixed)
-      const int ncol = k > 0 ? s.nz : nu;
-      for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
-        const int c0 = s.pan_col[p], w = s.pan_w[p];
-        auto dst = s.PBA.middleCols(c0, w);
-        dst.setZero();
-        for (int a = 0; a < s.pan_nivl[p]; ++a) {
-          const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
-          gemm_add(dst, n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
+        const int n = s.nnz[i];
+        if (n == 0 || s.Wt[i] == 0.0) continue;
+        const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+        const double* v = &s.val[static_cast<size_t>(i) * s.nz];
+        for (int a = 0; a < n; ++a) {
+          const double wa = s.Wt[i] * v[a];
+          for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
         }
       }
-      for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
-        const int c0 = s.pan_col[p], w = s.pan_w[p];
-        for (int a = 0; a < s.pan_nivl[p]; ++a) {
-          const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
-          gemm_add(s.M.block(c0, c0, ncol - c0, w),
-                   s.PBA.block(r0, c0, len, ncol - c0).transpose(), s.BA.block(r0, c0, len, w));
-        }
-      }
-      s.llt.compute(s.M.topLeftCorner(nu, nu));
-      if (s.llt.info() != Eigen::Success) return false;
-      if (k > 0) {
-        s.Yt = s.M.bottomLeftCorner(nx, nu);
-        for (Eigen::Index i = 0; i < nx; i += kBlk) {
-          auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
-          s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
-        }
-        s.P = s.M.bottomRightCorner(nx, nx);
-        lower_add(s.P, s.Yt, s.Yt.transpose(), -1.0);
-        symmetrize(s.P);
+    } else if (s.ng > 0) {
+      s.WCD = s.Wt.cwiseSqrt().asDiagonal() * s.CD;
+      lower_add(s.M, s.WCD.transpose(), s.WCD);
+    }
+    if (k == n_stages) {
+      s.P = s.M;
+      symmetrize(s.P);
+      continue;
+    }
+    const Stage& n1 = st[k + 1];
+    const int nu = s.nu, nx = s.nx;
+    // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, panel by panel
+    // (at k = 0 only the input columns unless the x_0 gain is wanted)
+    const bool with_x = k > 0 || x0_gain;
+    const int ncol = with_x ? s.nz : nu;
+    for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
+      const int c0 = s.pan_col[p], w = s.pan_w[p];
+      auto dst = s.PBA.middleCols(c0, w);
+      dst.setZero();
+      for (int a = 0; a < s.pan_nivl[p]; ++a) {
+        const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
+        gemm_add(dst, n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
       }
     }
-    return true;
-  };
+    // at k = 0 the x_0 gain needs only the input columns of M (x rows included)
+    const int mcol = k > 0 ? s.nz : nu;
+    for (int p = 0; p < s.n_pan && s.pan_col[p] < mcol; ++p) {
+      const int c0 = s.pan_col[p], w = s.pan_w[p];
+      for (int a = 0; a < s.pan_nivl[p]; ++a) {
+        const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
+        gemm_add(s.M.block(c0, c0, ncol - c0, w), s.PBA.block(r0, c0, len, ncol - c0).transpose(),
+                 s.BA.block(r0, c0, len, w));
+      }
+    }
+    s.llt.compute(s.M.topLeftCorner(nu, nu));
+    if (s.llt.info() != Eigen::Success) return false;
+    if (with_x) {
+      s.Yt = s.M.bottomLeftCorner(nx, nu);
+      for (Eigen::Index i = 0; i < nx; i += kBlk) {
+        auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
+        s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
+      }
+    }
+    if (k > 0) {
+      s.P = s.M.bottomRightCorner(nx, nx);
+      lower_add(s.P, s.Yt, s.Yt.transpose(), -1.0);
+      symmetrize(s.P);
+    }
+  }
+  return true;
+}
 
-  // ---------------------------------------------------------------- newton step
-  // uses rcl, rcu, rcsl, rcsu (complementarity rhs) and the residuals; writes
-  // the full step.
-  auto newton = [&]() {
-    // eliminated rows -> newton gradient
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st[k];
-      const auto& sl = sol.sl[k];
-      const auto& su = sol.su[k];
-      for (int i = 0; i < s.ng; ++i) {
-        double bl = 0, bu = 0;
-        if (s.ml[i] > 0) {
-          const double a = s.rcl[i] / s.tl[i] + s.Wl[i] * s.rtl[i];
-          if (s.msl[i] > 0) {
-            s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
-            bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
-          } else {
-            bl = a;
-          }
+void OcpQpSolver::Workspace::complementarity_rhs(const OcpQpSolution& sol, double smu) {
+  for (int k = 0; k <= N(); ++k) {
+    Stage& s = st[k];
+    s.rcl = (s.ml.array() * (sol.lam_lg[k].array() * s.tl.array() - smu)).matrix();
+    s.rcu = (s.mu.array() * (sol.lam_ug[k].array() * s.tu.array() - smu)).matrix();
+    s.rcsl = (s.msl.array() * (s.nl.array() * sol.sl[k].array() - smu)).matrix();
+    s.rcsu = (s.msu.array() * (s.nuu.array() * sol.su[k].array() - smu)).matrix();
+  }
+}
+
+void OcpQpSolver::Workspace::corrector_rhs(double smu) {
+  for (int k = 0; k <= N(); ++k) {
+    Stage& s = st[k];
+    s.rcl.array() += s.ml.array() * (s.dlaml.array() * s.dtl.array() - smu);
+    s.rcu.array() += s.mu.array() * (s.dlamu.array() * s.dtu.array() - smu);
+    s.rcsl.array() += s.msl.array() * (s.dnl.array() * s.dsl.array() - smu);
+    s.rcsu.array() += s.msu.array() * (s.dnu.array() * s.dsu.array() - smu);
+  }
+}
+
+void OcpQpSolver::Workspace::backward(const OcpQpSolution& sol) {
+  const int n_stages = N();
+  // eliminated rows -> newton gradient
+  for (int k = 0; k <= n_stages; ++k) {
+    Stage& s = st[k];
+    const auto& sl = sol.sl[k];
+    const auto& su = sol.su[k];
+    for (int i = 0; i < s.ng; ++i) {
+      double bl = 0, bu = 0;
+      if (s.ml[i] > 0) {
+        const double a = s.rcl[i] / s.tl[i] + s.Wl[i] * s.rtl[i];
+        if (s.msl[i] > 0) {
+          s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
+          bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
+        } else {
+          bl = a;
         }
-        if (s.mu[i] > 0) {
-          const double a = s.rcu[i] / s.tu[i] + s.Wu[i] * s.rtu[i];
-          if (s.msu[i] > 0) {
-            s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
-            bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
-          } else {
-            bu = a;
-          }
+      }
+      if (s.mu[i] > 0) {
+        const double a = s.rcu[i] / s.tu[i] + s.Wu[i] * s.rtu[i];
+        if (s.msu[i] > 0) {
+          s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
+          bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
+        } else {
+          bu = a;
         }
-        s.bl[i] = bl;
-        s.bu[i] = bu;
-        s.e[i] = bl - bu;
       }
-      s.gn = s.rz;
-      cdt_add(s, s.e, s.gn);
+      s.bl[i] = bl;
+      s.bu[i] = bu;
+      s.e[i] = bl - bu;
     }
-    // backward pass on the vectors
-    st[N].p = st[N].gn;
-    for (int k = N - 1; k >= 0; --k) {
-      Stage& s = st[k];
-      const Stage& n1 = st[k + 1];
-      s.pb = n1.p;
-      s.pb.noalias() += n1.P * s.rb;
-      s.h = s.gn;
-      bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
-      s.l = s.h.head(s.nu);
-      s.llt.matrixL().solveInPlace(s.l);
-      if (k > 0) {
-        s.p = s.h.tail(s.nx);
-        s.p.noalias() -= s.Yt * s.l;
-      }
+    s.gn = s.rz;
+    cdt_add(s, s.e, s.gn);
+  }
+  // backward pass on the vectors
+  st[n_stages].p = st[n_stages].gn;
+  for (int k = n_stages - 1; k >= 0; --k) {
+    Stage& s = st[k];
+    const Stage& n1 = st[k + 1];
+    s.pb = n1.p;
+    s.pb.noalias() += n1.P * s.rb;
+    s.h = s.gn;
+    bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
+    s.l = s.h.head(s.nu);
+    s.llt.matrixL().solveInPlace(s.l);
+    if (k > 0) {
+      s.p = s.h.tail(s.nx);
+      s.p.noalias() -= s.Yt * s.l;
     }
-    // forward pass
+  }
+}
+
+void OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0) {
+  const int n_stages = N();
+  if (dx0)
+    st[0].dz.tail(st[0].nx) = *dx0;
+  else
     st[0].dz.tail(st[0].nx).setZero();
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st[k];
-      if (k < N) {
-        Stage& n1 = st[k + 1];
-        auto du = s.dz.head(s.nu);
-        du = s.l;
-        if (k > 0) du.noalias() += s.Yt.transpose() * s.dz.tail(s.nx);
-        s.llt.matrixU().solveInPlace(du);
-        du = -du;
-        auto dx1 = n1.dz.tail(n1.nx);
-        dx1 = s.rb;
-        ba_mul_add(s, s.dz, dx1);
-        s.dpi = n1.p;
-        s.dpi.noalias() += n1.P * dx1;
+  for (int k = 0; k <= n_stages; ++k) {
+    Stage& s = st[k];
+    if (k < n_stages) {
+      Stage& n1 = st[k + 1];
+      auto du = s.dz.head(s.nu);
+      du = s.l;
+      if (k > 0 || dx0) du.noalias() += s.Yt.transpose() * s.dz.tail(s.nx);
+      s.llt.matrixU().solveInPlace(du);
+      du = -du;
+      auto dx1 = n1.dz.tail(n1.nx);
+      dx1 = s.rb;
+      ba_mul_add(s, s.dz, dx1);
+      s.dpi = n1.p;
+      s.dpi.noalias() += n1.P * dx1;
+    }
+    // recover the eliminated variables
+    cd_mul(s, s.dz, s.dg);
+    const auto& sl = sol.sl[k];
+    const auto& su = sol.su[k];
+    for (int i = 0; i < s.ng; ++i) {
+      const double dg = s.dg[i];
+      s.dsl[i] = s.dsu[i] = s.dnl[i] = s.dnu[i] = 0;
+      s.dtl[i] = s.dtu[i] = s.dlaml[i] = s.dlamu[i] = 0;
+      if (s.ml[i] > 0) {
+        if (s.msl[i] > 0) {
+          s.dsl[i] = (-s.cl[i] - s.Wl[i] * dg) / s.Vl[i];
+          s.dnl[i] = -(s.rcsl[i] + s.nl[i] * s.dsl[i]) / sl[i];
+        }
+        s.dtl[i] = dg + s.dsl[i] + s.rtl[i];
+        s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / s.tl[i];
       }
-      // recover the eliminated variables
-      cd_mul(s, s.dz, s.dg);
-      const auto& sl = sol.sl[k];
-      const auto& su = sol.su[k];
-      for (int i = 0; i < s.ng; ++i) {
-        const double dg = s.dg[i];
-        s.dsl[i] = s.dsu[i] = s.dnl[i] = s.dnu[i] = 0;
-        s.dtl[i] = s.dtu[i] = s.dlaml[i] = s.dlamu[i] = 0;
-        if (s.ml[i] > 0) {
-          if (s.msl[i] > 0) {
-            s.dsl[i] = (-s.cl[i] - s.Wl[i] * dg) / s.Vl[i];
-            s.dnl[i] = -(s.rcsl[i] + s.nl[i] * s.dsl[i]) / sl[i];
-          }
-          s.dtl[i] = dg + s.dsl[i] + s.rtl[i];
-          s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / s.tl[i];
+      if (s.mu[i] > 0) {
+        if (s.msu[i] > 0) {
+          s.dsu[i] = (-s.cu[i] + s.Wu[i] * dg) / s.Vu[i];
+          s.dnu[i] = -(s.rcsu[i] + s.nuu[i] * s.dsu[i]) / su[i];
         }
-        if (s.mu[i] > 0) {
-          if (s.msu[i] > 0) {
-            s.dsu[i] = (-s.cu[i] + s.Wu[i] * dg) / s.Vu[i];
-            s.dnu[i] = -(s.rcsu[i] + s.nuu[i] * s.dsu[i]) / su[i];
-          }
-          s.dtu[i] = -dg + s.dsu[i] + s.rtu[i];
-          s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / s.tu[i];
-        }
+        s.dtu[i] = -dg + s.dsu[i] + s.rtu[i];
+        s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / s.tu[i];
       }
     }
+  }
+}
+
+double OcpQpSolver::Workspace::step_bound(const OcpQpSolution& sol) const {
+  double a = 1.0;
+  for (int k = 0; k <= N(); ++k) {
+    const Stage& s = st[k];
+    a = max_step(s.tl, s.dtl, s.ml, a);
+    a = max_step(s.tu, s.dtu, s.mu, a);
+    a = max_step(sol.lam_lg[k], s.dlaml, s.ml, a);
+    a = max_step(sol.lam_ug[k], s.dlamu, s.mu, a);
+    a = max_step(sol.sl[k], s.dsl, s.msl, a);
+    a = max_step(sol.su[k], s.dsu, s.msu, a);
+    a = max_step(s.nl, s.dnl, s.msl, a);
+    a = max_step(s.nuu, s.dnu, s.msu, a);
+  }
+  return a;
+}
+
+double OcpQpSolver::Workspace::complementarity_after(const OcpQpSolution& sol, double a) const {
+  double comp = 0;
+  for (int k = 0; k <= N(); ++k) {
+    const Stage& s = st[k];
+    comp += s.ml.dot((sol.lam_lg[k] + a * s.dlaml).cwiseProduct(s.tl + a * s.dtl)) +
+            s.mu.dot((sol.lam_ug[k] + a * s.dlamu).cwiseProduct(s.tu + a * s.dtu)) +
+            s.msl.dot((s.nl + a * s.dnl).cwiseProduct(sol.sl[k] + a * s.dsl)) +
+            s.msu.dot((s.nuu + a * s.dnu).cwiseProduct(sol.su[k] + a * s.dsu));
+  }
+  return n_pairs > 0 ? comp / n_pairs : 0.0;
+}
+
+void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
+  const int n_stages = N();
+  for (int k = 0; k <= n_stages; ++k) {
+    Stage& s = st[k];
+    sol.u[k] += alpha * s.dz.head(s.nu);
+    sol.x[k] += alpha * s.dz.tail(s.nx);
+    if (k < n_stages) sol.pi[k] += alpha * s.dpi;
+    sol.lam_lg[k] += alpha * s.dlaml;
+    sol.lam_ug[k] += alpha * s.dlamu;
+    sol.sl[k] += alpha * s.dsl;
+    sol.su[k] += alpha * s.dsu;
+    s.tl += alpha * s.dtl;
+    s.tu += alpha * s.dtu;
+    s.nl += alpha * s.dnl;
+    s.nuu += alpha * s.dnu;
+  }
+}
+
+// ---------------------------------------------------------------- solve
+
+OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const OcpQpOptions& o = options_;
+  Workspace& w = *ws_;
+  stats_ = OcpQpStats{};
+  w.prepared = false;
+  auto finish = [&](OcpQpStatus s) {
+    stats_.status = s;
+    stats_.solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return s;
   };
 
-  // largest step in [0, 1] keeping the interior-point variables nonnegative
-  auto step_bound = [&]() {
-    double a = 1.0;
-    for (int k = 0; k <= N; ++k) {
-      const Stage& s = st[k];
-      a = max_step(s.tl, s.dtl, s.ml, a);
-      a = max_step(s.tu, s.dtu, s.mu, a);
-      a = max_step(sol.lam_lg[k], s.dlaml, s.ml, a);
-      a = max_step(sol.lam_ug[k], s.dlamu, s.mu, a);
-      a = max_step(sol.sl[k], s.dsl, s.msl, a);
-      a = max_step(sol.su[k], s.dsu, s.msu, a);
-      a = max_step(s.nl, s.dnl, s.msl, a);
-      a = max_step(s.nuu, s.dnu, s.msu, a);
-    }
-    return a;
-  };
+  if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
+  if (const OcpQpStatus s = w.load(o, data); s != OcpQpStatus::success) return finish(s);
+  w.start(data.x0, sol, o.warm_start, o.warm_start ? o.warm_start_min : o.init_value);
 
-  // ---------------------------------------------------------------- iterations
   OcpQpStatus status = OcpQpStatus::max_iterations;
   for (int it = 0;; ++it) {
-    const double mu = residuals();
+    const double mu = w.residuals(sol, stats_);
     stats_.iterations = it;
     if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu)) {
       status = OcpQpStatus::nan_detected;
@@ -826,46 +920,27 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       status = OcpQpStatus::max_iterations;
       break;
     }
-    if (!factor()) {
+    if (!w.factor(sol, false)) {
       status = OcpQpStatus::factorization_failed;
       break;
     }
     // predictor (affine scaling)
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st[k];
-      s.rcl = s.ml.cwiseProduct(sol.lam_lg[k].cwiseProduct(s.tl));
-      s.rcu = s.mu.cwiseProduct(sol.lam_ug[k].cwiseProduct(s.tu));
-      s.rcsl = s.msl.cwiseProduct(s.nl.cwiseProduct(sol.sl[k]));
-      s.rcsu = s.msu.cwiseProduct(s.nuu.cwiseProduct(sol.su[k]));
-    }
-    newton();
-    if (n_pairs > 0) {
+    w.complementarity_rhs(sol, 0.0);
+    w.backward(sol);
+    w.forward(sol, nullptr);
+    if (w.n_pairs > 0) {
       // centring parameter from the affine step, then the corrector
-      const double a_aff = step_bound();
-      double comp = 0;
-      for (int k = 0; k <= N; ++k) {
-        const Stage& s = st[k];
-        comp += s.ml.dot((sol.lam_lg[k] + a_aff * s.dlaml).cwiseProduct(s.tl + a_aff * s.dtl)) +
-                s.mu.dot((sol.lam_ug[k] + a_aff * s.dlamu).cwiseProduct(s.tu + a_aff * s.dtu)) +
-                s.msl.dot((s.nl + a_aff * s.dnl).cwiseProduct(sol.sl[k] + a_aff * s.dsl)) +
-                s.msu.dot((s.nuu + a_aff * s.dnu).cwiseProduct(sol.su[k] + a_aff * s.dsu));
-      }
-      const double mu_aff = comp / n_pairs;
+      const double mu_aff = w.complementarity_after(sol, w.step_bound(sol));
       const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
       // floor at a tenth of the tolerance: driving mu far below it blows up the
-      // barrier weights (1e17) and breaks the Riccati factorisation (nmpc fix)
+      // barrier weights (1e17) and breaks the Riccati factorisation
       const double smu = std::max(ratio * ratio * ratio * mu, 0.1 * o.tol_complementarity);
-      for (int k = 0; k <= N; ++k) {
-        Stage& s = st[k];
-        s.rcl += s.ml.cwiseProduct(s.dlaml.cwiseProduct(s.dtl) - VectorXd::Constant(s.ng, smu));
-        s.rcu += s.mu.cwiseProduct(s.dlamu.cwiseProduct(s.dtu) - VectorXd::Constant(s.ng, smu));
-        s.rcsl += s.msl.cwiseProduct(s.dnl.cwiseProduct(s.dsl) - VectorXd::Constant(s.ng, smu));
-        s.rcsu += s.msu.cwiseProduct(s.dnu.cwiseProduct(s.dsu) - VectorXd::Constant(s.ng, smu));
-      }
-      newton();
+      w.corrector_rhs(smu);
+      w.backward(sol);
+      w.forward(sol, nullptr);
     }
     double alpha = 1.0;
-    if (n_pairs > 0) alpha = std::min(1.0, o.tau * step_bound());
+    if (w.n_pairs > 0) alpha = std::min(1.0, o.tau * w.step_bound(sol));
     if (!std::isfinite(alpha)) {
       status = OcpQpStatus::nan_detected;
       break;
@@ -875,26 +950,84 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       status = OcpQpStatus::step_too_small;
       break;
     }
-    // update
-    for (int k = 0; k <= N; ++k) {
-      Stage& s = st[k];
-      sol.u[k] += alpha * s.dz.head(s.nu);
-      if (k > 0) sol.x[k] += alpha * s.dz.tail(s.nx);
-      if (k < N) sol.pi[k] += alpha * s.dpi;
-      sol.lam_lg[k] += alpha * s.dlaml;
-      sol.lam_ug[k] += alpha * s.dlamu;
-      sol.sl[k] += alpha * s.dsl;
-      sol.su[k] += alpha * s.dsu;
-      s.tl += alpha * s.dtl;
-      s.tu += alpha * s.dtu;
-      s.nl += alpha * s.dnl;
-      s.nuu += alpha * s.dnu;
-    }
+    w.update(sol, alpha);
   }
 
   // multiplier of x_0 = x0: the x-part of the stage-0 gradient without it
-  if (status != OcpQpStatus::nan_detected) sol.lam_x0 = st[0].rz.tail(st[0].nx);
+  if (status != OcpQpStatus::nan_detected) sol.lam_x0 = w.st[0].rz.tail(w.st[0].nx);
   return finish(status);
+}
+
+// ---------------------------------------------------------------- real-time step
+
+OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const OcpQpOptions& o = options_;
+  Workspace& w = *ws_;
+  stats_ = OcpQpStats{};
+  w.prepared = false;
+  auto finish = [&](OcpQpStatus s) {
+    stats_.status = s;
+    stats_.prepare_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return s;
+  };
+
+  if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
+  if (const OcpQpStatus s = w.load(o, data); s != OcpQpStatus::success) return finish(s);
+  w.start(data.x0, sol, true, o.rt_lift);
+  const double mu = w.residuals(sol, stats_);
+  if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu))
+    return finish(OcpQpStatus::nan_detected);
+  if (!w.factor(sol, true)) return finish(OcpQpStatus::factorization_failed);
+  // Mehrotra's predictor-corrector with the predicted x_0 (dx_0 = 0): the
+  // affine step sets the centring and the second-order term; vector sweeps
+  // only, the factorisation is shared
+  w.complementarity_rhs(sol, 0.0);
+  if (w.n_pairs > 0) {
+    w.backward(sol);
+    w.forward(sol, nullptr);
+    const double mu_aff = w.complementarity_after(sol, w.step_bound(sol));
+    const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
+    w.corrector_rhs(std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
+  }
+  w.backward(sol);
+  w.prepared = true;
+  return finish(OcpQpStatus::success);
+}
+
+OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol) {
+  const auto t_start = std::chrono::steady_clock::now();
+  Workspace& w = *ws_;
+  auto finish = [&](OcpQpStatus s) {
+    stats_.status = s;
+    stats_.solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return s;
+  };
+  if (!w.prepared || x0.size() != dims_.nx[0]) return finish(OcpQpStatus::invalid_input);
+  w.prepared = false;
+  if (!x0.allFinite()) return finish(OcpQpStatus::nan_detected);
+  // forward sweep from the step of x_0 (prepared start point -> measurement)
+  w.dx0 = x0 - sol.x[0];
+  w.forward(sol, &w.dx0);
+  const double alpha = w.n_pairs > 0 ? std::min(1.0, options_.tau * w.step_bound(sol)) : 1.0;
+  stats_.iterations = 1;
+  stats_.step_length = alpha;
+  if (!std::isfinite(alpha)) return finish(OcpQpStatus::nan_detected);
+  if (alpha < 1e-12) return finish(OcpQpStatus::step_too_small);
+  w.update(sol, alpha);
+  // multiplier of x_0 = x0 from the stage-0 gradient at the new point
+  Stage& s = w.st[0];
+  s.z.head(s.nu) = sol.u[0];
+  s.z.tail(s.nx) = sol.x[0];
+  s.dlam = sol.lam_ug[0] - sol.lam_lg[0];
+  s.rz.noalias() = s.H * s.z;
+  s.rz += s.gz;
+  cdt_add(s, s.dlam, s.rz);
+  if (w.N() > 0) bat_add(s, sol.pi[0], s.rz, s.nz);
+  sol.lam_x0 = s.rz.tail(s.nx);
+  return finish(sol.lam_x0.allFinite() ? OcpQpStatus::success : OcpQpStatus::nan_detected);
 }
 
 }  // namespace cablesim::qp

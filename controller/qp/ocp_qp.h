@@ -137,6 +137,15 @@ struct OcpQpOptions {
   // warm start: inequality duals and constraint slacks are lifted to at least
   // this value so the iterate is strictly interior.
   double warm_start_min = 1e-4;
+  // real-time mode (prepare / feedback): the one Newton step aims at the
+  // barrier parameter max(rt_sigma * mu, rt_mu_min), mu the mean
+  // complementarity product of the start point.
+  double rt_sigma = 0.1;
+  double rt_mu_min = 1e-8;
+  // real-time mode: duals and slacks of the start point are lifted to at
+  // least this value (the iterate is kept interior by the step rule; this
+  // only catches zeros, e.g. of a cleared or newly shifted node).
+  double rt_lift = 1e-10;
 
   // throws std::invalid_argument on non-positive tolerances etc.
   void validate() const;
@@ -161,7 +170,9 @@ struct OcpQpStats {
   double res_inequality = 0;     // inf-norm of the constraint-row residuals
   double res_complementarity = 0;  // mean complementarity product mu
   double max_violation = 0;      // max over rows of the constraint violation (soft slack or hard-row residual)
-  double solve_time_s = 0;       // wall time of solve() in seconds
+  double solve_time_s = 0;       // wall time of solve() or feedback() in seconds
+  double prepare_time_s = 0;     // wall time of prepare() in seconds (real-time mode)
+  double step_length = 1;        // real-time mode: fraction of the Newton step taken
 };
 
 class OcpQpSolver {
@@ -178,6 +189,23 @@ class OcpQpSolver {
   // options().warm_start the contents of sol are the initial guess. never
   // throws, allocates nothing; the last iterate is written to sol whatever the status.
   OcpQpStatus solve(const OcpQpData& data, OcpQpSolution& sol);
+
+  // real-time mode: one primal-dual Newton step of the interior-point method
+  // per call pair, split so that everything but the effect of x_0 is done
+  // before the measurement arrives.
+  //   prepare(data, sol): start point from sol (warm start: primal and duals,
+  //     e.g. the shifted previous solution; x_0 = data.x0, duals and slacks
+  //     lifted to rt_lift), residuals, Riccati factorisation (with the
+  //     feedback gain of x_0) and the backward sweep towards the barrier
+  //     parameter max(rt_sigma mu, rt_mu_min).
+  //   feedback(x0, sol): the forward sweep from x_0 = x0 (vector operations
+  //     only), step to the boundary (fraction tau), sol updated.
+  // stats(): residuals of the start point; iterations = 1 and the step length
+  // after feedback(). success means a step was taken, not that the QP is
+  // solved. feedback() without a prepare() since the last solve or feedback
+  // returns invalid_input. both never throw and allocate nothing.
+  OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol);
+  OcpQpStatus feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol);
 
   const OcpQpStats& stats() const { return stats_; }
   const OcpQpDims& dims() const { return dims_; }

@@ -719,7 +719,99 @@ TEST(OcpQp, SolveDoesNotAllocate) {
       EXPECT_EQ(g_news.load(), 0) << "pass " << pass;
     }
     for (auto v : st) EXPECT_EQ(v, OcpQpStatus::success) << to_string(v);
+    // the real-time step
+    g_news = 0;
+    g_count_new = true;
+    Eigen::internal::set_is_malloc_allowed(false);
+    const OcpQpStatus sp = solver.prepare(kn.qp, s);
+    const OcpQpStatus sf = solver.feedback(kn.qp.x0, s);
+    Eigen::internal::set_is_malloc_allowed(true);
+    g_count_new = false;
+    EXPECT_EQ(g_news.load(), 0) << "real-time step";
+    EXPECT_EQ(sp, OcpQpStatus::success) << to_string(sp);
+    EXPECT_EQ(sf, OcpQpStatus::success) << to_string(sf);
   }
+}
+
+// ---------------------------------------------------------------- real-time mode
+
+// a QP is solved by one Newton step: prepared at one x0, fed back another, the
+// step must be the exact solution at the second (the x_0 gain of stage 0)
+TEST(OcpQpRealTime, OneStepSolvesUnconstrainedQpAtTheFedBackState) {
+  unsigned seed = 501;
+  for (bool arrow : {false, true})
+    for (const Size& z : kSizes) {
+      const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, 0, 0);
+      OcpQpData qp(d);
+      Rng rng(seed++);
+      random_dynamics_cost(d, qp, rng, false, arrow);
+      const VectorXd x0 = qp.x0;
+      qp.x0 = x0 + rng.vec(d.nx[0]);  // the prediction the step is prepared at
+      OcpQpSolver solver(d, tight());
+      OcpQpSolution s(d);
+      ASSERT_EQ(solver.prepare(qp, s), OcpQpStatus::success);
+      ASSERT_EQ(solver.feedback(x0, s), OcpQpStatus::success);
+      EXPECT_EQ(solver.stats().iterations, 1);
+      EXPECT_EQ(solver.stats().step_length, 1.0);
+      qp.x0 = x0;
+      expect_matches_dense(d, s, dense_solve(d, qp, {}), 1e-6);
+    }
+}
+
+// repeated real-time steps converge to the solution of QPs with active hard
+// and soft rows: started from the solution of a neighbouring QP (x0 moved,
+// so the active set changes), solved only to the barrier floor, each step
+// prepared at the x_0 of the iterate (as the NMPC does: its linearisation
+// point) and fed back the true x0. the floor is lowered once the active set
+// has settled (one step per call does not need more than 20 of each).
+TEST(OcpQpRealTime, RepeatedStepsConvergeToTheKnownSolution) {
+  unsigned seed = 601;
+  for (bool arrow : {false, true})
+    for (const Size& z : kSizes) {
+      if (z.ng == 0) continue;
+      const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+      const Known kn = make_known(d, seed++, true, true, true, arrow);
+      OcpQpOptions o;
+      o.rt_mu_min = o.tol_complementarity = 1e-3;
+      OcpQpSolver solver(d, o);
+      OcpQpSolution s(d);
+      OcpQpData pred = kn.qp;
+      Rng rng(seed);
+      pred.x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.1);
+      ASSERT_EQ(solver.solve(pred, s), OcpQpStatus::success);
+      for (int step = 0; step < 40; ++step) {
+        if (step == 20) {
+          o.rt_mu_min = 1e-13;
+          solver.set_options(o);
+        }
+        pred.x0 = s.x[0];
+        ASSERT_EQ(solver.prepare(pred, s), OcpQpStatus::success) << "step " << step;
+        ASSERT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::success) << "step " << step;
+      }
+      expect_matches_known(kn, s, 1e-6);
+      EXPECT_GT(solver.stats().step_length, 0.99) << "nx " << z.nx;
+    }
+}
+
+TEST(OcpQpRealTime, FeedbackNeedsAPreparedStep) {
+  const auto d = OcpQpDims::uniform(4, 3, 2, 2, 1);
+  const Known kn = make_known(d, 9, false, true, true);
+  OcpQpSolver solver(d);
+  OcpQpSolution s(d);
+  EXPECT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::invalid_input);
+  ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+  EXPECT_EQ(solver.feedback(VectorXd::Zero(5), s), OcpQpStatus::invalid_input);  // wrong size
+  ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+  VectorXd bad = kn.qp.x0;
+  bad[1] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(solver.feedback(bad, s), OcpQpStatus::nan_detected);
+  EXPECT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::invalid_input);  // consumed
+  // a solve consumes a pending prepare too; from its solution the step succeeds
+  ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+  ASSERT_EQ(solver.solve(kn.qp, s), OcpQpStatus::success);
+  EXPECT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::invalid_input);
+  ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+  EXPECT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::success);
 }
 
 }  // namespace
