@@ -414,7 +414,8 @@ void read_nmpc(MapReader& r, Scenario& s) {
   {
     MapReader so(r.source(), r.take("solver"), r.path_of("solver"));
     auto& o = p.solver;
-    o.mode = so.choice("mode", "rti", {"rti", "sqp"}) == "rti" ? nmpc::SolverMode::rti : nmpc::SolverMode::sqp;
+    const std::string mode = so.choice("mode", "rti", {"rti", "rti_qp", "sqp"});
+    o.mode = mode == "rti" ? nmpc::SolverMode::rti : mode == "rti_qp" ? nmpc::SolverMode::rti_qp : nmpc::SolverMode::sqp;
     o.max_iterations = so.integer("max_iterations", o.max_iterations, 1, 1000);
     o.tol_kkt = so.number("tol_kkt", o.tol_kkt, 1e-14, 1);
     o.rk4_substeps = so.integer("rk4_substeps", o.rk4_substeps, 1, 20);
@@ -422,6 +423,8 @@ void read_nmpc(MapReader& r, Scenario& s) {
     o.qp_tol = so.number("qp_tol", o.qp_tol, 1e-14, 1);
     o.qp_warm_start = so.boolean("qp_warm_start", o.qp_warm_start);
     o.fallback_steps = so.integer("fallback_steps", o.fallback_steps, 0, 1000);
+    o.barrier_min = so.number("barrier_min", o.barrier_min, 1e-12, 1e3);
+    o.restart_step = so.number("restart_step", o.restart_step, 0, 1);
     so.finish();
   }
   // the NMPC's model: the simulated truth, with the mismatch of nmpc.model
@@ -1093,11 +1096,13 @@ std::string to_yaml(const Scenario& s) {
     << k.tension.slack.l1 << YAML::Key << "quadratic" << YAML::Value << k.tension.slack.quadratic << YAML::EndMap;
   const auto& o = np.solver;
   e << YAML::Key << "solver" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mode" << YAML::Value
-    << (o.mode == nmpc::SolverMode::rti ? "rti" : "sqp") << YAML::Key << "max_iterations" << YAML::Value
+    << nmpc::to_string(o.mode) << YAML::Key << "max_iterations" << YAML::Value
     << o.max_iterations << YAML::Key << "tol_kkt" << YAML::Value << o.tol_kkt << YAML::Key << "rk4_substeps"
     << YAML::Value << o.rk4_substeps << YAML::Key << "qp_max_iterations" << YAML::Value << o.qp_max_iterations
     << YAML::Key << "qp_tol" << YAML::Value << o.qp_tol << YAML::Key << "qp_warm_start" << YAML::Value
-    << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::EndMap;
+    << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::Key
+    << "barrier_min" << YAML::Value << o.barrier_min << YAML::Key << "restart_step" << YAML::Value
+    << o.restart_step << YAML::EndMap;
   // the model mismatch as given (unset fields follow the truth)
   const auto& mo = s.nmpc.model;
   e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;

@@ -130,7 +130,7 @@ struct DisturbanceRecord {
 
 std::vector<std::string> nmpc_columns() {
   return {"t", "apply_t", "status", "fallback", "sqp_iterations", "qp_iterations", "kkt_residual",
-          "max_violation", "cost", "prepare_ms", "feedback_ms", "qp_ms"};
+          "max_violation", "cost", "prepare_ms", "feedback_ms", "qp_ms", "step_length", "restarted"};
 }
 
 std::vector<std::string> prediction_columns(int n) {
@@ -269,7 +269,8 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
       const double vals[] = {sr->t, sr->apply_t, static_cast<double>(t.status), static_cast<double>(t.fallback),
                              static_cast<double>(t.sqp_iterations), static_cast<double>(t.qp_iterations),
                              t.kkt_residual, t.max_violation, t.cost, 1e3 * t.prepare_time_s,
-                             1e3 * t.feedback_time_s, 1e3 * t.qp_time_s};
+                             1e3 * t.feedback_time_s, 1e3 * t.qp_time_s, t.step_length,
+                             static_cast<double>(t.restarted)};
       nlog->row(vals, std::size(vals));
       // the predicted paths, at the log rate
       if (solves++ % pred_every == 0) {

@@ -71,6 +71,10 @@ qp::OcpQpOptions qp_options(const SolverParams& s) {
   o.tol_stationarity = o.tol_equality = o.tol_inequality = o.tol_complementarity = s.qp_tol;
   o.regularization = s.qp_regularization;
   o.warm_start = s.qp_warm_start;
+  // rti: the QPs of (re)starts stop at the barrier floor of the real-time
+  // steps that follow them, a well-centred start for those
+  if (s.mode == SolverMode::rti) o.tol_complementarity = std::max(s.qp_tol, s.barrier_min);
+  o.rt_mu_min = s.barrier_min;
   return o;
 }
 
@@ -88,6 +92,7 @@ struct Nmpc::Impl {
   bool normalize_state(const Eigen::Ref<const VectorXd>& in, VectorXd& out) const;
   void hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X, std::vector<VectorXd>& U);
   void linearize();
+  void prepare_step();
   void release_state_rows(int k);
   double kkt_residual(double x0_residual);
   double path_violation();
@@ -139,6 +144,14 @@ struct Nmpc::Impl {
   bool reinit_pending = false;   // re-initialise from the next good measurement
   bool have_measurement = false; // xlast holds a valid measurement
   bool output_valid = false, output_hold = false;
+  // rti: the multipliers are those of a solved QP or a real-time step (else
+  // the next feedback solves its QP to convergence), and whether the QP
+  // solver holds a prepared step for the current linearisation
+  bool rt_warm = false;
+  bool rt_prepared = false;
+  bool rt_restarted = false;      // the prepared step comes from a cold QP solve
+  int rt_restart_iterations = 0;  // interior-point iterations of that solve
+  qp::OcpQpStatus rt_prepare_status = qp::OcpQpStatus::success;
   double kkt_prepared = 0.0, cost_prepared = 0.0;
   SolveStats stats;
 };
@@ -278,6 +291,33 @@ void Nmpc::Impl::linearize() {
   release_state_rows(N);
   cost_prepared = c;
   linearized = true;
+  rt_prepared = false;
+}
+
+// rti: the interior-point step at the current linearisation, up to the
+// measurement: primal start at the linearisation point (x_0 = 0 predicted)
+// (a poorly predicted step is replaced, see SolverParams::restart_step)
+void Nmpc::Impl::prepare_step() {
+  const auto zero_primal = [&] {
+    for (int k = 0; k <= N; ++k) sol.x[k].setZero();
+    for (int k = 0; k < N; ++k) sol.u[k].setZero();
+  };
+  data.x0.setZero();
+  zero_primal();
+  rt_prepared = true;
+  rt_restarted = false;
+  rt_prepare_status = solver.prepare(data, sol);
+  if (rt_prepare_status == qp::OcpQpStatus::success &&
+      solver.stats().step_length >= p.solver.restart_step)
+    return;
+  rt_restarted = true;
+  rt_restart_iterations = 0;
+  zero_primal();
+  rt_prepare_status = solver.solve(data, sol);
+  rt_restart_iterations = solver.stats().iterations;
+  if (rt_prepare_status != qp::OcpQpStatus::success) return;
+  // the step from the solution: zero at x0 = 0, the feedback law otherwise
+  rt_prepare_status = solver.prepare(data, sol);
 }
 
 // before constraints.state_first_node the state-only rows are left free
@@ -389,11 +429,16 @@ void Nmpc::Impl::shift_multipliers(int m) {
       sol.lam_ug[k] = sol.lam_ug[j];
       sol.sl[k] = sol.sl[j];
       sol.su[k] = sol.su[j];
+      sol.tl[k] = sol.tl[j];
+      sol.tu[k] = sol.tu[j];
+      sol.lam_sl[k] = sol.lam_sl[j];
+      sol.lam_su[k] = sol.lam_su[j];
     }
   }
 }
 
 void Nmpc::Impl::clear_multipliers() {
+  rt_warm = false;
   for (int k = 0; k <= N; ++k) {
     if (k < N) sol.pi[k].setZero();
     sol.lam_lg[k].setZero();
@@ -478,6 +523,7 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   if (m.initialized && !m.reinit_pending) {
     m.linearize();
     m.kkt_prepared = m.kkt_residual(0.0);
+    if (m.p.solver.mode == SolverMode::rti && m.rt_warm) m.prepare_step();
   } else {
     m.linearized = false;
   }
@@ -509,17 +555,66 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
     m.reinit_pending = false;
     m.linearized = false;
   }
+  const bool sqp = m.p.solver.mode == SolverMode::sqp;
+  const bool rt = m.p.solver.mode == SolverMode::rti && m.rt_warm;
   if (!m.linearized) {
     m.linearize();
     m.kkt_prepared = m.kkt_residual(0.0);
   }
+  if (rt && !m.rt_prepared) m.prepare_step();
 
-  const bool sqp = m.p.solver.mode == SolverMode::sqp;
   local_coordinates(m.xs[0], m.xmeas, m.dx0);
   double kkt = std::max(m.kkt_prepared, m.dx0.cwiseAbs().maxCoeff());
   double cost_at = m.cost_prepared;
   SolveStatus status = SolveStatus::success;
-  for (;;) {
+  // bookkeeping of one QP (or real-time step); false: the step failed
+  const auto qp_done = [&](qp::OcpQpStatus qs) {
+    const qp::OcpQpStats& qst = m.solver.stats();
+    st.qp_status = static_cast<int>(qs);
+    st.qp_iterations += qst.iterations;
+    st.qp_time_s += qst.solve_time_s;
+    st.sqp_iterations += 1;
+    m.linearized = false;
+    bool finite = true;
+    for (int k = 0; finite && k <= m.N; ++k)
+      finite = m.sol.x[k].allFinite() && (k == m.N || m.sol.u[k].allFinite());
+    if (qs == qp::OcpQpStatus::nan_detected || !finite) {
+      m.fail(SolveStatus::nan_detected);
+      return false;
+    }
+    if (qs != qp::OcpQpStatus::success) {
+      m.fail(SolveStatus::qp_failure);
+      return false;
+    }
+    m.step(m.sol);
+    m.rt_warm = true;
+    return true;
+  };
+  st.step_length = 1.0;
+  st.restarted = false;
+  if (rt) {
+    // the prepared interior-point step, fed back the measurement
+    m.rt_prepared = false;
+    qp::OcpQpStatus qs = m.rt_prepare_status;
+    st.restarted = m.rt_restarted;
+    st.qp_iterations = m.rt_restarted ? m.rt_restart_iterations : 0;
+    if (qs == qp::OcpQpStatus::success) {
+      qs = m.solver.feedback(m.dx0, m.sol);
+      st.step_length = m.solver.stats().step_length;
+      // the measurement changes the active set: the QP from a cold start
+      if (qs == qp::OcpQpStatus::success && st.step_length < m.p.solver.restart_step) {
+        st.restarted = true;
+        st.qp_iterations += m.solver.stats().iterations;
+        st.qp_time_s += m.solver.stats().solve_time_s;
+        for (int k = 0; k <= m.N; ++k) m.sol.x[k].setZero();
+        for (int k = 0; k < m.N; ++k) m.sol.u[k].setZero();
+        m.data.x0 = m.dx0;
+        qs = m.solver.solve(m.data, m.sol);
+      }
+    }
+    if (!qp_done(qs)) return done(st);
+  }
+  while (!rt) {
     if (sqp && kkt <= m.p.solver.tol_kkt) break;
     if (sqp && st.sqp_iterations == m.p.solver.max_iterations) {
       status = SolveStatus::max_iterations;
@@ -532,28 +627,8 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
       for (int k = 0; k < m.N; ++k) m.sol.u[k].setZero();
       m.sol.x[0] = m.dx0;
     }
-    const qp::OcpQpStatus qs = m.solver.solve(m.data, m.sol);
-    const qp::OcpQpStats& qst = m.solver.stats();
-    st.qp_status = static_cast<int>(qs);
-    st.qp_iterations += qst.iterations;
-    st.qp_time_s += qst.solve_time_s;
-    st.sqp_iterations += 1;
-    bool finite = true;
-    for (int k = 0; finite && k <= m.N; ++k)
-      finite = m.sol.x[k].allFinite() && (k == m.N || m.sol.u[k].allFinite());
-    if (qs == qp::OcpQpStatus::nan_detected || !finite) {
-      m.linearized = false;
-      return done(m.fail(SolveStatus::nan_detected));
-    }
-    if (qs != qp::OcpQpStatus::success) {
-      m.linearized = false;
-      return done(m.fail(SolveStatus::qp_failure));
-    }
-    m.step(m.sol);
-    if (!sqp) {
-      m.linearized = false;
-      break;
-    }
+    if (!qp_done(m.solver.solve(m.data, m.sol))) return done(st);
+    if (!sqp) break;
     // re-linearise at the new iterate for the next iteration and the check
     m.linearize();
     local_coordinates(m.xs[0], m.xmeas, m.dx0);

@@ -46,8 +46,8 @@ struct SolveStats {
   SolveStatus status = SolveStatus::success;
   Fallback fallback = Fallback::none;
   int consecutive_failures = 0;  // failed feedbacks in a row, this one included
-  int sqp_iterations = 0;        // QPs solved in this feedback
-  int qp_iterations = 0;         // interior-point iterations, summed over the QPs
+  int sqp_iterations = 0;        // QPs solved (rti: Newton steps) in this feedback
+  int qp_iterations = 0;         // interior-point iterations (Newton systems), summed over the QPs
   int qp_status = 0;             // qp::OcpQpStatus of the last QP as int (0 = success)
   // NLP KKT residual (inf-norm of stationarity, shooting gaps, initial state,
   // complementarity) at the point where the last QP was built: for rti the
@@ -57,7 +57,11 @@ struct SolveStats {
   double max_violation = 0.0;  // largest path-constraint violation of the new iterate (row units)
   double prepare_time_s = 0.0;   // last prepare()
   double feedback_time_s = 0.0;  // this feedback() (measurement to command)
-  double qp_time_s = 0.0;        // QP solves within it
+  double qp_time_s = 0.0;        // QP solves (rti: the real-time step's feedback) within it
+  double step_length = 1.0;      // rti: fraction of the interior-point Newton step taken
+  // rti: the step was prepared from a QP solved from a cold start (its
+  // iterations are counted in qp_iterations), see SolverParams::restart_step
+  bool restarted = false;
 };
 
 // reference over the horizon, ambient state layout (layout.h) per node.

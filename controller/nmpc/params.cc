@@ -80,6 +80,15 @@ void ConstraintParams::validate() const {
   cable_jerk.slack.validate("cable_jerk");
 }
 
+const char* to_string(SolverMode m) {
+  switch (m) {
+    case SolverMode::rti: return "rti";
+    case SolverMode::rti_qp: return "rti_qp";
+    case SolverMode::sqp: return "sqp";
+  }
+  return "unknown";
+}
+
 void SolverParams::validate() const {
   require(max_iterations >= 1, "solver.max_iterations", "must be >= 1");
   require(finite(tol_kkt) && tol_kkt > 0, "solver.tol_kkt", "must be > 0");
@@ -89,6 +98,8 @@ void SolverParams::validate() const {
   require(finite(qp_regularization) && qp_regularization >= 0, "solver.qp_regularization",
           "must be >= 0");
   require(fallback_steps >= 0, "solver.fallback_steps", "must be >= 0");
+  require(finite(barrier_min) && barrier_min > 0, "solver.barrier_min", "must be > 0");
+  require(restart_step >= 0 && restart_step <= 1, "solver.restart_step", "must be in [0, 1]");
 }
 
 void NmpcParams::validate() const {

@@ -76,10 +76,17 @@ struct ConstraintParams {
   void validate() const;
 };
 
-enum class SolverMode { rti, sqp };
+// rti: the real-time iteration with one interior-point Newton step per control
+//   step: prepare() linearises and factorises the Newton system at the
+//   shifted primal-dual iterate, feedback() embeds the measurement by a
+//   forward sweep (vector operations only). the first step and every restart
+//   after a failure solve the QP to convergence instead.
+// rti_qp: the classic real-time iteration, one QP solved to qp_tol per step.
+// sqp: Gauss-Newton SQP iterated to max_iterations or tol_kkt.
+enum class SolverMode { rti, rti_qp, sqp };
+const char* to_string(SolverMode m);
 
 struct SolverParams {
-  // rti: one QP per control step; sqp: iterate to max_iterations or tol_kkt.
   SolverMode mode = SolverMode::rti;
   int max_iterations = 50;         // SQP iterations (sqp mode)
   double tol_kkt = 1e-6;           // inf-norm of the NLP KKT residual (sqp mode)
@@ -88,6 +95,19 @@ struct SolverParams {
   double qp_tol = 1e-9;            // all QP tolerances (absolute)
   double qp_regularization = 0.0;  // added to the QP Hessian diagonal
   bool qp_warm_start = false;      // start each QP from the previous (shifted) multipliers
+  // rti: floor of the barrier parameter (mean complementarity product, in
+  // the units of the constraint rows times their multipliers) that the
+  // Newton steps aim at: lower tracks the constraints more tightly, higher
+  // lets the active set change faster.
+  double barrier_min = 1e-5;
+  // rti: a step whose length (the uniform fraction of the Newton step that
+  // stays interior) is below this is replaced by the QP solved from a cold
+  // start (to barrier_min): in the preparation phase when the predicted
+  // step is short (and the step is prepared again from that solution), in
+  // the feedback phase when the measurement makes it short. large changes
+  // of the active set, e.g. at the start of an aggressive manoeuvre, cost a
+  // full QP but no accuracy.
+  double restart_step = 0.9;
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.
   int fallback_steps = 3;

@@ -47,9 +47,11 @@ constexpr Eigen::Index kBlk = 64;
 // when the block structure of the dynamics is detected
 constexpr int kGap = 4;
 
-// dst += alpha * lhs * rhs
+// dst += lhs * rhs (dst -= lhs * rhs when subtract). no scalar factor: a
+// scaled operand would be evaluated into a heap temporary by Eigen's outer
+// products (inner dimension 1)
 template <class Dst, class Lhs, class Rhs>
-void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, double alpha = 1.0) {
+void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) {
   const Eigen::Index m = dst.rows(), n = dst.cols(), d = lhs.cols();
   for (Eigen::Index j = 0; j < n; j += kBlk) {
     const Eigen::Index nj = std::min(kBlk, n - j);
@@ -57,27 +59,32 @@ void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, double alpha = 1.0) {
       const Eigen::Index mi = std::min(kBlk, m - i);
       for (Eigen::Index p = 0; p < d; p += kBlk) {
         const Eigen::Index dp = std::min(kBlk, d - p);
-        dst.block(i, j, mi, nj).noalias() +=
-            alpha * lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
+        if (subtract)
+          dst.block(i, j, mi, nj).noalias() -= lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
+        else
+          dst.block(i, j, mi, nj).noalias() += lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
       }
     }
   }
 }
 
-// lower triangle of the square dst += alpha * lhs * rhs (upper left untouched)
+// lower triangle of the square dst += lhs * rhs (or -=; upper part untouched)
 template <class Dst, class Lhs, class Rhs>
-void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, double alpha = 1.0) {
+void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) {
   const Eigen::Index n = dst.rows(), d = lhs.cols();
   for (Eigen::Index j = 0; j < n; j += kBlk) {
     const Eigen::Index nj = std::min(kBlk, n - j);
     for (Eigen::Index p = 0; p < d; p += kBlk) {
       const Eigen::Index dp = std::min(kBlk, d - p);
-      dst.block(j, j, nj, nj).template triangularView<Eigen::Lower>() +=
-          alpha * lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
+      auto tri = dst.block(j, j, nj, nj).template triangularView<Eigen::Lower>();
+      if (subtract)
+        tri -= lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
+      else
+        tri += lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
     }
     if (j + nj < n)
       gemm_add(dst.block(j + nj, j, n - j - nj, nj), lhs.middleRows(j + nj, n - j - nj),
-               rhs.middleCols(j, nj), alpha);
+               rhs.middleCols(j, nj), subtract);
   }
 }
 
@@ -124,7 +131,6 @@ void OcpQpOptions::validate() const {
   require(tau > 0 && tau < 1, "tau must be in (0, 1)");
   require(init_value > 0 && finite(init_value), "init_value must be finite and > 0");
   require(warm_start_min > 0 && finite(warm_start_min), "warm_start_min must be finite and > 0");
-  require(rt_sigma > 0 && rt_sigma <= 1, "rt_sigma must be in (0, 1]");
   require(rt_mu_min >= 0 && finite(rt_mu_min), "rt_mu_min must be finite and >= 0");
   require(rt_lift > 0 && finite(rt_lift), "rt_lift must be finite and > 0");
 }
@@ -183,6 +189,10 @@ OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
     lam_ug.push_back(VectorXd::Zero(d.ng[k]));
     sl.push_back(VectorXd::Zero(d.ng[k]));
     su.push_back(VectorXd::Zero(d.ng[k]));
+    tl.push_back(VectorXd::Ones(d.ng[k]));
+    tu.push_back(VectorXd::Ones(d.ng[k]));
+    lam_sl.push_back(VectorXd::Zero(d.ng[k]));
+    lam_su.push_back(VectorXd::Zero(d.ng[k]));
     if (k < d.N) pi.push_back(VectorXd::Zero(d.nx[k + 1]));
   }
   lam_x0 = VectorXd::Zero(d.nx[0]);
@@ -191,8 +201,8 @@ OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
 // ---------------------------------------------------------------- workspace
 
 // per-stage storage. z = [u; x] (nz = nu + nx). the interior-point pairs are
-// (t_l, lam_l), (t_u, lam_u) on active sides of every row and (sl, nu_l),
-// (su, nu_u) on active sides of soft rows; masks are 1/0 doubles.
+// (tl, lam_lg), (tu, lam_ug) on active sides of every row and (sl, lam_sl),
+// (su, lam_su) on active sides of soft rows; masks are 1/0 doubles.
 struct Stage {
   int nx = 0, nu = 0, ng = 0, nz = 0, nx1 = 0;  // nx1: size of x_{k+1} (0 at N)
 
@@ -207,18 +217,22 @@ struct Stage {
   VectorXd zl, zu, Zl, Zu;            // penalties (0 on hard rows)
   std::vector<int> nnz, idx;          // sparsity of CD rows (idx: ng x nz, row-major)
   std::vector<double> val;            // the nonzeros of CD, same layout as idx
-  bool sparse_rows = false;           // accumulate CD^T W CD row by row
+  bool sparse_rows = false;           // CD z and CD^T v row by row
   // block structure of BA: panels of consecutive columns (at most kBlk wide,
   // never across the u/x border) whose nonzeros lie in the same row intervals
-  int n_pan = 0;
-  std::vector<int> pan_col, pan_w, pan_ivl, pan_nivl;  // first column, width, offset in ivl, count
-  std::vector<int> ivl;      // (first row, length) pairs of all panels
-  std::vector<int> ivl_col;  // intervals of one column (scratch)
+  // block structure of BA: groups of consecutive rows whose nonzeros lie in
+  // the same column runs (e.g. the load rows, dense, and the rows of each
+  // cable, nonzero on that cable's columns only)
+  int n_grp = 0;
+  std::vector<int> grp_row, grp_len, grp_run, grp_nrun;  // first row, rows, offset in run, count
+  std::vector<int> run;      // (first column, width) pairs of all groups
+  std::vector<int> run_row;  // runs of one row (scratch)
+  // constraint rows with many nonzeros: their curvature CD^T W CD is added
+  // by one dense product (the others row by row)
+  int n_dense = 0;
+  std::vector<int> dense_rows;
 
-  // iterate extras (x, u, lam, sl, su live in the solution)
-  VectorXd z;             // [u; x]
-  VectorXd tl, tu;        // constraint slacks
-  VectorXd nl, nuu;       // duals of sl >= 0, su >= 0
+  VectorXd z;  // [u; x] of the iterate (the iterate itself lives in the solution)
 
   // residuals
   VectorXd g;                  // CD z
@@ -254,7 +268,7 @@ struct Stage {
     BA.setZero(nx1, nz);
     bk.setZero(nx1);
     CD.setZero(ng, nz);
-    for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu, &tl, &tu, &nl, &nuu,
+    for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu,
                         &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &bl, &bu, &cl,
                         &cu, &e, &rcl, &rcu, &rcsl, &rcsu, &dg, &dtl, &dtu, &dlaml, &dlamu, &dsl,
                         &dsu, &dnl, &dnu})
@@ -262,13 +276,14 @@ struct Stage {
     nnz.assign(ng, 0);
     idx.assign(static_cast<size_t>(ng) * nz, 0);
     val.assign(static_cast<size_t>(ng) * nz, 0.0);
-    const size_t max_ivl = 2 * (static_cast<size_t>(nx1) / 2 + 1);
-    pan_col.assign(nz, 0);
-    pan_w.assign(nz, 0);
-    pan_ivl.assign(nz, 0);
-    pan_nivl.assign(nz, 0);
-    ivl.assign(nz * max_ivl, 0);
-    ivl_col.assign(max_ivl, 0);
+    const size_t max_run = 2 * (static_cast<size_t>(nz) / 2 + 1);
+    grp_row.assign(nx1, 0);
+    grp_len.assign(nx1, 0);
+    grp_run.assign(nx1, 0);
+    grp_nrun.assign(nx1, 0);
+    run.assign(nx1 * max_run, 0);
+    run_row.assign(max_run, 0);
+    dense_rows.assign(ng, 0);
     z.setZero(nz);
     rz.setZero(nz);
     rb.setZero(nx1);
@@ -299,9 +314,11 @@ struct OcpQpSolver::Workspace {
   int N() const { return static_cast<int>(st.size()) - 1; }
   // stacks the data, masks and sparsity; success, nan_detected or invalid_input
   OcpQpStatus load(const OcpQpOptions& o, const OcpQpData& data);
-  // start point: x_0 = x0, the rest from sol (warm) or cold; slacks interior.
+  // start point: x_0 = x0, the rest from sol (warm, carry) or zero (cold);
+  // constraint slacks from the primal start (cold, warm) or from sol (carry).
   // v0: lift of a warm start, value of a cold one
-  void start(const VectorXd& x0, OcpQpSolution& sol, bool warm, double v0);
+  enum class Start { cold, warm, carry };
+  void start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0);
   // residuals of the iterate and the stats; returns mu
   double residuals(const OcpQpSolution& sol, OcpQpStats& stats);
   // eliminates slacks and duals, Riccati factorisation. x0_gain: also the
@@ -360,68 +377,70 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   }
 }
 
-// block structure of BA (see Stage); a dense BA gives panels of kBlk columns
-// with one full interval each.
-void detect_panels(Stage& s) {
-  s.n_pan = 0;
+// block structure of BA (see Stage); a dense BA gives one group with one run.
+void detect_groups(Stage& s) {
+  s.n_grp = 0;
   int used = 0;
-  for (int j = 0; j < s.nz; ++j) {
-    // row intervals of the nonzeros of column j, short zero gaps filled
-    int m = 0, r = 0;
-    while (r < s.nx1) {
+  for (int r = 0; r < s.nx1; ++r) {
+    // column runs of the nonzeros of row r, short zero gaps filled
+    int m = 0, j = 0;
+    while (j < s.nz) {
       if (s.BA(r, j) == 0.0) {
-        ++r;
+        ++j;
         continue;
       }
-      int end = r + 1;  // one past the last nonzero of the interval
-      for (int q = end; q < s.nx1 && q < end + kGap; ++q)
-        if (s.BA(q, j) != 0.0) end = q + 1;
-      s.ivl_col[2 * m] = r;
-      s.ivl_col[2 * m + 1] = end - r;
+      int end = j + 1;  // one past the last nonzero of the run
+      for (int q = end; q < s.nz && q < end + kGap; ++q)
+        if (s.BA(r, q) != 0.0) end = q + 1;
+      s.run_row[2 * m] = j;
+      s.run_row[2 * m + 1] = end - j;
       ++m;
-      r = end;
+      j = end;
     }
-    // extend the last panel if the pattern is the same
-    if (s.n_pan > 0) {
-      const int p = s.n_pan - 1;
-      const bool same_side = (s.pan_col[p] < s.nu) == (j < s.nu);
-      bool same = same_side && s.pan_w[p] < kBlk && s.pan_nivl[p] == m;
-      for (int a = 0; same && a < 2 * m; ++a) same = s.ivl[s.pan_ivl[p] + a] == s.ivl_col[a];
+    // extend the last group if the pattern is the same
+    if (s.n_grp > 0) {
+      const int g = s.n_grp - 1;
+      bool same = s.grp_nrun[g] == m;
+      for (int a = 0; same && a < 2 * m; ++a) same = s.run[s.grp_run[g] + a] == s.run_row[a];
       if (same) {
-        ++s.pan_w[p];
+        ++s.grp_len[g];
         continue;
       }
     }
-    const int p = s.n_pan++;
-    s.pan_col[p] = j;
-    s.pan_w[p] = 1;
-    s.pan_ivl[p] = used;
-    s.pan_nivl[p] = m;
-    for (int a = 0; a < 2 * m; ++a) s.ivl[used + a] = s.ivl_col[a];
+    const int g = s.n_grp++;
+    s.grp_row[g] = r;
+    s.grp_len[g] = 1;
+    s.grp_run[g] = used;
+    s.grp_nrun[g] = m;
+    for (int a = 0; a < 2 * m; ++a) s.run[used + a] = s.run_row[a];
     used += 2 * m;
   }
 }
 
+// calls f(first row, rows, first column, width) for every block of BA,
+// columns clipped to [0, ncol)
+template <class F>
+void for_blocks(const Stage& s, int ncol, F&& f) {
+  for (int g = 0; g < s.n_grp; ++g)
+    for (int a = 0; a < s.grp_nrun[g]; ++a) {
+      const int c0 = s.run[s.grp_run[g] + 2 * a];
+      const int w = std::min(s.run[s.grp_run[g] + 2 * a + 1], ncol - c0);
+      if (w > 0) f(s.grp_row[g], s.grp_len[g], c0, w);
+    }
+}
+
 // out += BA z
 void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
-  for (int p = 0; p < s.n_pan; ++p) {
-    const int c0 = s.pan_col[p], w = s.pan_w[p];
-    for (int a = 0; a < s.pan_nivl[p]; ++a) {
-      const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
-      out.segment(r0, len).noalias() += s.BA.block(r0, c0, len, w) * z.segment(c0, w);
-    }
-  }
+  for_blocks(s, s.nz, [&](int r0, int len, int c0, int w) {
+    out.segment(r0, len).noalias() += s.BA.block(r0, c0, len, w) * z.segment(c0, w);
+  });
 }
 
 // out.head(ncol) += (BA^T v).head(ncol), ncol = nz or nu
 void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int ncol) {
-  for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
-    const int c0 = s.pan_col[p], w = s.pan_w[p];
-    for (int a = 0; a < s.pan_nivl[p]; ++a) {
-      const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
-      out.segment(c0, w).noalias() += s.BA.block(r0, c0, len, w).transpose() * v.segment(r0, len);
-    }
-  }
+  for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
+    out.segment(c0, w).noalias() += s.BA.block(r0, c0, len, w).transpose() * v.segment(r0, len);
+  });
 }
 
 // out += CD^T v (v must vanish on rows without an active side)
@@ -444,7 +463,7 @@ bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
   for (const auto* v : {&D.Q, &D.S, &D.R, &D.C, &D.D})
     if (!len(*v, N + 1)) return false;
   for (const auto* v : {&D.q, &D.r, &D.lg, &D.ug, &D.zl, &D.zu, &D.Zl, &D.Zu, &s.x, &s.u,
-                        &s.lam_lg, &s.lam_ug, &s.sl, &s.su})
+                        &s.lam_lg, &s.lam_ug, &s.sl, &s.su, &s.tl, &s.tu, &s.lam_sl, &s.lam_su})
     if (!len(*v, N + 1)) return false;
   if (!len(D.hard, N + 1)) return false;
   if (D.x0.size() != d.nx[0] || s.lam_x0.size() != d.nx[0]) return false;
@@ -463,7 +482,8 @@ bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
     if (D.q[k].size() != nx || D.r[k].size() != nu || s.x[k].size() != nx || s.u[k].size() != nu)
       return false;
     for (const auto* v : {&D.lg[k], &D.ug[k], &D.zl[k], &D.zu[k], &D.Zl[k], &D.Zu[k], &s.lam_lg[k],
-                          &s.lam_ug[k], &s.sl[k], &s.su[k]})
+                          &s.lam_ug[k], &s.sl[k], &s.su[k], &s.tl[k], &s.tu[k], &s.lam_sl[k],
+                          &s.lam_su[k]})
       if (v->size() != ng) return false;
     if (D.hard[k].size() != ng) return false;
   }
@@ -531,13 +551,18 @@ OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData&
     }
     // row-wise accumulation pays off when the rows are sparse
     s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
-    if (k < n_stages) detect_panels(s);
+    if (k < n_stages) detect_groups(s);
+    // rows dense enough for one product (a third of the columns or more)
+    s.n_dense = 0;
+    for (int i = 0; i < s.ng; ++i)
+      if (3 * s.nnz[i] >= s.nz) s.dense_rows[s.n_dense++] = i;
   }
   return OcpQpStatus::success;
 }
 
-void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, bool warm, double v0) {
+void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0) {
   const int n_stages = N();
+  const bool warm = mode != Start::cold;
   sol.x[0] = x0;
   for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
@@ -565,10 +590,27 @@ void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, bool 
         ll = s.ml[i] * v0;
         lu = s.mu[i] * v0;
       }
-      s.tl[i] = s.ml[i] > 0 ? std::max(s.g[i] - s.lgm[i] + sl, v0) : 1.0;
-      s.tu[i] = s.mu[i] > 0 ? std::max(s.ugm[i] + su - s.g[i], v0) : 1.0;
-      s.nl[i] = s.msl[i] > 0 ? std::max(s.zl[i] + s.Zl[i] * sl - ll, v0) : 0.0;
-      s.nuu[i] = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
+      double& tl = sol.tl[k][i];
+      double& tu = sol.tu[k][i];
+      double& nl = sol.lam_sl[k][i];
+      double& nu = sol.lam_su[k][i];
+      if (mode == Start::carry) {
+        // consistent with the primal start, but no slack falls below a
+        // tenth of its previous value (the rest of the change of the rows
+        // stays a residual for the Newton step): an active set that changes
+        // keeps the iterate away from the boundary
+        constexpr double kKeep = 0.1;
+        tl = s.ml[i] > 0 ? std::max({s.g[i] - s.lgm[i] + sl, kKeep * tl, v0}) : 1.0;
+        tu = s.mu[i] > 0 ? std::max({s.ugm[i] + su - s.g[i], kKeep * tu, v0}) : 1.0;
+        nl = s.msl[i] > 0 ? std::max({s.zl[i] + s.Zl[i] * sl - ll, kKeep * nl, v0}) : 0.0;
+        nu = s.msu[i] > 0 ? std::max({s.zu[i] + s.Zu[i] * su - lu, kKeep * nu, v0}) : 0.0;
+      } else {
+        // consistent with the primal start where that is interior
+        tl = s.ml[i] > 0 ? std::max(s.g[i] - s.lgm[i] + sl, v0) : 1.0;
+        tu = s.mu[i] > 0 ? std::max(s.ugm[i] + su - s.g[i], v0) : 1.0;
+        nl = s.msl[i] > 0 ? std::max(s.zl[i] + s.Zl[i] * sl - ll, v0) : 0.0;
+        nu = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
+      }
     }
   }
 }
@@ -602,14 +644,14 @@ double OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol, OcpQpStats& s
     const auto& su = sol.su[k];
     const auto& ll = sol.lam_lg[k];
     const auto& lu = sol.lam_ug[k];
-    s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - s.tl);
-    s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - s.tu);
-    s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - s.nl);
-    s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - s.nuu);
+    s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - sol.tl[k]);
+    s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - sol.tu[k]);
+    s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - sol.lam_sl[k]);
+    s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - sol.lam_su[k]);
     rs = std::max({rs, inf_norm(s.rsl), inf_norm(s.rsu)});
     ri = std::max({ri, inf_norm(s.rtl), inf_norm(s.rtu)});
-    comp += s.ml.dot(ll.cwiseProduct(s.tl)) + s.mu.dot(lu.cwiseProduct(s.tu)) +
-            s.msl.dot(s.nl.cwiseProduct(sl)) + s.msu.dot(s.nuu.cwiseProduct(su));
+    comp += s.ml.dot(ll.cwiseProduct(sol.tl[k])) + s.mu.dot(lu.cwiseProduct(sol.tu[k])) +
+            s.msl.dot(sol.lam_sl[k].cwiseProduct(sl)) + s.msu.dot(sol.lam_su[k].cwiseProduct(su));
     for (int i = 0; i < s.ng; ++i) {
       if (s.ml[i] > 0) viol = std::max(viol, s.lgm[i] - s.g[i]);
       if (s.mu[i] > 0) viol = std::max(viol, s.g[i] - s.ugm[i]);
@@ -633,41 +675,45 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
     for (int i = 0; i < s.ng; ++i) {
       double w = 0;
       if (s.ml[i] > 0) {
-        s.Wl[i] = sol.lam_lg[k][i] / s.tl[i];
+        s.Wl[i] = sol.lam_lg[k][i] / sol.tl[k][i];
         if (s.msl[i] > 0) {
-          s.Vl[i] = s.Zl[i] + s.Wl[i] + s.nl[i] / sl[i];
-          w += s.Wl[i] * (s.Zl[i] + s.nl[i] / sl[i]) / s.Vl[i];
+          s.Vl[i] = s.Zl[i] + s.Wl[i] + sol.lam_sl[k][i] / sl[i];
+          w += s.Wl[i] * (s.Zl[i] + sol.lam_sl[k][i] / sl[i]) / s.Vl[i];
         } else {
           w += s.Wl[i];
         }
       }
       if (s.mu[i] > 0) {
-        s.Wu[i] = sol.lam_ug[k][i] / s.tu[i];
+        s.Wu[i] = sol.lam_ug[k][i] / sol.tu[k][i];
         if (s.msu[i] > 0) {
-          s.Vu[i] = s.Zu[i] + s.Wu[i] + s.nuu[i] / su[i];
-          w += s.Wu[i] * (s.Zu[i] + s.nuu[i] / su[i]) / s.Vu[i];
+          s.Vu[i] = s.Zu[i] + s.Wu[i] + sol.lam_su[k][i] / su[i];
+          w += s.Wu[i] * (s.Zu[i] + sol.lam_su[k][i] / su[i]) / s.Vu[i];
         } else {
           w += s.Wu[i];
         }
       }
       s.Wt[i] = w;
     }
-    // stage hessian (lower triangle)
+    // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
+    // one, the dense ones by one product
     s.M.triangularView<Eigen::Lower>() = s.H;
-    if (s.sparse_rows) {
-      for (int i = 0; i < s.ng; ++i) {
-        const int n = s.nnz[i];
-        if (n == 0 || s.Wt[i] == 0.0) continue;
-        const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-        const double* v = &s.val[static_cast<size_t>(i) * s.nz];
-        for (int a = 0; a < n; ++a) {
-          const double wa = s.Wt[i] * v[a];
-          for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
-        }
+    for (int i = 0; i < s.ng; ++i) {
+      const int n = s.nnz[i];
+      if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
+      const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+      const double* v = &s.val[static_cast<size_t>(i) * s.nz];
+      for (int a = 0; a < n; ++a) {
+        const double wa = s.Wt[i] * v[a];
+        for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
       }
-    } else if (s.ng > 0) {
-      s.WCD = s.Wt.cwiseSqrt().asDiagonal() * s.CD;
-      lower_add(s.M, s.WCD.transpose(), s.WCD);
+    }
+    if (s.n_dense > 0) {
+      auto wcd = s.WCD.topRows(s.n_dense);
+      for (int j = 0; j < s.n_dense; ++j) {
+        const int i = s.dense_rows[j];
+        wcd.row(j) = std::sqrt(s.Wt[i]) * s.CD.row(i);
+      }
+      lower_add(s.M, wcd.transpose(), wcd);
     }
     if (k == n_stages) {
       s.P = s.M;
@@ -676,29 +722,26 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
     }
     const Stage& n1 = st[k + 1];
     const int nu = s.nu, nx = s.nx;
-    // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, panel by panel
-    // (at k = 0 only the input columns unless the x_0 gain is wanted)
+    // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, block by block
+    // (at k = 0 only the input columns unless the x_0 gain is wanted; the
+    // gain needs only the input columns of M, x rows included)
     const bool with_x = k > 0 || x0_gain;
     const int ncol = with_x ? s.nz : nu;
-    for (int p = 0; p < s.n_pan && s.pan_col[p] < ncol; ++p) {
-      const int c0 = s.pan_col[p], w = s.pan_w[p];
-      auto dst = s.PBA.middleCols(c0, w);
-      dst.setZero();
-      for (int a = 0; a < s.pan_nivl[p]; ++a) {
-        const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
-        gemm_add(dst, n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
-      }
-    }
-    // at k = 0 the x_0 gain needs only the input columns of M (x rows included)
     const int mcol = k > 0 ? s.nz : nu;
-    for (int p = 0; p < s.n_pan && s.pan_col[p] < mcol; ++p) {
-      const int c0 = s.pan_col[p], w = s.pan_w[p];
-      for (int a = 0; a < s.pan_nivl[p]; ++a) {
-        const int r0 = s.ivl[s.pan_ivl[p] + 2 * a], len = s.ivl[s.pan_ivl[p] + 2 * a + 1];
-        gemm_add(s.M.block(c0, c0, ncol - c0, w), s.PBA.block(r0, c0, len, ncol - c0).transpose(),
+    s.PBA.leftCols(ncol).setZero();
+    for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
+      gemm_add(s.PBA.middleCols(c0, w), n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
+    });
+    for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
+      // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
+      // square part on the diagonal by its lower triangle
+      lower_add(s.M.block(c0, c0, w, w), s.PBA.block(r0, c0, len, w).transpose(),
+                s.BA.block(r0, c0, len, w));
+      const int below = ncol - c0 - w;
+      if (below > 0)
+        gemm_add(s.M.block(c0 + w, c0, below, w), s.PBA.block(r0, c0 + w, len, below).transpose(),
                  s.BA.block(r0, c0, len, w));
-      }
-    }
+    });
     s.llt.compute(s.M.topLeftCorner(nu, nu));
     if (s.llt.info() != Eigen::Success) return false;
     if (with_x) {
@@ -710,7 +753,7 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
     }
     if (k > 0) {
       s.P = s.M.bottomRightCorner(nx, nx);
-      lower_add(s.P, s.Yt, s.Yt.transpose(), -1.0);
+      lower_add(s.P, s.Yt, s.Yt.transpose(), true);
       symmetrize(s.P);
     }
   }
@@ -720,10 +763,10 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
 void OcpQpSolver::Workspace::complementarity_rhs(const OcpQpSolution& sol, double smu) {
   for (int k = 0; k <= N(); ++k) {
     Stage& s = st[k];
-    s.rcl = (s.ml.array() * (sol.lam_lg[k].array() * s.tl.array() - smu)).matrix();
-    s.rcu = (s.mu.array() * (sol.lam_ug[k].array() * s.tu.array() - smu)).matrix();
-    s.rcsl = (s.msl.array() * (s.nl.array() * sol.sl[k].array() - smu)).matrix();
-    s.rcsu = (s.msu.array() * (s.nuu.array() * sol.su[k].array() - smu)).matrix();
+    s.rcl = (s.ml.array() * (sol.lam_lg[k].array() * sol.tl[k].array() - smu)).matrix();
+    s.rcu = (s.mu.array() * (sol.lam_ug[k].array() * sol.tu[k].array() - smu)).matrix();
+    s.rcsl = (s.msl.array() * (sol.lam_sl[k].array() * sol.sl[k].array() - smu)).matrix();
+    s.rcsu = (s.msu.array() * (sol.lam_su[k].array() * sol.su[k].array() - smu)).matrix();
   }
 }
 
@@ -747,7 +790,7 @@ void OcpQpSolver::Workspace::backward(const OcpQpSolution& sol) {
     for (int i = 0; i < s.ng; ++i) {
       double bl = 0, bu = 0;
       if (s.ml[i] > 0) {
-        const double a = s.rcl[i] / s.tl[i] + s.Wl[i] * s.rtl[i];
+        const double a = s.rcl[i] / sol.tl[k][i] + s.Wl[i] * s.rtl[i];
         if (s.msl[i] > 0) {
           s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
           bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
@@ -756,7 +799,7 @@ void OcpQpSolver::Workspace::backward(const OcpQpSolution& sol) {
         }
       }
       if (s.mu[i] > 0) {
-        const double a = s.rcu[i] / s.tu[i] + s.Wu[i] * s.rtu[i];
+        const double a = s.rcu[i] / sol.tu[k][i] + s.Wu[i] * s.rtu[i];
         if (s.msu[i] > 0) {
           s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
           bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
@@ -821,18 +864,18 @@ void OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* d
       if (s.ml[i] > 0) {
         if (s.msl[i] > 0) {
           s.dsl[i] = (-s.cl[i] - s.Wl[i] * dg) / s.Vl[i];
-          s.dnl[i] = -(s.rcsl[i] + s.nl[i] * s.dsl[i]) / sl[i];
+          s.dnl[i] = -(s.rcsl[i] + sol.lam_sl[k][i] * s.dsl[i]) / sl[i];
         }
         s.dtl[i] = dg + s.dsl[i] + s.rtl[i];
-        s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / s.tl[i];
+        s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / sol.tl[k][i];
       }
       if (s.mu[i] > 0) {
         if (s.msu[i] > 0) {
           s.dsu[i] = (-s.cu[i] + s.Wu[i] * dg) / s.Vu[i];
-          s.dnu[i] = -(s.rcsu[i] + s.nuu[i] * s.dsu[i]) / su[i];
+          s.dnu[i] = -(s.rcsu[i] + sol.lam_su[k][i] * s.dsu[i]) / su[i];
         }
         s.dtu[i] = -dg + s.dsu[i] + s.rtu[i];
-        s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / s.tu[i];
+        s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / sol.tu[k][i];
       }
     }
   }
@@ -842,14 +885,14 @@ double OcpQpSolver::Workspace::step_bound(const OcpQpSolution& sol) const {
   double a = 1.0;
   for (int k = 0; k <= N(); ++k) {
     const Stage& s = st[k];
-    a = max_step(s.tl, s.dtl, s.ml, a);
-    a = max_step(s.tu, s.dtu, s.mu, a);
+    a = max_step(sol.tl[k], s.dtl, s.ml, a);
+    a = max_step(sol.tu[k], s.dtu, s.mu, a);
     a = max_step(sol.lam_lg[k], s.dlaml, s.ml, a);
     a = max_step(sol.lam_ug[k], s.dlamu, s.mu, a);
     a = max_step(sol.sl[k], s.dsl, s.msl, a);
     a = max_step(sol.su[k], s.dsu, s.msu, a);
-    a = max_step(s.nl, s.dnl, s.msl, a);
-    a = max_step(s.nuu, s.dnu, s.msu, a);
+    a = max_step(sol.lam_sl[k], s.dnl, s.msl, a);
+    a = max_step(sol.lam_su[k], s.dnu, s.msu, a);
   }
   return a;
 }
@@ -858,10 +901,10 @@ double OcpQpSolver::Workspace::complementarity_after(const OcpQpSolution& sol, d
   double comp = 0;
   for (int k = 0; k <= N(); ++k) {
     const Stage& s = st[k];
-    comp += s.ml.dot((sol.lam_lg[k] + a * s.dlaml).cwiseProduct(s.tl + a * s.dtl)) +
-            s.mu.dot((sol.lam_ug[k] + a * s.dlamu).cwiseProduct(s.tu + a * s.dtu)) +
-            s.msl.dot((s.nl + a * s.dnl).cwiseProduct(sol.sl[k] + a * s.dsl)) +
-            s.msu.dot((s.nuu + a * s.dnu).cwiseProduct(sol.su[k] + a * s.dsu));
+    comp += s.ml.dot((sol.lam_lg[k] + a * s.dlaml).cwiseProduct(sol.tl[k] + a * s.dtl)) +
+            s.mu.dot((sol.lam_ug[k] + a * s.dlamu).cwiseProduct(sol.tu[k] + a * s.dtu)) +
+            s.msl.dot((sol.lam_sl[k] + a * s.dnl).cwiseProduct(sol.sl[k] + a * s.dsl)) +
+            s.msu.dot((sol.lam_su[k] + a * s.dnu).cwiseProduct(sol.su[k] + a * s.dsu));
   }
   return n_pairs > 0 ? comp / n_pairs : 0.0;
 }
@@ -877,10 +920,10 @@ void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
     sol.lam_ug[k] += alpha * s.dlamu;
     sol.sl[k] += alpha * s.dsl;
     sol.su[k] += alpha * s.dsu;
-    s.tl += alpha * s.dtl;
-    s.tu += alpha * s.dtu;
-    s.nl += alpha * s.dnl;
-    s.nuu += alpha * s.dnu;
+    sol.tl[k] += alpha * s.dtl;
+    sol.tu[k] += alpha * s.dtu;
+    sol.lam_sl[k] += alpha * s.dnl;
+    sol.lam_su[k] += alpha * s.dnu;
   }
 }
 
@@ -901,7 +944,10 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
 
   if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
   if (const OcpQpStatus s = w.load(o, data); s != OcpQpStatus::success) return finish(s);
-  w.start(data.x0, sol, o.warm_start, o.warm_start ? o.warm_start_min : o.init_value);
+  if (o.warm_start)
+    w.start(data.x0, sol, Workspace::Start::warm, o.warm_start_min);
+  else
+    w.start(data.x0, sol, Workspace::Start::cold, o.init_value);
 
   OcpQpStatus status = OcpQpStatus::max_iterations;
   for (int it = 0;; ++it) {
@@ -975,7 +1021,7 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
 
   if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
   if (const OcpQpStatus s = w.load(o, data); s != OcpQpStatus::success) return finish(s);
-  w.start(data.x0, sol, true, o.rt_lift);
+  w.start(data.x0, sol, Workspace::Start::carry, o.rt_lift);
   const double mu = w.residuals(sol, stats_);
   if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu))
     return finish(OcpQpStatus::nan_detected);
@@ -992,6 +1038,11 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
     w.corrector_rhs(std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
   }
   w.backward(sol);
+  // the step length this would give if x_0 stays at data.x0
+  if (w.n_pairs > 0) {
+    w.forward(sol, nullptr);
+    stats_.step_length = std::min(1.0, o.tau * w.step_bound(sol));
+  }
   w.prepared = true;
   return finish(OcpQpStatus::success);
 }

@@ -113,6 +113,10 @@ struct OcpQpSolution {
   std::vector<Eigen::VectorXd> lam_ug;  // ng[k] >= 0, upper side (0 where ug = +inf)
   std::vector<Eigen::VectorXd> sl;  // ng[k] >= 0, lower slack (violation of lg), 0 on hard rows
   std::vector<Eigen::VectorXd> su;  // ng[k] >= 0, upper slack (violation of ug), 0 on hard rows
+  // interior-point internals, kept for the real-time mode (carried from one
+  // step to the next; the NMPC shifts them with the multipliers):
+  std::vector<Eigen::VectorXd> tl, tu;          // ng[k] > 0: C x + D u - lg + sl, ug + su - C x - D u
+  std::vector<Eigen::VectorXd> lam_sl, lam_su;  // ng[k] >= 0: multipliers of sl >= 0, su >= 0
 };
 
 struct OcpQpOptions {
@@ -137,10 +141,10 @@ struct OcpQpOptions {
   // warm start: inequality duals and constraint slacks are lifted to at least
   // this value so the iterate is strictly interior.
   double warm_start_min = 1e-4;
-  // real-time mode (prepare / feedback): the one Newton step aims at the
-  // barrier parameter max(rt_sigma * mu, rt_mu_min), mu the mean
-  // complementarity product of the start point.
-  double rt_sigma = 0.1;
+  // real-time mode (prepare / feedback): floor of the barrier parameter the
+  // one Newton step aims at (Mehrotra's centring from the affine step at the
+  // predicted x_0, the start point's mean complementarity product mu times
+  // (mu_aff / mu)^3, not below this).
   double rt_mu_min = 1e-8;
   // real-time mode: duals and slacks of the start point are lifted to at
   // least this value (the iterate is kept interior by the step rule; this
@@ -172,7 +176,7 @@ struct OcpQpStats {
   double max_violation = 0;      // max over rows of the constraint violation (soft slack or hard-row residual)
   double solve_time_s = 0;       // wall time of solve() or feedback() in seconds
   double prepare_time_s = 0;     // wall time of prepare() in seconds (real-time mode)
-  double step_length = 1;        // real-time mode: fraction of the Newton step taken
+  double step_length = 1;        // real-time mode: fraction of the Newton step (see prepare)
 };
 
 class OcpQpSolver {
@@ -193,15 +197,19 @@ class OcpQpSolver {
   // real-time mode: one primal-dual Newton step of the interior-point method
   // per call pair, split so that everything but the effect of x_0 is done
   // before the measurement arrives.
-  //   prepare(data, sol): start point from sol (warm start: primal and duals,
-  //     e.g. the shifted previous solution; x_0 = data.x0, duals and slacks
-  //     lifted to rt_lift), residuals, Riccati factorisation (with the
-  //     feedback gain of x_0) and the backward sweep towards the barrier
-  //     parameter max(rt_sigma mu, rt_mu_min).
+  //   prepare(data, sol): start point from sol (primal, duals and the
+  //     interior-point slacks tl, tu, lam_sl, lam_su, e.g. the shifted
+  //     previous step; x_0 = data.x0, all lifted to rt_lift), residuals,
+  //     Riccati factorisation (with the feedback gain of x_0), Mehrotra's
+  //     predictor-corrector right-hand side from the affine step at
+  //     x_0 = data.x0, the backward sweep.
   //   feedback(x0, sol): the forward sweep from x_0 = x0 (vector operations
-  //     only), step to the boundary (fraction tau), sol updated.
-  // stats(): residuals of the start point; iterations = 1 and the step length
-  // after feedback(). success means a step was taken, not that the QP is
+  //     only), the step to the boundary (fraction tau), sol updated.
+  // stats(): residuals of the start point; step_length is the fraction of the
+  // Newton step that keeps every interior-point variable interior (fraction
+  // tau of the way to the boundary at most): after prepare() predicted for
+  // x0 = data.x0, after feedback() (iterations = 1) the one taken. it is
+  // near 1 when the active set does not change. success means a step was taken, not that the QP is
   // solved. feedback() without a prepare() since the last solve or feedback
   // returns invalid_input. both never throw and allocate nothing.
   OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol);

@@ -61,7 +61,7 @@ class NoMalloc : public ::testing::TestWithParam<int> {};
 
 TEST_P(NoMalloc, ControlStepsAllocateNothing) {
   const int n = GetParam();
-  for (const SolverMode mode : {SolverMode::rti, SolverMode::sqp}) {
+  for (const SolverMode mode : {SolverMode::rti, SolverMode::rti_qp, SolverMode::sqp}) {
     NmpcParams p = test::ring_params(n);
     p.solver.mode = mode;
     p.solver.max_iterations = 3;
@@ -114,6 +114,13 @@ TEST_P(NoMalloc, ControlStepsAllocateNothing) {
         EXPECT_NE(st[k].status, SolveStatus::qp_failure) << k;
       else
         EXPECT_EQ(st[k].status, SolveStatus::success) << k;
+    }
+    // rti: the normal steps after the first are real-time Newton steps
+    // (prepared and fed back), not restarts
+    if (mode == SolverMode::rti) {
+      int rt_steps = 0;
+      for (int k : {1, 2, 3, 9, 10, 11}) rt_steps += !st[k].restarted && st[k].qp_iterations == 1;
+      EXPECT_GE(rt_steps, 2) << "n " << n;
     }
     EXPECT_EQ(st[4].fallback, Fallback::shifted_previous);
     EXPECT_EQ(st[5].fallback, Fallback::hold_pose);

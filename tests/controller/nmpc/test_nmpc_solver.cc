@@ -101,42 +101,59 @@ TEST_F(PaperProblem, FullSqpConvergesFromRest) {
   EXPECT_EQ(again.sqp_iterations, 0);
 }
 
-TEST_F(PaperProblem, RealTimeIterationAgainstFullSqp) {
+// both real-time schemes, iterated at the first state, are the SQP: the
+// classic one (a QP solved per step) and the interior-point one (one Newton
+// step per step) with its barrier floor below the SQP's tolerance. with the
+// default floor the interior-point iteration stops at the barrier solution,
+// within the floor's bias of the SQP's.
+void real_time_iteration_against_sqp(const Nmpc& sqp, SolverMode mode, double barrier_min,
+                                     double tol, double kkt_tol) {
   NmpcParams p = test::paper_params();
+  p.solver.mode = mode;
+  p.solver.barrier_min = barrier_min;
   const Reference ref = paper_reference(p);
   const VectorXd x0 = test::rest_state(4);
 
-  // first RTI step from rest: one Gauss-Newton step from the hold guess
+  // first step from rest: one Gauss-Newton QP from the hold guess
   Nmpc rti(p);
   rti.prepare(ref);
   SolveStats st = rti.feedback(x0);
   ASSERT_EQ(st.status, SolveStatus::success);
   EXPECT_EQ(st.sqp_iterations, 1);
-  const double d_first = trajectory_distance(rti, *sqp_);
-  std::printf("rti first step: distance to the sqp solution %.3g (first input %.3g)\n", d_first,
-              (rti.input(0) - sqp_->input(0)).cwiseAbs().maxCoeff());
+  const double d_first = trajectory_distance(rti, sqp);
+  std::printf("%s first step: distance to the sqp solution %.3g (first input %.3g)\n",
+              to_string(mode), d_first, (rti.input(0) - sqp.input(0)).cwiseAbs().maxCoeff());
 
-  // iterating the first step (prepare + feedback at the same state) is the
-  // SQP: it reaches the same answer
+  // iterating the step (prepare + feedback at the same state)
   double d = d_first;
-  int steps = 1;
-  while (d > 1e-6 && steps < 400) {
+  int steps = 1, newton_steps = 0;
+  while (d > tol && steps < 400) {
     rti.prepare(ref);
     st = rti.feedback(x0);
     ASSERT_EQ(st.status, SolveStatus::success);
-    d = trajectory_distance(rti, *sqp_);
+    newton_steps += !st.restarted;
+    d = trajectory_distance(rti, sqp);
     ++steps;
   }
-  std::printf("rti at the first state: distance %.3g after %d steps, KKT %.3g\n", d, steps,
-              st.kkt_residual);
-  EXPECT_LT(d, 1e-6);
+  std::printf("%s (barrier floor %g) at the first state: distance %.3g after %d steps (%d not "
+              "restarted), KKT %.3g\n",
+              to_string(mode), barrier_min, d, steps, newton_steps, st.kkt_residual);
+  EXPECT_LT(d, tol);
 
-  // warm-started at the solution, one RTI step stays there (fixed point of
-  // the prepare / feedback split)
+  // warm-started at the solution, one step stays there (fixed point of the
+  // prepare / feedback split)
   rti.prepare(ref);
   st = rti.feedback(x0);
-  EXPECT_LT(trajectory_distance(rti, *sqp_), 1e-6);
-  EXPECT_LT(st.kkt_residual, 1e-5);
+  EXPECT_FALSE(st.restarted);
+  EXPECT_LT(trajectory_distance(rti, sqp), tol);
+  EXPECT_LT(st.kkt_residual, kkt_tol);
+}
+
+TEST_F(PaperProblem, RealTimeIterationAgainstFullSqp) {
+  const double floor = SolverParams{}.barrier_min;
+  real_time_iteration_against_sqp(*sqp_, SolverMode::rti_qp, floor, 1e-6, 1e-5);
+  real_time_iteration_against_sqp(*sqp_, SolverMode::rti, 1e-11, 1e-6, 1e-5);
+  real_time_iteration_against_sqp(*sqp_, SolverMode::rti, floor, 2e-3, 0.1);
 }
 
 TEST_F(PaperProblem, UavReferencesAlongTheSolution) {
