@@ -1,15 +1,25 @@
-// timing of the NMPC real-time iteration for 2..10 UAVs (N = 20, h = 2 s),
-// single-threaded: one full RTI step (shift + prepare + feedback) and the
-// feedback alone (measurement to command), median and p99 over a closed loop
-// on the nominal model that flies the load from rest to the paper's set point
-// (UAVs on a ring, see test::ring_params).
+// timing of the NMPC control step for 2..10 UAVs (default N = 20, h = 2 s,
+// 100 Hz), single-threaded, over a closed loop on the nominal model that flies
+// the load from rest to the paper's set point (UAVs on a ring, see
+// test::ring_params): every step the plan is shifted by 1 / rate, the plant
+// moves as far with the first input, and the NMPC is prepared and fed back. per size: median and p99 of the full step (shift +
+// prepare + feedback), of the preparation and of the feedback (measurement to
+// command), the mean number of Newton systems (interior-point iterations)
+// per step, the share of steps restarted with a full QP, failures, and the
+// median full step over the steps that took one Newton system (the fast
+// path, its cost per node interval is what is linear in N) with their share.
 //
-//   bench_nmpc [steps per size (default 200)] [sizes ...]
+//   bench_nmpc [--steps S] [--nodes N] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
+//
+// --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
+// feedback_ms, iterations, restarted) for render/plots.py --bench.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "controller/nmpc/model.h"
@@ -27,19 +37,72 @@ double quantile(std::vector<double> v, double q) {
   return v[i];
 }
 
+int usage(const char* msg) {
+  std::fprintf(stderr,
+               "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N] [--rate HZ] "
+               "[--mode rti|rti_qp|sqp] [--csv FILE] [sizes 2..10 ...]\n",
+               msg);
+  return 2;
+}
+
+// strictly parsed integer in [lo, hi]
+bool parse_int(const char* s, int lo, int hi, int& out) {
+  char* end = nullptr;
+  const long v = std::strtol(s, &end, 10);
+  if (end == s || *end != '\0' || v < lo || v > hi) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int steps = argc > 1 ? std::atoi(argv[1]) : 200;
+  int steps = 2000, nodes = 20, rate = 100;
+  SolverMode mode = SolverMode::rti;
+  const char* csv_path = nullptr;
   std::vector<int> sizes;
-  for (int a = 2; a < argc; ++a) sizes.push_back(std::atoi(argv[a]));
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const bool has_value = a + 1 < argc;
+    if (arg == "--steps" || arg == "--nodes" || arg == "--rate" || arg == "--mode" || arg == "--csv") {
+      if (!has_value) return usage((arg + " needs a value").c_str());
+      const char* v = argv[++a];
+      if (arg == "--steps" && !parse_int(v, 1, 1000000, steps)) return usage("--steps: 1..1000000");
+      if (arg == "--nodes" && !parse_int(v, 2, 1000, nodes)) return usage("--nodes: 2..1000");
+      if (arg == "--rate" && !parse_int(v, 1, 10000, rate)) return usage("--rate: 1..10000 Hz");
+      if (arg == "--csv") csv_path = v;
+      if (arg == "--mode") {
+        const std::string m = v;
+        if (m == "rti") mode = SolverMode::rti;
+        else if (m == "rti_qp") mode = SolverMode::rti_qp;
+        else if (m == "sqp") mode = SolverMode::sqp;
+        else return usage("--mode: rti, rti_qp or sqp");
+      }
+      continue;
+    }
+    int n = 0;
+    if (!parse_int(argv[a], 2, 10, n)) return usage(("not a size in 2..10: " + arg).c_str());
+    sizes.push_back(n);
+  }
   if (sizes.empty()) sizes = {2, 4, 6, 8, 10};
+  FILE* csv = nullptr;
+  if (csv_path) {
+    csv = std::fopen(csv_path, "w");
+    if (!csv) return usage((std::string("cannot write ") + csv_path).c_str());
+    std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n");
+  }
 
-  std::printf("%4s %5s | %9s %9s | %9s %9s | %9s %9s | %6s %8s %s\n", "uavs", "nx", "step med",
-              "step p99", "fb med", "fb p99", "prep med", "qp med", "qp it", "failures",
-              "(ms; qp it = median interior-point iterations)");
+  std::printf("mode %s, N = %d, %d Hz, %d timed steps per size (ms; newton: mean Newton systems "
+              "per step; one-newton: steps with one, median and share)\n",
+              to_string(mode), nodes, rate, steps);
+  std::printf("%4s %5s | %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %6s\n", "uavs", "ntx",
+              "step med", "step p99", "prep med", "prep p99", "fb med", "fb p99", "newton",
+              "restart%", "failures", "one med", "share");
   for (const int n : sizes) {
-    const NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
+    NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
+    p.horizon = 2.0;
+    p.nodes = nodes;
+    p.solver.mode = mode;
     Nmpc nmpc(p);
     Reference ref(p);
     ref.set_constant(Vec3(10, 3, 5), Vec4(0.6533, 0.2706, -0.2706, 0.6533).normalized(),
@@ -49,31 +112,38 @@ int main(int argc, char** argv) {
     Rk4 plant(model, 4);
     Eigen::VectorXd x = test::rest_state(n), xn(layout::nx(n));
 
-    std::vector<double> step_ms, fb_ms, prep_ms, qp_ms, qp_it;
-    int failures = 0;
+    std::vector<double> step_ms, fb_ms, prep_ms, one_ms;
+    double iters = 0;
+    int failures = 0, restarts = 0;
     nmpc.prepare(ref);
     nmpc.feedback(x);  // initialisation step, not timed
     for (int k = 0; k < steps; ++k) {
-      plant.integrate(x, nmpc.input(0), nmpc.dt(), xn);
+      plant.integrate(x, nmpc.input(0), 1.0 / rate, xn);
       x = xn;
       const auto t0 = std::chrono::steady_clock::now();
-      nmpc.shift();
+      nmpc.shift(1.0 / rate);
       nmpc.prepare(ref);
       const SolveStats st = nmpc.feedback(x);
       const double total =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       step_ms.push_back(total);
-      fb_ms.push_back(1e3 * st.feedback_time_s);
       prep_ms.push_back(1e3 * st.prepare_time_s);
-      qp_ms.push_back(1e3 * st.qp_time_s);
-      qp_it.push_back(st.qp_iterations);
-      if (st.status != SolveStatus::success) ++failures;
+      fb_ms.push_back(1e3 * st.feedback_time_s);
+      iters += st.qp_iterations;
+      if (st.qp_iterations == 1 && !st.restarted) one_ms.push_back(total);
+      restarts += st.restarted;
+      failures += st.status != SolveStatus::success;
+      if (csv)
+        std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, nodes, rate, total, prep_ms.back(),
+                     fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
     }
-    std::printf("%4d %5d | %9.3f %9.3f | %9.3f %9.3f | %9.3f %9.3f | %6.0f %8d\n", n,
-                layout::ntx(n), quantile(step_ms, 0.5), quantile(step_ms, 0.99),
-                quantile(fb_ms, 0.5), quantile(fb_ms, 0.99), quantile(prep_ms, 0.5),
-                quantile(qp_ms, 0.5), quantile(qp_it, 0.5), failures);
+    std::printf("%4d %5d | %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | %8.3f %5.1f%%\n",
+                n, layout::ntx(n), quantile(step_ms, 0.5), quantile(step_ms, 0.99),
+                quantile(prep_ms, 0.5), quantile(prep_ms, 0.99), quantile(fb_ms, 0.5),
+                quantile(fb_ms, 0.99), iters / steps, 100.0 * restarts / steps, failures,
+                one_ms.empty() ? 0.0 : quantile(one_ms, 0.5), 100.0 * one_ms.size() / steps);
     std::fflush(stdout);
   }
+  if (csv) std::fclose(csv);
   return 0;
 }

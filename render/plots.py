@@ -2,11 +2,14 @@
 """The paper's figures of cablesim runs, as PNG files (matplotlib, Agg backend).
 
 usage: plots.py [--solve-time OUT.png] DIR [DIR ...]
+       plots.py --bench BENCH.csv OUT.png
 
 A DIR holding log.csv is a run: its figures go to DIR/plots/. A DIR without log.csv is
 a set of runs (its subfolders holding log.csv): every run is plotted and the box plot of
 NMPC solve time against the number of UAVs goes to DIR/plots/solve_time_vs_uavs.png.
 --solve-time OUT.png draws that box plot over all the runs given.
+--bench BENCH.csv OUT.png draws the box plots of the full control step and of the feedback
+against the number of UAVs from the per-step timings of bench_nmpc --csv.
 
 Figures of a run (each skipped, with a note on stderr, when its columns are missing):
   path_3d.png            3D path of the load CoM and the UAVs, load and cables every second
@@ -419,6 +422,46 @@ def solve_times(run):
     return None
 
 
+def box_plot_by_uavs(ax, by_n, ylabel, title):
+    """box plot of {number of UAVs: times (ms)} on a log axis"""
+    counts = sorted(by_n)
+    ax.boxplot([by_n[n] for n in counts], labels=[str(n) for n in counts],
+               showfliers=True, flierprops=dict(markersize=2))
+    ax.set_yscale("log")
+    ax.set_xlabel("number of UAVs")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, which="both", axis="y", alpha=0.3)
+    ax.set_title(title)
+
+
+def save(fig, path):
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path
+
+
+def fig_bench(csv_path, path):
+    """full step and feedback time against the number of UAVs (bench_nmpc --csv)"""
+    log = read_csv(csv_path)
+    missing = [c for c in ("uavs", "nodes", "step_ms", "feedback_ms") if c not in log]
+    if missing:
+        note("%s: no column %s" % (csv_path, ", ".join(missing)))
+        return None
+    if not len(log["uavs"]):
+        note("%s: no timed steps" % csv_path)
+        return None
+    nodes = sorted(set(int(v) for v in log["nodes"]))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    for ax, col, what in ((axes[0], "step_ms", "full control step"),
+                          (axes[1], "feedback_ms", "feedback (measurement to command)")):
+        by_n = {int(n): log[col][log["uavs"] == n] for n in sorted(set(log["uavs"]))}
+        box_plot_by_uavs(ax, by_n, what + " [ms]",
+                         "NMPC %s, N = %s" % (what.split(" (")[0], "/".join(map(str, nodes))))
+    return save(fig, path)
+
+
 def fig_solve_time(runs, path):
     by_n = {}
     for run in runs:
@@ -432,20 +475,10 @@ def fig_solve_time(runs, path):
     if not by_n:
         note("no run has NMPC solve times: %s not written" % path)
         return None
-    counts = sorted(by_n)
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    ax.boxplot([np.concatenate(by_n[n]) for n in counts], labels=[str(n) for n in counts],
-               showfliers=True, flierprops=dict(markersize=2))
-    ax.set_yscale("log")
-    ax.set_xlabel("number of UAVs")
-    ax.set_ylabel("NMPC solve time [ms]")
-    ax.grid(True, which="both", axis="y", alpha=0.3)
-    ax.set_title("NMPC solve time against the number of UAVs")
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
+    box_plot_by_uavs(ax, {n: np.concatenate(v) for n, v in by_n.items()}, "NMPC solve time [ms]",
+                     "NMPC solve time against the number of UAVs")
+    return save(fig, path)
 
 
 # ------------------------------------------------------------------ main
@@ -467,8 +500,20 @@ def main(argv):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--solve-time", metavar="OUT.png",
                         help="box plot of NMPC solve time against the number of UAVs over all runs")
-    parser.add_argument("dirs", nargs="+", metavar="DIR", help="run folder or folder of runs")
+    parser.add_argument("--bench", nargs=2, metavar=("BENCH.csv", "OUT.png"),
+                        help="step and feedback times of bench_nmpc --csv against the number of UAVs")
+    parser.add_argument("dirs", nargs="*", metavar="DIR", help="run folder or folder of runs")
     args = parser.parse_args(argv)
+    if args.bench:
+        if args.dirs or args.solve_time:
+            parser.error("--bench takes no run folders")
+        try:
+            return 0 if fig_bench(*args.bench) else 1
+        except (OSError, ValueError) as e:
+            note("%s: %s" % (args.bench[0], e))
+            return 1
+    if not args.dirs:
+        parser.error("no run folder given")
     ok = True
     every_run = []
     for d in args.dirs:

@@ -425,6 +425,7 @@ void read_nmpc(MapReader& r, Scenario& s) {
     o.fallback_steps = so.integer("fallback_steps", o.fallback_steps, 0, 1000);
     o.barrier_min = so.number("barrier_min", o.barrier_min, 1e-12, 1e3);
     o.restart_step = so.number("restart_step", o.restart_step, 0, 1);
+    o.newton_steps = so.integer("newton_steps", o.newton_steps, 1, 100);
     so.finish();
   }
   // the NMPC's model: the simulated truth, with the mismatch of nmpc.model
@@ -1102,7 +1103,7 @@ std::string to_yaml(const Scenario& s) {
     << YAML::Key << "qp_tol" << YAML::Value << o.qp_tol << YAML::Key << "qp_warm_start" << YAML::Value
     << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::Key
     << "barrier_min" << YAML::Value << o.barrier_min << YAML::Key << "restart_step" << YAML::Value
-    << o.restart_step << YAML::EndMap;
+    << o.restart_step << YAML::Key << "newton_steps" << YAML::Value << o.newton_steps << YAML::EndMap;
   // the model mismatch as given (unset fields follow the truth)
   const auto& mo = s.nmpc.model;
   e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;

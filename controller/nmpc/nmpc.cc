@@ -149,8 +149,8 @@ struct Nmpc::Impl {
   // solver holds a prepared step for the current linearisation
   bool rt_warm = false;
   bool rt_prepared = false;
-  bool rt_restarted = false;      // the prepared step comes from a cold QP solve
-  int rt_restart_iterations = 0;  // interior-point iterations of that solve
+  bool rt_restarted = false;  // the prepared step comes from a cold QP solve
+  int rt_newton = 0;          // Newton systems of the preparation
   qp::OcpQpStatus rt_prepare_status = qp::OcpQpStatus::success;
   double kkt_prepared = 0.0, cost_prepared = 0.0;
   SolveStats stats;
@@ -296,7 +296,10 @@ void Nmpc::Impl::linearize() {
 
 // rti: the interior-point step at the current linearisation, up to the
 // measurement: primal start at the linearisation point (x_0 = 0 predicted)
-// (a poorly predicted step is replaced, see SolverParams::restart_step)
+// a short predicted step (see SolverParams::restart_step) is first followed
+// by more interior-point steps at the predicted state (x_0 = 0), up to
+// solver.newton_steps Newton systems in all, then replaced by the QP solved
+// from a cold start
 void Nmpc::Impl::prepare_step() {
   const auto zero_primal = [&] {
     for (int k = 0; k <= N; ++k) sol.x[k].setZero();
@@ -306,15 +309,20 @@ void Nmpc::Impl::prepare_step() {
   zero_primal();
   rt_prepared = true;
   rt_restarted = false;
-  rt_prepare_status = solver.prepare(data, sol);
-  if (rt_prepare_status == qp::OcpQpStatus::success &&
-      solver.stats().step_length >= p.solver.restart_step)
-    return;
+  rt_newton = 0;
+  for (;;) {
+    rt_prepare_status = solver.prepare(data, sol);
+    ++rt_newton;
+    if (rt_prepare_status != qp::OcpQpStatus::success) break;
+    if (solver.stats().step_length >= p.solver.restart_step) return;
+    if (rt_newton >= p.solver.newton_steps) break;
+    // take the predicted step and prepare again from there
+    if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
+  }
   rt_restarted = true;
-  rt_restart_iterations = 0;
   zero_primal();
   rt_prepare_status = solver.solve(data, sol);
-  rt_restart_iterations = solver.stats().iterations;
+  rt_newton += solver.stats().iterations;
   if (rt_prepare_status != qp::OcpQpStatus::success) return;
   // the step from the solution: zero at x0 = 0, the feedback law otherwise
   rt_prepare_status = solver.prepare(data, sol);
@@ -597,7 +605,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
     m.rt_prepared = false;
     qp::OcpQpStatus qs = m.rt_prepare_status;
     st.restarted = m.rt_restarted;
-    st.qp_iterations = m.rt_restarted ? m.rt_restart_iterations : 0;
+    st.qp_iterations = m.rt_newton - 1;  // the last one is counted by its feedback
     if (qs == qp::OcpQpStatus::success) {
       qs = m.solver.feedback(m.dx0, m.sol);
       st.step_length = m.solver.stats().step_length;

@@ -100,6 +100,7 @@ void SolverParams::validate() const {
   require(fallback_steps >= 0, "solver.fallback_steps", "must be >= 0");
   require(finite(barrier_min) && barrier_min > 0, "solver.barrier_min", "must be > 0");
   require(restart_step >= 0 && restart_step <= 1, "solver.restart_step", "must be in [0, 1]");
+  require(newton_steps >= 1, "solver.newton_steps", "must be >= 1");
 }
 
 void NmpcParams::validate() const {

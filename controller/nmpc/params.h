@@ -100,14 +100,19 @@ struct SolverParams {
   // Newton steps aim at: lower tracks the constraints more tightly, higher
   // lets the active set change faster.
   double barrier_min = 1e-5;
-  // rti: a step whose length (the uniform fraction of the Newton step that
-  // stays interior) is below this is replaced by the QP solved from a cold
-  // start (to barrier_min): in the preparation phase when the predicted
-  // step is short (and the step is prepared again from that solution), in
-  // the feedback phase when the measurement makes it short. large changes
-  // of the active set, e.g. at the start of an aggressive manoeuvre, cost a
-  // full QP but no accuracy.
+  // rti: a step whose length (the fraction of the Newton step that stays
+  // interior) is below this is not taken as it is: in the preparation phase
+  // (predicted length) more interior-point steps follow at the predicted
+  // state, up to newton_steps, then the QP is solved from a cold start (to
+  // barrier_min) and the step prepared again from its solution; in the
+  // feedback phase (the measurement makes it short) the QP is solved from a
+  // cold start. large changes of the active set, e.g. at the start of an
+  // aggressive manoeuvre, cost more Newton systems but no accuracy.
   double restart_step = 0.9;
+  // rti: Newton systems the preparation may spend at the predicted state
+  // while the predicted step is short (each one a factorisation), before
+  // the QP is solved from a cold start instead.
+  int newton_steps = 3;
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.
   int fallback_steps = 3;

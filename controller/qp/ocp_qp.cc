@@ -820,7 +820,7 @@ void OcpQpSolver::Workspace::backward(const OcpQpSolution& sol) {
     Stage& s = st[k];
     const Stage& n1 = st[k + 1];
     s.pb = n1.p;
-    s.pb.noalias() += n1.P * s.rb;
+    s.pb.noalias() += n1.P.selfadjointView<Eigen::Lower>() * s.rb;
     s.h = s.gn;
     bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
     s.l = s.h.head(s.nu);
@@ -851,7 +851,7 @@ void OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* d
       dx1 = s.rb;
       ba_mul_add(s, s.dz, dx1);
       s.dpi = n1.p;
-      s.dpi.noalias() += n1.P * dx1;
+      s.dpi.noalias() += n1.P.selfadjointView<Eigen::Lower>() * dx1;
     }
     // recover the eliminated variables
     cd_mul(s, s.dz, s.dg);
