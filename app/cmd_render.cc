@@ -1,5 +1,6 @@
 // cablesim render RUN_DIR: the video of a finished run, again, from its log;
-// cablesim plot RUN_DIR...: the paper's figures of finished runs.
+// cablesim plot RUN_DIR...: the paper's figures of finished runs (or --bench: the
+// bench_nmpc timing box plots).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -76,6 +77,15 @@ int cmd_render(const std::vector<std::string>& args) {
 int cmd_plot(const std::vector<std::string>& args) {
   std::vector<std::string> dirs;
   std::string solve_time;
+  if (!args.empty() && args[0] == "--bench") {
+    if (args.size() != 3) {
+      std::fprintf(stderr, "cablesim: usage: cablesim plot --bench BENCH.csv OUT.png\n");
+      return 2;
+    }
+    const int rc = render::plot_bench(args[1], args[2]);
+    if (rc != 0) std::fprintf(stderr, "cablesim: plotting failed (status %d)\n", rc);
+    return rc == 0 ? 0 : 1;
+  }
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--solve-time" && i + 1 < args.size()) {
       solve_time = args[++i];

@@ -10,7 +10,7 @@ const std::vector<Command>& commands() {
       {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video] [--plot]", cmd_run},
       {"check", "FILE [--set key.path=value ...]", cmd_check},
       {"render", "RUN_DIR [--width W] [--height H] [--fps F] [--camera follow|fixed|top|side] [--out FILE]", cmd_render},
-      {"plot", "RUN_DIR... [--solve-time FILE.png]", cmd_plot},
+      {"plot", "RUN_DIR... [--solve-time FILE.png] | --bench BENCH.csv OUT.png", cmd_plot},
       {"campaign", "FILE [--out DIR] [--jobs N] [--shard K/N] [--keep-logs] [--set key.path=value ...]"
                    " | merge FILE --out DIR SHARD_DIR... | replay FILE --run K [--out DIR] [--no-video]", cmd_campaign},
       {"falsify", "FILE [--out DIR] [--jobs N] [--set key.path=value ...]", cmd_falsify},

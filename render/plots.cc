@@ -11,13 +11,10 @@ namespace cablesim::render {
 const char* plots_python() { return CABLESIM_PYTHON_EXE; }
 const char* plots_script() { return CABLESIM_PLOTS_SCRIPT; }
 
-int plot_runs(const std::vector<std::string>& run_dirs, const std::string& solve_time_png) {
-  std::vector<std::string> args = {plots_python(), plots_script()};
-  if (!solve_time_png.empty()) {
-    args.push_back("--solve-time");
-    args.push_back(solve_time_png);
-  }
-  args.insert(args.end(), run_dirs.begin(), run_dirs.end());
+namespace {
+
+// runs the interpreter on args (argv[0] first); its exit status, -1 if it could not start
+int run(std::vector<std::string> args) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -27,6 +24,22 @@ int plot_runs(const std::vector<std::string>& run_dirs, const std::string& solve
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+int plot_runs(const std::vector<std::string>& run_dirs, const std::string& solve_time_png) {
+  std::vector<std::string> args = {plots_python(), plots_script()};
+  if (!solve_time_png.empty()) {
+    args.push_back("--solve-time");
+    args.push_back(solve_time_png);
+  }
+  args.insert(args.end(), run_dirs.begin(), run_dirs.end());
+  return run(args);
+}
+
+int plot_bench(const std::string& bench_csv, const std::string& png) {
+  return run({plots_python(), plots_script(), "--bench", bench_csv, png});
 }
 
 }  // namespace cablesim::render

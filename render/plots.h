@@ -13,6 +13,11 @@ namespace cablesim::render {
 // (0 = all figures written, -1 = the interpreter could not be started).
 int plot_runs(const std::vector<std::string>& run_dirs, const std::string& solve_time_png = "");
 
+// box plots of the full control step and of the feedback time against the
+// number of UAVs, from the per-step timings of bench_nmpc --csv, into png.
+// returns the script's exit status (1: unreadable or incomplete CSV).
+int plot_bench(const std::string& bench_csv, const std::string& png);
+
 // the interpreter and script used (compiled in from CMake: CABLESIM_PYTHON)
 const char* plots_python();
 const char* plots_script();

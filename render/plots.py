@@ -162,8 +162,11 @@ class Run:
 
 
 def save(fig, run, name):
-    os.makedirs(os.path.join(run.folder, "plots"), exist_ok=True)
-    path = os.path.join(run.folder, "plots", name)
+    return save_to(fig, os.path.join(run.folder, "plots", name))
+
+
+def save_to(fig, path):
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
     return path
@@ -434,14 +437,6 @@ def box_plot_by_uavs(ax, by_n, ylabel, title):
     ax.set_title(title)
 
 
-def save(fig, path):
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=DPI)
-    plt.close(fig)
-    return path
-
-
 def fig_bench(csv_path, path):
     """full step and feedback time against the number of UAVs (bench_nmpc --csv)"""
     log = read_csv(csv_path)
@@ -459,7 +454,8 @@ def fig_bench(csv_path, path):
         by_n = {int(n): log[col][log["uavs"] == n] for n in sorted(set(log["uavs"]))}
         box_plot_by_uavs(ax, by_n, what + " [ms]",
                          "NMPC %s, N = %s" % (what.split(" (")[0], "/".join(map(str, nodes))))
-    return save(fig, path)
+    fig.tight_layout()
+    return save_to(fig, path)
 
 
 def fig_solve_time(runs, path):
@@ -478,7 +474,8 @@ def fig_solve_time(runs, path):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     box_plot_by_uavs(ax, {n: np.concatenate(v) for n, v in by_n.items()}, "NMPC solve time [ms]",
                      "NMPC solve time against the number of UAVs")
-    return save(fig, path)
+    fig.tight_layout()
+    return save_to(fig, path)
 
 
 # ------------------------------------------------------------------ main

@@ -171,6 +171,28 @@ TEST(Plots, SetOfRunsGetsTheSolveTimeBoxPlot) {
   EXPECT_TRUE(written(out));
 }
 
+// the timing box plots from bench_nmpc --csv; a CSV without the columns fails
+TEST(Plots, BenchTimingsGetTheBoxPlots) {
+  const fs::path dir = fs::path(testing::TempDir()) / "plots_bench";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream csv(dir / "bench.csv");
+    csv << "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n";
+    for (int n : {2, 4, 10})
+      for (int k = 0; k < 50; ++k)
+        csv << n << ",20,100," << 0.2 * n * n + 0.01 * k << "," << 0.2 * n * n << ","
+            << 0.01 * n + 0.001 * k << ",1," << (k % 10 == 0) << "\n";
+    std::ofstream bad(dir / "bad.csv");
+    bad << "uavs,step_ms\n2,1.0\n";
+  }
+  ASSERT_EQ(plot_bench((dir / "bench.csv").string(), (dir / "bench.png").string()), 0);
+  EXPECT_TRUE(written(dir / "bench.png"));
+  EXPECT_EQ(plot_bench((dir / "bad.csv").string(), (dir / "bad.png").string()), 1);
+  EXPECT_FALSE(fs::exists(dir / "bad.png"));
+  EXPECT_EQ(plot_bench((dir / "missing.csv").string(), (dir / "m.png").string()), 1);
+}
+
 TEST(Plots, UnreadableFolderFails) {
   EXPECT_EQ(plot_runs({(fs::path(testing::TempDir()) / "no_such_run").string()}), 1);
 }
