@@ -99,7 +99,7 @@ struct SolverParams {
   // the units of the constraint rows times their multipliers) that the
   // Newton steps aim at: lower tracks the constraints more tightly, higher
   // lets the active set change faster.
-  double barrier_min = 1e-5;
+  double barrier_min = 1e-7;
   // rti: a step whose length (the fraction of the Newton step that stays
   // interior) is below this is not taken as it is: in the preparation phase
   // (predicted length) more interior-point steps follow at the predicted
