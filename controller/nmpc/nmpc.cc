@@ -93,6 +93,7 @@ struct Nmpc::Impl {
   void hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X, std::vector<VectorXd>& U);
   void linearize();
   void prepare_step();
+  void zero_primal();
   void release_state_rows(int k);
   double kkt_residual(double x0_residual);
   double path_violation();
@@ -294,17 +295,18 @@ void Nmpc::Impl::linearize() {
   rt_prepared = false;
 }
 
+// the QP's primal iterate at the linearisation point (zero steps)
+void Nmpc::Impl::zero_primal() {
+  for (int k = 0; k <= N; ++k) sol.x[k].setZero();
+  for (int k = 0; k < N; ++k) sol.u[k].setZero();
+}
+
 // rti: the interior-point step at the current linearisation, up to the
-// measurement: primal start at the linearisation point (x_0 = 0 predicted)
-// a short predicted step (see SolverParams::restart_step) is first followed
-// by more interior-point steps at the predicted state (x_0 = 0), up to
-// solver.newton_steps Newton systems in all, then replaced by the QP solved
-// from a cold start
+// measurement, from the linearisation point (x_0 = 0 predicted). a short
+// predicted step (see SolverParams::restart_step) is followed by more steps
+// at the predicted state, up to solver.newton_steps Newton systems in all,
+// then replaced by the QP solved from a cold start.
 void Nmpc::Impl::prepare_step() {
-  const auto zero_primal = [&] {
-    for (int k = 0; k <= N; ++k) sol.x[k].setZero();
-    for (int k = 0; k < N; ++k) sol.u[k].setZero();
-  };
   data.x0.setZero();
   zero_primal();
   rt_prepared = true;
@@ -614,8 +616,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
         st.restarted = true;
         st.qp_iterations += m.solver.stats().iterations;
         st.qp_time_s += m.solver.stats().solve_time_s;
-        for (int k = 0; k <= m.N; ++k) m.sol.x[k].setZero();
-        for (int k = 0; k < m.N; ++k) m.sol.u[k].setZero();
+        m.zero_primal();
         m.data.x0 = m.dx0;
         qs = m.solver.solve(m.data, m.sol);
       }
@@ -631,8 +632,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
     // one QP at the current linearisation
     m.data.x0 = m.dx0;
     if (m.p.solver.qp_warm_start) {
-      for (int k = 0; k <= m.N; ++k) m.sol.x[k].setZero();
-      for (int k = 0; k < m.N; ++k) m.sol.u[k].setZero();
+      m.zero_primal();
       m.sol.x[0] = m.dx0;
     }
     if (!qp_done(m.solver.solve(m.data, m.sol))) return done(st);

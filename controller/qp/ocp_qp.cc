@@ -929,21 +929,30 @@ void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
 
 // ---------------------------------------------------------------- solve
 
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+OcpQpStatus OcpQpSolver::begin(const OcpQpData& data, const OcpQpSolution& sol) {
+  stats_ = OcpQpStats{};
+  ws_->prepared = false;
+  if (!sizes_ok(dims_, data, sol)) return OcpQpStatus::invalid_input;
+  return ws_->load(options_, data);
+}
+
 OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
   const auto t_start = std::chrono::steady_clock::now();
   const OcpQpOptions& o = options_;
   Workspace& w = *ws_;
-  stats_ = OcpQpStats{};
-  w.prepared = false;
   auto finish = [&](OcpQpStatus s) {
     stats_.status = s;
-    stats_.solve_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    stats_.solve_time_s = seconds_since(t_start);
     return s;
   };
 
-  if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
-  if (const OcpQpStatus s = w.load(o, data); s != OcpQpStatus::success) return finish(s);
+  if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
   if (o.warm_start)
     w.start(data.x0, sol, Workspace::Start::warm, o.warm_start_min);
   else
@@ -1010,17 +1019,13 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   const auto t_start = std::chrono::steady_clock::now();
   const OcpQpOptions& o = options_;
   Workspace& w = *ws_;
-  stats_ = OcpQpStats{};
-  w.prepared = false;
   auto finish = [&](OcpQpStatus s) {
     stats_.status = s;
-    stats_.prepare_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    stats_.prepare_time_s = seconds_since(t_start);
     return s;
   };
 
-  if (!sizes_ok(dims_, data, sol)) return finish(OcpQpStatus::invalid_input);
-  if (const OcpQpStatus s = w.load(o, data); s != OcpQpStatus::success) return finish(s);
+  if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
   w.start(data.x0, sol, Workspace::Start::carry, o.rt_lift);
   const double mu = w.residuals(sol, stats_);
   if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu))
@@ -1052,8 +1057,7 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   Workspace& w = *ws_;
   auto finish = [&](OcpQpStatus s) {
     stats_.status = s;
-    stats_.solve_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    stats_.solve_time_s = seconds_since(t_start);
     return s;
   };
   if (!w.prepared || x0.size() != dims_.nx[0]) return finish(OcpQpStatus::invalid_input);

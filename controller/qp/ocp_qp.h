@@ -198,20 +198,23 @@ class OcpQpSolver {
   // per call pair, split so that everything but the effect of x_0 is done
   // before the measurement arrives.
   //   prepare(data, sol): start point from sol (primal, duals and the
-  //     interior-point slacks tl, tu, lam_sl, lam_su, e.g. the shifted
-  //     previous step; x_0 = data.x0, all lifted to rt_lift), residuals,
-  //     Riccati factorisation (with the feedback gain of x_0), Mehrotra's
-  //     predictor-corrector right-hand side from the affine step at
-  //     x_0 = data.x0, the backward sweep.
+  //     interior-point variables tl, tu, lam_sl, lam_su, e.g. the shifted
+  //     previous step; x_0 = data.x0; duals lifted to rt_lift; the slacks
+  //     tl, tu, lam_sl, lam_su set to the values the rows give but not below
+  //     a tenth of their previous values, the difference left as residual),
+  //     residuals, Riccati factorisation (with the feedback gain of x_0),
+  //     Mehrotra's predictor-corrector right-hand side from the affine step
+  //     at x_0 = data.x0, the backward sweep.
   //   feedback(x0, sol): the forward sweep from x_0 = x0 (vector operations
   //     only), the step to the boundary (fraction tau), sol updated.
   // stats(): residuals of the start point; step_length is the fraction of the
   // Newton step that keeps every interior-point variable interior (fraction
   // tau of the way to the boundary at most): after prepare() predicted for
-  // x0 = data.x0, after feedback() (iterations = 1) the one taken. it is
-  // near 1 when the active set does not change. success means a step was taken, not that the QP is
-  // solved. feedback() without a prepare() since the last solve or feedback
-  // returns invalid_input. both never throw and allocate nothing.
+  // x0 = data.x0, after feedback() (iterations = 1) the one taken; it is near
+  // 1 when the active set does not change. success means a step was taken,
+  // not that the QP is solved. feedback() without a prepare() since the last
+  // solve or feedback returns invalid_input. both never throw and allocate
+  // nothing.
   OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol);
   OcpQpStatus feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol);
 
@@ -222,6 +225,9 @@ class OcpQpSolver {
   void set_options(const OcpQpOptions& options);
 
  private:
+  // common entry of solve() and prepare(): stats reset, sizes checked, data stacked
+  OcpQpStatus begin(const OcpQpData& data, const OcpQpSolution& sol);
+
   struct Workspace;
   OcpQpDims dims_;
   OcpQpOptions options_;
