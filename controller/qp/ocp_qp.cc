@@ -43,7 +43,7 @@ double max_step(const VectorXd& v, const VectorXd& dv, const VectorXd& m, double
 // never reaches the heap.
 constexpr Eigen::Index kBlk = 64;
 
-// zero runs shorter than this inside a column of [B A] are treated as nonzero
+// zero gaps shorter than this inside a row of [B A] are treated as nonzero
 // when the block structure of the dynamics is detected
 constexpr int kGap = 4;
 
@@ -218,8 +218,6 @@ struct Stage {
   std::vector<int> nnz, idx;          // sparsity of CD rows (idx: ng x nz, row-major)
   std::vector<double> val;            // the nonzeros of CD, same layout as idx
   bool sparse_rows = false;           // CD z and CD^T v row by row
-  // block structure of BA: panels of consecutive columns (at most kBlk wide,
-  // never across the u/x border) whose nonzeros lie in the same row intervals
   // block structure of BA: groups of consecutive rows whose nonzeros lie in
   // the same column runs (e.g. the load rows, dense, and the rows of each
   // cable, nonzero on that cable's columns only)

@@ -32,10 +32,14 @@
 // recursion (cost linear in N, Cholesky of R + B^T P B), and the corrector
 // reuses the factorisation of the predictor.
 // structure: exact zeros are detected at every solve (cheap scan) and exploited:
-// constraint rows of [D C] with few nonzeros are handled row by row, and the
-// block structure of [B A] (e.g. cable rows that depend only on their own
-// cable) cuts the Riccati products into sub-block products. callers should
-// write exact zeros (setZero on the block) where the structure is zero.
+// constraint rows of [D C] with few nonzeros are handled row by row (the
+// dense ones by one product), and [B A] is cut into groups of rows with the
+// same nonzero column runs (e.g. cable rows that depend only on their own
+// cable), which cut the Riccati products into sub-block products. callers
+// should write exact zeros (setZero on the block) where the structure is zero.
+//
+// real-time mode: prepare() and feedback() split one interior-point Newton
+// step around the arrival of x0 (see below).
 //
 // memory: OcpQpData, OcpQpSolution and OcpQpSolver allocate everything in their
 // constructors from the dims. solve() allocates nothing, never throws and
