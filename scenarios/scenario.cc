@@ -1,5 +1,7 @@
 #include "scenarios/scenario.h"
 
+#include <Eigen/Cholesky>
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -882,12 +884,31 @@ std::vector<Arr3> initial_attach_positions(const Scenario& s) {
   return out;
 }
 
+std::vector<double> static_cable_tensions(const Scenario& s) {
+  constexpr double kGravity = 9.81;
+  const int n = static_cast<int>(s.uavs.size());
+  Eigen::MatrixXd a(3, n);
+  for (int i = 0; i < n; ++i) {
+    const auto& p = s.uavs[i].attach;
+    a.col(i) << 1.0, p[1] - s.load.com_offset[1], -(p[0] - s.load.com_offset[0]);
+  }
+  const Eigen::Vector3d b(s.load.mass * kGravity, 0, 0);
+  const Eigen::VectorXd t = a.transpose() * (a * a.transpose()).ldlt().solve(b);
+  return std::vector<double>(t.data(), t.data() + n);
+}
+
 std::vector<Arr3> initial_uav_positions(const Scenario& s) {
   const std::vector<Arr3> attach = initial_attach_positions(s);
+  // elastic cables start stretched by their share of the load's weight
+  std::vector<double> stretch(s.uavs.size(), 0.0);
+  if (s.cable.model == CableModel::elastic) {
+    const std::vector<double> t = static_cable_tensions(s);
+    for (size_t i = 0; i < t.size(); ++i) stretch[i] = std::max(t[i], 0.0) / s.cable.stiffness;
+  }
   std::vector<Arr3> out;
   for (size_t i = 0; i < s.uavs.size(); ++i) {
     const Arr3& d = s.initial_cable_directions.at(i);
-    const double l = s.uavs[i].cable_length;
+    const double l = s.uavs[i].cable_length + stretch[i];
     out.push_back({attach[i][0] - l * d[0], attach[i][1] - l * d[1], attach[i][2] - l * d[2]});
   }
   return out;

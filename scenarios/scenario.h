@@ -239,9 +239,14 @@ Scenario load_string(const std::string& yaml, const std::string& name_for_errors
                      const std::vector<std::string>& overrides = {});
 
 // initial world positions of every attach point and every UAV (cables taut
-// along initial_cable_directions), m
+// along initial_cable_directions; elastic cables stretched by their static
+// tension over the stiffness, so the load starts at rest on them), m
 std::vector<Arr3> initial_attach_positions(const Scenario& s);
 std::vector<Arr3> initial_uav_positions(const Scenario& s);
+
+// cable tensions (N) that hold the load at rest under vertical cables: the
+// least-norm solution of sum t_i = m g and zero moment about the CoM
+std::vector<double> static_cable_tensions(const Scenario& s);
 
 // the fully resolved scenario as YAML (every key, defaults filled in)
 std::string to_yaml(const Scenario& s);

@@ -27,20 +27,6 @@ namespace {
 
 constexpr double kGravity = 9.81;
 
-// static cable tensions that hold the load at rest with vertical cables:
-// the least-norm solution of sum t_i = m g and zero moment about the CoM
-std::vector<double> static_tensions(const scenario::Scenario& s) {
-  const int n = static_cast<int>(s.uavs.size());
-  Eigen::MatrixXd a(3, n);
-  for (int i = 0; i < n; ++i) {
-    const auto& p = s.uavs[i].attach;
-    a.col(i) << 1.0, p[1] - s.load.com_offset[1], -(p[0] - s.load.com_offset[0]);
-  }
-  const Eigen::Vector3d b(s.load.mass * kGravity, 0, 0);
-  const Eigen::VectorXd t = a.transpose() * (a * a.transpose()).ldlt().solve(b);
-  return std::vector<double>(t.data(), t.data() + n);
-}
-
 std::vector<std::string> log_columns(const mjModel* m, const models::ModelIndex& ix) {
   std::vector<std::string> c{"t"};
   static const char* body_fields[] = {"px", "py", "pz", "qw", "qx", "qy", "qz", "vx", "vy", "vz", "wx", "wy", "wz"};
@@ -215,7 +201,7 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     nrow.resize(nlog->columns());
     prow.resize(plog->columns());
   } else {
-    const std::vector<double> tension = static_tensions(s);
+    const std::vector<double> tension = scenario::static_cable_tensions(s);
     for (int i = 0; i < ix.n_uavs(); ++i) {
       for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = (s.uavs[i].mass * kGravity + tension[i]) / 4;
     }

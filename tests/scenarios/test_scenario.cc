@@ -45,6 +45,19 @@ TEST(Scenario, LoadsDefaultsAndResolves) {
   EXPECT_EQ(to_yaml(again), to_yaml(s));
 }
 
+TEST(Scenario, ElasticCablesStartStretchedByTheirStaticTension) {
+  const Scenario s = load_string(with("cable: {model: elastic, stiffness: 2000, damping: 20}\n"), "s.yaml");
+  const auto t = static_cable_tensions(s);
+  const auto p = initial_uav_positions(s);
+  const auto a = initial_attach_positions(s);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(t[i], 4.0 * 9.81 / 4, 1e-9);
+    EXPECT_NEAR(p[i][2] - a[i][2], 4.0 + t[i] / 2000, 1e-12);
+  }
+  // rigid cables: exactly the cable length
+  EXPECT_NEAR(initial_uav_positions(load_string(kBase, "s.yaml"))[0][2] - a[0][2], 4.0, 1e-12);
+}
+
 TEST(Scenario, RingShorthandAndOverrides) {
   const std::string y = R"(name: ring
 load: {mass: 2, shape: {type: cylinder, size: [1, 1, 0.2]}}

@@ -102,6 +102,24 @@ TEST(Physics, ElasticCableStretchesByWeightOverStiffness) {
   }
 }
 
+// elastic cables start stretched by their share of the weight: taut from the
+// first step, the load at rest (unstretched they would be slack at t = 0 and
+// the load would drop into them)
+TEST(Physics, ElasticCablesStartTautAtRest) {
+  const double k = 2000;
+  sim::Physics p(scenario::load_string(
+      ring_yaml(4, "{model: elastic, stiffness: " + std::to_string(k) + ", damping: 20}"), "ring.yaml"));
+  set_hover(p, 4);
+  const double share = 4.0 * kG / 4;
+  for (int step = 0; step < 100; ++step) {
+    run(p, 0.001);
+    for (int i = 0; i < 4; ++i)
+      ASSERT_NEAR(models::cable_tension(p.data(), p.index(), i), share, 0.02 * share)
+          << "cable " << i << " at step " << step;
+  }
+  EXPECT_LT(std::abs(p.data()->qvel[2]), 1e-3);  // the load's vertical speed (m/s)
+}
+
 TEST(Physics, RopeCarriesTheLoad) {
   const double rope_mass = 0.2;
   sim::Physics p(scenario::load_string(
