@@ -1,5 +1,6 @@
 #include "sim/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "controller/nmpc/layout.h"
@@ -59,6 +60,8 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
   const int capacity = static_cast<int>(std::ceil(max_delay * s.nmpc.rate)) + 2;
   plans_.resize(capacity);
   for (auto& p : plans_) p.uav.assign(n, std::vector<nmpc::UavReference>(s.nmpc.params.nodes + 1));
+  const std::vector<double> t = scenario::static_cable_tensions(s);
+  for (int i = 0; i < n; ++i) hover_thrust_.push_back(s.uavs[i].mass * 9.81 + std::max(t[i], 0.0));
 }
 
 const std::vector<std::vector<nmpc::UavReference>>& ClosedLoop::active_plan() const {
@@ -108,6 +111,7 @@ void ClosedLoop::solve(const mjData* d) {
   solved_ = true;
   // store the plan; it takes effect once its delay has passed
   newest_ = (newest_ + 1) % static_cast<int>(plans_.size());
+  stored_ = std::min(stored_ + 1, static_cast<int>(plans_.size()));
   Plan& p = plans_[newest_];
   p.t0 = t;
   p.apply_t = last_solve_.apply_t;
@@ -129,9 +133,10 @@ bool ClosedLoop::step(mjData* d) {
     ++periods_since_solve_;
     if (step_ == 0 || !skips_.skip()) solve(d);
   }
-  // the newest plan whose delay has passed takes effect
+  // the newest plan whose delay has passed takes effect (of the stored ones:
+  // the other slots hold no plan yet)
   const int cap = static_cast<int>(plans_.size());
-  for (int k = 0; k < cap && newest_ >= 0; ++k) {
+  for (int k = 0; k < stored_; ++k) {
     const int idx = ((newest_ - k) % cap + cap) % cap;
     if (idx == active_) break;
     if (plans_[idx].apply_t <= d->time + 1e-12 && plans_[idx].t0 >= (active_ >= 0 ? plans_[active_].t0 : -1e300)) {
@@ -157,6 +162,12 @@ bool ClosedLoop::step(mjData* d) {
       inner_[i].step(meas_.uavs[i], il_ref_, il_out_);
       for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = il_out_.allocation.rotor_thrust[k];
     }
+    changed = true;
+  } else if (step_ % inner_every_ == 0) {
+    // no plan has taken effect yet (NMPC delay): hover
+    const auto& ix = phys_.index();
+    for (int i = 0; i < bridge_.n_uavs(); ++i)
+      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = hover_thrust_[i] / 4;
     changed = true;
   }
   ++step_;

@@ -41,6 +41,23 @@ TEST(Runner, WritesEveryOutputAndIsDeterministic) {
   EXPECT_NO_THROW(scenario::load_file((base / "a" / "scenario.yaml").string()));
 }
 
+// with an NMPC delay the UAVs hover until the first plan takes effect:
+// elastic cables (pre-stretched) stay taut from t = 0 (without the hover
+// hold the UAVs fall for the delay and every cable goes slack)
+TEST(Runner, TeamHoversUntilTheFirstPlanTakesEffect) {
+  const auto s = scenario::load_file(
+      std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+      {"duration=0.3", "nmpc.delay=0.03", "cable.model=elastic", "cable.stiffness=20000",
+       "video.enabled=false"});
+  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_runner_delay";
+  std::filesystem::remove_all(dir);
+  sim::RunOptions o;
+  o.out_dir = dir.string();
+  ASSERT_EQ(sim::run_scenario(s, o).status, sim::RunStatus::ok);
+  const std::string summary = slurp(dir / "summary.json");
+  EXPECT_NE(summary.find("\"slack_events\": 0,"), std::string::npos) << summary;
+}
+
 TEST(Runner, InterruptKeepsTheLogReadable) {
   const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml");
   const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_interrupt";
