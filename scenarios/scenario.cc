@@ -242,7 +242,7 @@ void read_reference(MapReader& r, Scenario& s) {
   // defaults: hold the initial pose with every cable carrying an equal share
   const Arr3 c = rotate(s.load.quaternion, s.load.com_offset);
   const Arr3 com{s.load.position[0] + c[0], s.load.position[1] + c[1], s.load.position[2] + c[2]};
-  ref.tension = r.number("tension", s.load.mass * 9.81 / s.uavs.size(), 0, 1e4);
+  ref.tension = r.number("tension", s.load.mass * kGravity / s.uavs.size(), 0, 1e4);
   const bool constant = r.has("position") || r.has("quaternion");
   if (constant && r.has("waypoints")) {
     r.fail_at("waypoints", "give either position/quaternion or waypoints, not both");
@@ -885,7 +885,6 @@ std::vector<Arr3> initial_attach_positions(const Scenario& s) {
 }
 
 std::vector<double> static_cable_tensions(const Scenario& s) {
-  constexpr double kGravity = 9.81;
   const int n = static_cast<int>(s.uavs.size());
   Eigen::MatrixXd a(3, n);
   for (int i = 0; i < n; ++i) {
@@ -895,6 +894,12 @@ std::vector<double> static_cable_tensions(const Scenario& s) {
   const Eigen::Vector3d b(s.load.mass * kGravity, 0, 0);
   const Eigen::VectorXd t = a.transpose() * (a * a.transpose()).ldlt().solve(b);
   return std::vector<double>(t.data(), t.data() + n);
+}
+
+std::vector<double> hover_thrusts(const Scenario& s) {
+  std::vector<double> f = static_cable_tensions(s);
+  for (size_t i = 0; i < f.size(); ++i) f[i] = s.uavs[i].mass * kGravity + std::max(f[i], 0.0);
+  return f;
 }
 
 std::vector<Arr3> initial_uav_positions(const Scenario& s) {

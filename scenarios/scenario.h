@@ -244,9 +244,15 @@ Scenario load_string(const std::string& yaml, const std::string& name_for_errors
 std::vector<Arr3> initial_attach_positions(const Scenario& s);
 std::vector<Arr3> initial_uav_positions(const Scenario& s);
 
+// gravity of the simulated world (m/s^2, along -z; models/mjcf.cc writes it)
+inline constexpr double kGravity = 9.81;
+
 // cable tensions (N) that hold the load at rest under vertical cables: the
 // least-norm solution of sum t_i = m g and zero moment about the CoM
 std::vector<double> static_cable_tensions(const Scenario& s);
+// collective thrust (N) of every UAV hovering with the load at rest: its
+// weight plus its static cable tension (negative tensions taken as 0)
+std::vector<double> hover_thrusts(const Scenario& s);
 
 // the fully resolved scenario as YAML (every key, defaults filled in)
 std::string to_yaml(const Scenario& s);

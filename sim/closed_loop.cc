@@ -60,8 +60,7 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
   const int capacity = static_cast<int>(std::ceil(max_delay * s.nmpc.rate)) + 2;
   plans_.resize(capacity);
   for (auto& p : plans_) p.uav.assign(n, std::vector<nmpc::UavReference>(s.nmpc.params.nodes + 1));
-  const std::vector<double> t = scenario::static_cable_tensions(s);
-  for (int i = 0; i < n; ++i) hover_thrust_.push_back(s.uavs[i].mass * 9.81 + std::max(t[i], 0.0));
+  hover_thrust_ = scenario::hover_thrusts(s);
 }
 
 const std::vector<std::vector<nmpc::UavReference>>& ClosedLoop::active_plan() const {

@@ -77,8 +77,8 @@ class ClosedLoop {
   std::vector<Plan> plans_;
   int active_ = -1, newest_ = -1;
   int stored_ = 0;  // plans stored so far (at most plans_.size())
-  // N per UAV: its weight plus its static cable tension, held by its rotors
-  // until the first plan takes effect (the team starts hovering)
+  // N per UAV (scenario::hover_thrusts), held by its rotors until the first
+  // plan takes effect (the team starts hovering)
   std::vector<double> hover_thrust_;
   long nmpc_every_, inner_every_, step_ = 0;
   long periods_since_solve_ = 0;  // NMPC periods since the last solve (skips)

@@ -25,7 +25,6 @@ namespace cablesim::sim {
 
 namespace {
 
-constexpr double kGravity = 9.81;
 
 std::vector<std::string> log_columns(const mjModel* m, const models::ModelIndex& ix) {
   std::vector<std::string> c{"t"};
@@ -201,9 +200,9 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
     nrow.resize(nlog->columns());
     prow.resize(plog->columns());
   } else {
-    const std::vector<double> tension = scenario::static_cable_tensions(s);
+    const std::vector<double> thrust = scenario::hover_thrusts(s);
     for (int i = 0; i < ix.n_uavs(); ++i) {
-      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = (s.uavs[i].mass * kGravity + tension[i]) / 4;
+      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = thrust[i] / 4;
     }
   }
   // the truth is measured apart from the controllers' view of it

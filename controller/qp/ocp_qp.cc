@@ -928,8 +928,12 @@ void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
 // ---------------------------------------------------------------- solve
 
 namespace {
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// records the status and, into the given time field, the wall time since t0
+OcpQpStatus stamp(OcpQpStats& stats, double OcpQpStats::*time, std::chrono::steady_clock::time_point t0,
+                  OcpQpStatus s) {
+  stats.status = s;
+  stats.*time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
 }
 }  // namespace
 
@@ -944,11 +948,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
   const auto t_start = std::chrono::steady_clock::now();
   const OcpQpOptions& o = options_;
   Workspace& w = *ws_;
-  auto finish = [&](OcpQpStatus s) {
-    stats_.status = s;
-    stats_.solve_time_s = seconds_since(t_start);
-    return s;
-  };
+  auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::solve_time_s, t_start, s); };
 
   if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
   if (o.warm_start)
@@ -1017,11 +1017,7 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   const auto t_start = std::chrono::steady_clock::now();
   const OcpQpOptions& o = options_;
   Workspace& w = *ws_;
-  auto finish = [&](OcpQpStatus s) {
-    stats_.status = s;
-    stats_.prepare_time_s = seconds_since(t_start);
-    return s;
-  };
+  auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::prepare_time_s, t_start, s); };
 
   if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
   w.start(data.x0, sol, Workspace::Start::carry, o.rt_lift);
@@ -1053,11 +1049,7 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
 OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol) {
   const auto t_start = std::chrono::steady_clock::now();
   Workspace& w = *ws_;
-  auto finish = [&](OcpQpStatus s) {
-    stats_.status = s;
-    stats_.solve_time_s = seconds_since(t_start);
-    return s;
-  };
+  auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::solve_time_s, t_start, s); };
   if (!w.prepared || x0.size() != dims_.nx[0]) return finish(OcpQpStatus::invalid_input);
   w.prepared = false;
   if (!x0.allFinite()) return finish(OcpQpStatus::nan_detected);
