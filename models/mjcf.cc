@@ -1,5 +1,7 @@
 #include "models/mjcf.h"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 #include <sstream>
 
@@ -79,23 +81,18 @@ void uav_actuators(std::ostringstream& x, int i, const UavSpec& u) {
   }
 }
 
-// rotation whose z axis is the unit vector d, as a quaternion string
-std::string quat_z_to(const Arr3& d) {
-  // rotate (0,0,1) onto d about the axis z x d
-  const double c = d[2];
-  const double ax = -d[1], ay = d[0];
-  const double s = std::sqrt(ax * ax + ay * ay);
-  if (s < 1e-12) return c > 0 ? "1 0 0 0" : "0 1 0 0";
-  const double ang = std::atan2(s, c);
-  const double h = std::sin(ang / 2) / s;
+std::string quat_str(const Eigen::Quaterniond& q) {
   std::ostringstream o;
   o.precision(12);
-  o << std::cos(ang / 2) << " " << ax * h << " " << ay * h << " 0";
+  o << q.w() << " " << q.x() << " " << q.y() << " " << q.z();
   return o.str();
 }
 
-// a rope: chain of capsule segments hanging from the UAV along its z axis
-std::string rope_chain(int i, const scenario::Scenario& s, const Arr3& dir) {
+// a rope: chain of capsule segments hanging from the UAV, each along its z
+// axis, in the rope's static shape (scenario::static_rope): the stretch joints
+// start at their static stretch (their reference ref, so that qpos0 is the
+// static state; their springs are at rest at 0)
+std::string rope_chain(int i, const scenario::Scenario& s) {
   const auto& c = s.cable;
   const double len = s.uavs[i].cable_length / c.segments;
   const double seg_mass = c.mass / c.segments;
@@ -103,21 +100,31 @@ std::string rope_chain(int i, const scenario::Scenario& s, const Arr3& dir) {
   const double k_seg = c.stiffness * c.segments, b_seg = c.damping * c.segments;
   const double r = 0.01;
   const double inertia_t = seg_mass * (len * len / 12 + r * r / 4), inertia_a = seg_mass * r * r / 2;
+  const std::vector<scenario::RopeSegmentStatics> shape = scenario::static_rope(s, i);
   std::ostringstream x;
   std::string indent = "      ";
+  // the parent's orientation (world; the UAV starts level) and the end of the
+  // parent where the segment's joints sit (parent frame)
+  Eigen::Quaterniond parent = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d joint_at = Eigen::Vector3d::Zero();
   for (int k = 0; k < c.segments; ++k) {
     const std::string n = "cable" + std::to_string(i) + "_seg" + std::to_string(k);
-    x << indent << "<body name=\"" << n << "\" pos=\"0 0 " << (k == 0 ? 0.0 : len) << "\"";
-    if (k == 0) x << " quat=\"" << quat_z_to(dir) << "\"";
-    x << ">\n"
+    const Eigen::Vector3d e(shape[k].axis[0], shape[k].axis[1], shape[k].axis[2]);
+    const Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), e);
+    // the segment starts its stretch away from the parent's end, along its own axis
+    const Eigen::Vector3d pos = joint_at + shape[k].stretch * (parent.conjugate() * e);
+    x << indent << "<body name=\"" << n << "\" pos=\"" << v3({pos[0], pos[1], pos[2]}) << "\" quat=\""
+      << quat_str(parent.conjugate() * q) << "\">\n"
       << indent << "  <joint name=\"" << n << "_ball\" type=\"ball\" damping=\"" << num(1e-4) << "\"/>\n"
-      << indent << "  <joint name=\"" << n << "_stretch\" type=\"slide\" axis=\"0 0 1\" stiffness=\"" << num(k_seg)
-      << "\" damping=\"" << num(b_seg) << "\"/>\n"
+      << indent << "  <joint name=\"" << n << "_stretch\" type=\"slide\" axis=\"0 0 1\" ref=\""
+      << num(shape[k].stretch) << "\" stiffness=\"" << num(k_seg) << "\" damping=\"" << num(b_seg) << "\"/>\n"
       << indent << "  <inertial pos=\"0 0 " << num(len / 2) << "\" mass=\"" << num(seg_mass) << "\" diaginertia=\""
       << num(inertia_t) << " " << num(inertia_t) << " " << num(inertia_a) << "\"/>\n"
       << indent << "  <geom name=\"" << n << "_geom\" type=\"capsule\" fromto=\"0 0 0 0 0 " << num(len)
       << "\" size=\"" << num(r) << "\" rgba=\"0.1 0.1 0.1 1\" mass=\"0\" contype=\"0\" conaffinity=\"0\"/>\n";
     indent += "  ";
+    parent = q;
+    joint_at = Eigen::Vector3d(0, 0, len);
   }
   for (int k = c.segments - 1; k >= 0; --k) {
     indent.resize(indent.size() - 2);
@@ -158,17 +165,19 @@ std::string build_mjcf(const scenario::Scenario& s) {
   }
   x << "    </body>\n";
   for (int i = 0; i < n; ++i) {
-    const std::string rope = s.cable.model == CableModel::rope ? rope_chain(i, s, s.initial_cable_directions[i]) : "";
+    const std::string rope = s.cable.model == CableModel::rope ? rope_chain(i, s) : "";
     uav_body(x, i, s.uavs[i], uav_pos[i], rope);
   }
   x << "  </worldbody>\n";
   if (s.cable.model == CableModel::rope) {
-    // the last segment's free end is held at the attach point on the load
+    // the last segment's free end is held at the attach point on the load, by
+    // a hard equality (impedance 0.99: it carries 99 % of its force from the
+    // first step, the rest as it settles within a few steps)
     x << "  <equality>\n";
     for (int i = 0; i < n; ++i) {
       x << "    <connect name=\"cable" << i << "_end\" body1=\"cable" << i << "_seg" << s.cable.segments - 1
         << "\" body2=\"load\" anchor=\"0 0 " << num(s.uavs[i].cable_length / s.cable.segments)
-        << "\" solref=\"0.002 1\"/>\n";
+        << "\" solref=\"0.002 1\" solimp=\"0.99 0.99 0.001\"/>\n";
     }
     x << "  </equality>\n";
   } else {

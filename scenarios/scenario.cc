@@ -896,25 +896,58 @@ std::vector<double> static_cable_tensions(const Scenario& s) {
   return std::vector<double>(t.data(), t.data() + n);
 }
 
+std::vector<RopeSegmentStatics> static_rope(const Scenario& s, int i) {
+  const int n = s.cable.segments;
+  const double k_seg = s.cable.stiffness * n;
+  const Arr3& d = s.initial_cable_directions.at(i);
+  // from the load up: the force that pulls the bottom of a segment (first the
+  // load's, along the cable direction), and the segment's weight at its middle
+  Vec3 f = std::max(static_cable_tensions(s)[i], 0.0) * Vec3(d[0], d[1], d[2]);
+  const Vec3 w(0, 0, -s.cable.mass / n * kGravity);
+  std::vector<RopeSegmentStatics> out(n);
+  for (int k = n - 1; k >= 0; --k) {
+    // no moment about its top joint: the segment lies along f + w/2; the joint
+    // carries f + w, its spring the axial part of it
+    const Vec3 e = (f + 0.5 * w).normalized();
+    f += w;
+    out[k].axis = {e[0], e[1], e[2]};
+    out[k].tension = f.dot(e);
+    out[k].stretch = out[k].tension / k_seg;
+  }
+  return out;
+}
+
 std::vector<double> hover_thrusts(const Scenario& s) {
   std::vector<double> f = static_cable_tensions(s);
-  for (size_t i = 0; i < f.size(); ++i) f[i] = s.uavs[i].mass * kGravity + std::max(f[i], 0.0);
+  for (size_t i = 0; i < f.size(); ++i) {
+    // a rope's top carries the load's share and the rope's weight
+    const double pull = s.cable.model == CableModel::rope ? static_rope(s, static_cast<int>(i)).front().tension
+                                                           : std::max(f[i], 0.0);
+    f[i] = s.uavs[i].mass * kGravity + pull;
+  }
   return f;
 }
 
 std::vector<Arr3> initial_uav_positions(const Scenario& s) {
   const std::vector<Arr3> attach = initial_attach_positions(s);
-  // elastic cables start stretched by their share of the load's weight
-  std::vector<double> stretch(s.uavs.size(), 0.0);
-  if (s.cable.model == CableModel::elastic) {
-    const std::vector<double> t = static_cable_tensions(s);
-    for (size_t i = 0; i < t.size(); ++i) stretch[i] = std::max(t[i], 0.0) / s.cable.stiffness;
-  }
   std::vector<Arr3> out;
   for (size_t i = 0; i < s.uavs.size(); ++i) {
-    const Arr3& d = s.initial_cable_directions.at(i);
-    const double l = s.uavs[i].cable_length + stretch[i];
-    out.push_back({attach[i][0] - l * d[0], attach[i][1] - l * d[1], attach[i][2] - l * d[2]});
+    Arr3 p = attach[i];
+    if (s.cable.model == CableModel::rope) {
+      // up the rope's static shape, each segment stretched by its tension
+      const double len = s.uavs[i].cable_length / s.cable.segments;
+      for (const RopeSegmentStatics& g : static_rope(s, static_cast<int>(i))) {
+        for (int j = 0; j < 3; ++j) p[j] -= (len + g.stretch) * g.axis[j];
+      }
+    } else {
+      // elastic cables start stretched by their share of the load's weight
+      const Arr3& d = s.initial_cable_directions.at(i);
+      const double stretch =
+          s.cable.model == CableModel::elastic ? std::max(static_cable_tensions(s)[i], 0.0) / s.cable.stiffness : 0.0;
+      const double l = s.uavs[i].cable_length + stretch;
+      for (int j = 0; j < 3; ++j) p[j] -= l * d[j];
+    }
+    out.push_back(p);
   }
   return out;
 }

@@ -240,7 +240,8 @@ Scenario load_string(const std::string& yaml, const std::string& name_for_errors
 
 // initial world positions of every attach point and every UAV (cables taut
 // along initial_cable_directions; elastic cables stretched by their static
-// tension over the stiffness, so the load starts at rest on them), m
+// tension over the stiffness, ropes in their static shape (static_rope), so
+// the load starts at rest on them), m
 std::vector<Arr3> initial_attach_positions(const Scenario& s);
 std::vector<Arr3> initial_uav_positions(const Scenario& s);
 
@@ -251,8 +252,20 @@ inline constexpr double kGravity = 9.81;
 // least-norm solution of sum t_i = m g and zero moment about the CoM
 std::vector<double> static_cable_tensions(const Scenario& s);
 // collective thrust (N) of every UAV hovering with the load at rest: its
-// weight plus its static cable tension (negative tensions taken as 0)
+// weight plus its static cable tension (negative tensions taken as 0; a rope
+// adds its own weight: the tension at its top)
 std::vector<double> hover_thrusts(const Scenario& s);
+
+// one segment of a massive rope at rest, holding its static cable tension at
+// the load (along initial_cable_directions) and its own weight
+struct RopeSegmentStatics {
+  Arr3 axis{0, 0, -1};   // unit, world, along the segment from its top to its bottom end
+  double tension = 0;    // N, axial force in the stretch joint at the segment's top
+  double stretch = 0;    // m, of that joint: tension over the segment stiffness (stiffness x segments)
+};
+// rope cable i's segments from the UAV (index 0) down to the load: the tension
+// grows toward the top by the weight of the segments below
+std::vector<RopeSegmentStatics> static_rope(const Scenario& s, int i);
 
 // the fully resolved scenario as YAML (every key, defaults filled in)
 std::string to_yaml(const Scenario& s);

@@ -1,0 +1,1 @@
+cablesim_test(test_rope SOURCES test_rope.cc LIBS cablesim_sim)
