@@ -1,10 +1,12 @@
 // real campaigns through the cablesim binary: reruns, interruption and
 // resume, shards and merge give the same aggregate; crashing workers and bad
 // runs are recorded and the campaign goes on; runs and worst cases replay
-// exactly; the falsifier finds the known falling region of the hover scenario.
+// exactly; the falsifier finds the known falling region of the hover scenario
+// and the load the closed-loop NMPC drops.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -252,6 +254,65 @@ TEST(CampaignFalsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
   const JsonValue s = read_json_file((d / "replay" / "summary.json").string());
   EXPECT_EQ(s.find("status")->string, "crashed");
   EXPECT_EQ(s.find("simulated_time")->number, w.metric("simulated_time"));
+}
+
+// the paper's NMPC, closed loop, holding a load heavier than it believes
+// (falsify_nmpc.yaml): within its 39 N thrust limit the team holds at most
+// 4 (39 - 9.81) / 9.81 = 11.9 kg; heavier loads fall, the heaviest onto the
+// floor within the 2 s run. the search must find that violation, every
+// lighter load must keep every limit, and the worst case must replay exactly.
+TEST(CampaignFalsify, FindsTheLoadTheNmpcDropsOntoTheFloor) {
+  const fs::path d = scratch("falsify_nmpc");
+  const Campaign c = load_campaign(kDir + "falsify_nmpc.yaml");
+  FalsifyOptions o;
+  o.out_dir = d.string();
+  o.exe = CABLESIM_BINARY;
+  o.jobs = 2;
+  const FalsifyReport rep = falsify(c, o);
+  ASSERT_GE(rep.search.best, 0);
+  EXPECT_EQ(rep.search.evaluations(), c.search.budget);
+  const double holdable = 4 * (39 - 9.81) / 9.81;
+  // violated, by a load the team cannot hold, which reached the floor
+  const RunRecord& w = rep.search_runs[rep.search.best];
+  const double m_worst = std::stod(w.parameters[0].second);
+  EXPECT_LT(rep.search.value(), 0);
+  EXPECT_EQ(w.status, "crashed");
+  EXPECT_GT(m_worst, holdable);
+  // every load the team can hold keeps every limit; every violation is of a load it cannot
+  int violating = 0;
+  for (size_t k = 0; k < rep.search_runs.size(); ++k) {
+    const double m = std::stod(rep.search_runs[k].parameters[0].second), margin = rep.search.history[k].value;
+    if (m < holdable) EXPECT_GT(margin, 0) << "load " << m << " kg";
+    if (margin < 0) EXPECT_GT(m, holdable) << "load " << m << " kg";
+    violating += margin < 0;
+  }
+  // the light end of the box clearly keeps every limit (at 4 kg by 41 %: the square
+  // formation's UAV-cable distance, 1.414 m against 1 m)
+  const auto lightest = std::min_element(rep.search_runs.begin(), rep.search_runs.end(), [](const auto& a, const auto& b) {
+    return std::stod(a.parameters[0].second) < std::stod(b.parameters[0].second);
+  });
+  EXPECT_GT(lightest->metric("constraints.margin_min"), 0.3);
+  // random sampling had as many simulations and found no lower margin
+  ASSERT_EQ(static_cast<int>(rep.random_runs.size()), rep.search.evaluations());
+  ASSERT_GE(rep.random_worst, 0);
+  int random_violating = 0;
+  for (double m : rep.random_margins) random_violating += m < 0;
+  EXPECT_LE(rep.search.value(), rep.random_margins[rep.random_worst]);
+  std::printf("nmpc falsification: search margin %.4f at %.3f kg after %d simulations (%d violating); "
+              "random margin %.4f at %s kg (%d of %d violating)\n",
+              rep.search.value(), m_worst, rep.search.evaluations(), violating,
+              rep.random_margins[rep.random_worst], rep.random_runs[rep.random_worst].parameters[0].second.c_str(),
+              random_violating, static_cast<int>(rep.random_runs.size()));
+  // the worst case replays alone to the same margin and the same end
+  const std::string cmd = std::string(CABLESIM_BINARY) + " run " + (d / "worst_case.yaml").string() + " --out " +
+                          (d / "replay").string() + " --no-video 2> /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()) >> 8, 1);  // the run crashed
+  const JsonValue s = read_json_file((d / "replay" / "summary.json").string());
+  EXPECT_EQ(s.find("status")->string, "crashed");
+  EXPECT_EQ(s.find("simulated_time")->number, w.metric("simulated_time"));
+  EXPECT_EQ(s.find("constraints")->find("margin_min")->number, w.metric("constraints.margin_min"));
+  EXPECT_EQ(s.find("constraints")->find("tension_max_N")->number, w.metric("constraints.tension_max_N"));
+  EXPECT_EQ(s.find("nmpc")->find("solves")->number, w.metric("nmpc.solves"));
 }
 
 }  // namespace
