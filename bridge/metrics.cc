@@ -20,6 +20,7 @@ Truth TruthMetrics::make_truth() const {
   t.s_z.resize(n);
   t.sigma.resize(n);
   t.distance.resize(n * n);
+  t.span.resize(n);
   t.slack.resize(n);
   return t;
 }
@@ -32,6 +33,7 @@ void TruthMetrics::compute(const mjData* d, const Measurement& meas, const Vec3&
     const CableState& c = meas.cables[i];
     out.tension[i] = models::cable_tension(d, ix_, i);
     out.slack[i] = out.tension[i] < kSlackTension;
+    out.span[i] = c.span;
     double f = 0;
     for (int k = 0; k < 4; ++k) f += d->actuator_force[ix_.rotor[i][k]];
     out.thrust[i] = f;

@@ -20,7 +20,8 @@ struct Truth {
   std::vector<double> s_z;       // z of s_i in the load frame (dimensionless)
   std::vector<double> sigma;     // N, thrust vector of UAV i dotted with s_i
   std::vector<double> distance;  // m, n x n row-major: UAV i to cable j's segment (diagonal 0)
-  std::vector<bool> slack;       // per cable
+  std::vector<double> span;      // m, per cable, straight distance from UAV to attach point
+  std::vector<bool> slack;       // per cable, tension below kSlackTension
   double distance_min = 0;       // m, over i != j
   double position_error = 0;     // m, load CoM to the reference position
   double attitude_error = 0;     // rad, load attitude to the reference attitude

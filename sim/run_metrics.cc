@@ -53,7 +53,8 @@ RunMetrics::RunMetrics(const scenario::Scenario& s)
       dt_(s.physics.timestep),
       t_min_(kInf), t_max_(-kInf), f_min_(kInf), f_max_(-kInf), sz_max_(-kInf), sigma_max_(-kInf), d_min_(kInf),
       margin_min_(kInf),
-      was_slack_(s.uavs.size(), false) {
+      was_slack_(s.uavs.size(), false),
+      slack_run_(s.uavs.size(), 0) {
   for (int k = 0; k < 4; ++k) pos_err_[k] = att_err_[k] = std::nan("");
   solve_ms_.reserve(static_cast<size_t>(s.duration * s.nmpc.rate) + 2);
 }
@@ -89,6 +90,10 @@ void RunMetrics::add(double t, const bridge::Truth& truth, const Vec3& v) {
     if (truth.slack[i] && !was_slack_[i]) ++slack_events_;
     was_slack_[i] = truth.slack[i];
     any_slack |= truth.slack[i];
+    // how long and how loose: a dropout of the tension alone leaves the span at the length
+    slack_run_[i] = truth.slack[i] ? slack_run_[i] + 1 : 0;
+    slack_longest_ = std::max(slack_longest_, slack_run_[i]);
+    if (truth.slack[i]) slack_depth_max_ = std::max(slack_depth_max_, s_.uavs[i].cable_length - truth.span[i]);
   }
   if (any_slack) ++slack_steps_;
   d_min_ = std::min(d_min_, truth.distance_min);
@@ -122,6 +127,7 @@ void RunMetrics::write(Json& j) const {
   j.num("s_z_max", sz_max_).num("sigma_max_N", sigma_max_).num("distance_min_m", d_min_);
   j.num("violation_fraction", steps_ ? static_cast<double>(violating_steps_) / steps_ : 0.0);
   j.num("slack_events", slack_events_).num("slack_time_s", slack_steps_ * dt_);
+  j.num("slack_longest_s", slack_longest_ * dt_).num("slack_depth_max_m", slack_depth_max_);
   j.num("margin_min", margin_min_);
   j.begin("violated");
   for (int k = 0; k < static_cast<int>(Limit::count); ++k) j.boolean(limit_name(static_cast<Limit>(k)), violated_[k]);

@@ -49,6 +49,11 @@ class RunMetrics {
   std::array<bool, static_cast<int>(Limit::count)> violated_{};
   std::vector<bool> was_slack_;
   long slack_events_ = 0, slack_steps_ = 0;
+  // per cable: steps of its current slack interval; over the run: the longest
+  // interval (steps) and how much shorter than its length a slack cable's span got (m)
+  std::vector<long> slack_run_;
+  long slack_longest_ = 0;
+  double slack_depth_max_ = 0;
   std::vector<double> solve_ms_;
   std::array<long, 5> status_counts_{};  // by nmpc::SolveStatus
   long fallbacks_ = 0;

@@ -124,6 +124,7 @@ TEST(Metrics, HandBuiltHoverStateMatchesGeometry) {
     SCOPED_TRACE(i);
     EXPECT_NEAR(truth.tension[i], 9.81, 0.01);
     EXPECT_FALSE(truth.slack[i]);
+    EXPECT_NEAR(truth.span[i], s.uavs[i].cable_length, 1e-4);  // taut: the span is the length
     EXPECT_NEAR(truth.thrust[i], 2 * 9.81, 1e-9);
     EXPECT_NEAR(truth.s_z[i], -1.0, 1e-6);
     EXPECT_NEAR(truth.sigma[i], -2 * 9.81, 1e-4);  // thrust up, cable down
