@@ -802,7 +802,7 @@ Scenario parse(const YAML::Node& root, Source& src) {
   top.finish();
   if (s.cable.model == CableModel::rope) {
     // the stretch mode between two segments (reduced mass m/2) must be resolved
-    // by the explicit step, for its spring and for its damper
+    // by the step, for its spring and (explicit integrators) for its damper
     const double k_seg = s.cable.stiffness * s.cable.segments, b_seg = s.cable.damping * s.cable.segments;
     const double m_red = 0.5 * s.cable.mass / s.cable.segments, dt = s.physics.timestep;
     const YAML::Node c = root["cable"];
@@ -813,10 +813,11 @@ Scenario parse(const YAML::Node& root, Source& src) {
         << " s (or lower stiffness, fewer segments, more mass)";
       fail(src, c["stiffness"].IsDefined() ? c["stiffness"] : c, "cable.stiffness", o.str());
     }
-    if (b_seg / m_red * dt > 1.0) {
+    // (the implicit integrator integrates joint damping implicitly: any damping)
+    if (s.physics.integrator != Integrator::implicit && b_seg / m_red * dt > 1.0) {
       std::ostringstream o;
       o << "rope damping too high for the timestep: needs timestep <= " << m_red / b_seg
-        << " s (or lower damping, fewer segments, more mass)";
+        << " s (or lower damping, fewer segments, more mass, or integrator: implicit)";
       fail(src, c["damping"].IsDefined() ? c["damping"] : c, "cable.damping", o.str());
     }
   }

@@ -4,7 +4,9 @@
 // and the load would drop into them).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "scenarios/scenario.h"
@@ -98,4 +100,41 @@ TEST(Rope, StartsInStaticEquilibrium) {
     EXPECT_LT(std::abs(d->qvel[v + 2]), 1e-3) << "uav " << i;
   }
   EXPECT_EQ(p.warnings().total(), 0);
+}
+
+// a well damped rope: rejected by the explicit step (its damper would need a
+// shorter timestep), resolved by the implicit integrator, where the load's
+// bounce on the ropes decays at the damper's rate (relative mode of the load
+// and the four UAVs, reduced mass 2 kg on 4 x 5000 N/m: 100 rad/s; damping
+// 4 x 20 N s/m: zeta = 0.2, envelope exp(-20 t))
+TEST(Rope, ImplicitIntegratorResolvesTheRopeDamper) {
+  auto yaml = [](const std::string& integrator, double damping) {
+    return "name: t\nphysics: {timestep: 0.001, integrator: " + integrator +
+           "}\nload: {mass: 4, shape: {type: cylinder, size: [2.4, 2.4, 0.2]}}\n"
+           "uavs: {ring: {count: 4, radius: 1.0, height: 0.1, cable_length: 4.0}}\n"
+           "cable: {model: rope, mass: 0.2, segments: 4, stiffness: 5000, damping: " + std::to_string(damping) + "}\n";
+  };
+  EXPECT_THROW(scenario::load_string(yaml("RK4", 20), "rope.yaml"), scenario::ScenarioError);
+  // the peak tension deviation at the load over a window after a kick
+  auto bounce = [&](double damping, double from, double to) {
+    const scenario::Scenario s = scenario::load_string(yaml("implicit", damping), "rope.yaml");
+    sim::Physics p(s);
+    const auto hover = scenario::hover_thrusts(s);
+    for (int i = 0; i < 4; ++i) {
+      for (int k = 0; k < 4; ++k) p.data()->ctrl[p.index().rotor[i][k]] = hover[i] / 4;
+    }
+    p.data()->qvel[2] = -0.1;  // the load, m/s
+    double peak = 0;
+    for (int step = 0; step * 0.001 < to; ++step) {
+      EXPECT_EQ(p.forward(), sim::StepStatus::ok);
+      if (step * 0.001 >= from) peak = std::max(peak, std::abs(models::cable_tension(p.data(), p.index(), 0) - kG));
+      EXPECT_EQ(p.integrate(), sim::StepStatus::ok);
+    }
+    return peak;
+  };
+  const double damped = bounce(20, 0.2, 0.3) / bounce(20, 0, 0.05);
+  const double light = bounce(1, 0.2, 0.3) / bounce(1, 0, 0.05);
+  std::printf("bounce after 0.2 s: %.3f of the first (damping 20), %.3f (damping 1)\n", damped, light);
+  EXPECT_LT(damped, 0.1);  // exp(-20 * 0.2) = 0.018
+  EXPECT_GT(light, 0.5);   // exp(-1 * 0.2) = 0.82
 }
