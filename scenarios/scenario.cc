@@ -430,6 +430,14 @@ void read_nmpc(MapReader& r, Scenario& s) {
     o.newton_steps = so.integer("newton_steps", o.newton_steps, 1, 100);
     so.finish();
   }
+  {
+    MapReader ir(r.source(), r.take("integral"), r.path_of("integral"));
+    auto& ia = spec.integral;
+    ia.gain = ir.number("gain", ia.gain, 0, 100);
+    ia.radius = ir.number("radius", ia.radius, 1e-3, 1e3);
+    ia.limit = ir.number("limit", ia.limit, 0, 1e3);
+    ir.finish();
+  }
   // the NMPC's model: the simulated truth, with the mismatch of nmpc.model
   {
     MapReader mr(r.source(), r.take("model"), r.path_of("model"));
@@ -1164,6 +1172,10 @@ std::string to_yaml(const Scenario& s) {
     << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::Key
     << "barrier_min" << YAML::Value << o.barrier_min << YAML::Key << "restart_step" << YAML::Value
     << o.restart_step << YAML::Key << "newton_steps" << YAML::Value << o.newton_steps << YAML::EndMap;
+  const auto& ia = s.nmpc.integral;
+  e << YAML::Key << "integral" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "gain" << YAML::Value
+    << ia.gain << YAML::Key << "radius" << YAML::Value << ia.radius << YAML::Key << "limit" << YAML::Value
+    << ia.limit << YAML::EndMap;
   // the model mismatch as given (unset fields follow the truth)
   const auto& mo = s.nmpc.model;
   e << YAML::Key << "model" << YAML::Value << YAML::BeginMap;

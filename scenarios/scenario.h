@@ -92,11 +92,24 @@ struct ModelOverrides {
   bool any() const;
 };
 
+// integral action on the load's position (key nmpc.integral): the NMPC aims at
+// the reference plus gain x the integral of (reference - measured position),
+// world frame, so that a steady unmodelled force (wind, a wrong mass) leaves no
+// steady offset. the error is integrated only while it is shorter than radius
+// (not during the transit), and the shift is capped at limit (the integral
+// held there: no windup). gain 0 turns it off.
+struct IntegralAction {
+  double gain = 0;                    // 1/s
+  double radius = 0.5;                // m
+  double limit = 1.0;                 // m
+};
+
 struct NmpcSpec {
   double rate = 100;                  // Hz
   bool delay_measured = false;        // apply each solution after its real solve time
   double delay = 0;                   // s, fixed delay (when not measured)
   ModelOverrides model;               // as given in nmpc.model
+  IntegralAction integral;
   // the NMPC's load geometry (load frame, from the geometric centre): the
   // truth unless nmpc.model overrides it; the controllers' bridge uses it
   Arr3 com_offset{0, 0, 0};           // m

@@ -82,14 +82,30 @@ void ClosedLoop::fill_state(Eigen::VectorXd& x) const {
   }
 }
 
+void ClosedLoop::update_target_shift(double t, double since) {
+  const scenario::IntegralAction& ia = s_.nmpc.integral;
+  if (ia.gain <= 0) return;
+  // integrate near the reference only, then cap the shift (holding the integral there)
+  const Vec3 e = ref_traj_.at(t).p - meas_.load.p;
+  if (e.norm() < ia.radius) error_integral_ += since * e;
+  target_shift_ = ia.gain * error_integral_;
+  const double n = target_shift_.norm();
+  if (n > ia.limit) {
+    target_shift_ *= ia.limit / n;
+    error_integral_ = target_shift_ / ia.gain;
+  }
+}
+
 void ClosedLoop::solve(const mjData* d) {
-  // reference over the horizon from the current time
   const double t = d->time, h = nmpc_->dt();
+  const double since = periods_since_solve_ / s_.nmpc.rate;
+  if (step_ > 0) update_target_shift(t, since);
+  // reference over the horizon from the current time, shifted by the integral action
   for (int k = 0; k <= nmpc_->nodes(); ++k) {
     const PoseRef pr = ref_traj_.at(t + k * h);
     auto& xk = nref_.x[k];
     xk.setZero();
-    xk.segment<3>(nmpc::layout::kP) = pr.p;
+    xk.segment<3>(nmpc::layout::kP) = pr.p + target_shift_;
     xk.segment<4>(nmpc::layout::kQ) = pr.q;
   }
   for (auto& uk : nref_.u) {
@@ -98,7 +114,7 @@ void ClosedLoop::solve(const mjData* d) {
   }
   // real-time iteration: shift the previous solution by the control periods
   // since it was made, linearise, then embed the measurement and solve
-  if (step_ > 0) nmpc_->shift(periods_since_solve_ / s_.nmpc.rate);
+  if (step_ > 0) nmpc_->shift(since);
   periods_since_solve_ = 0;
   nmpc_->prepare(nref_);
   fill_state(x_);

@@ -51,6 +51,8 @@ class ClosedLoop {
   const nmpc::Nmpc& nmpc() const { return *nmpc_; }
   const ReferenceTrajectory& reference() const { return ref_traj_; }
   const std::vector<inner_loop::GeometricController>& inner_loops() const { return inner_; }
+  // m, world: where the NMPC aims minus the reference (integral action; zero when off)
+  const Vec3& target_shift() const { return target_shift_; }
 
  private:
   struct Plan {
@@ -58,6 +60,8 @@ class ClosedLoop {
     std::vector<std::vector<nmpc::UavReference>> uav;  // [uav][node]
   };
   void solve(const mjData* d);
+  // integral action: the error since the last solve (since, s) at time t (s)
+  void update_target_shift(double t, double since);
   void fill_state(Eigen::VectorXd& x) const;
 
   const scenario::Scenario& s_;
@@ -82,6 +86,10 @@ class ClosedLoop {
   std::vector<double> hover_thrust_;
   long nmpc_every_, inner_every_, step_ = 0;
   long periods_since_solve_ = 0;  // NMPC periods since the last solve (skips)
+  // integral of (reference - measured) load position (m s, world) and the
+  // target shift it makes (m, world; scenario::IntegralAction)
+  Vec3 error_integral_ = Vec3::Zero();
+  Vec3 target_shift_ = Vec3::Zero();
   bool solved_ = false;
   SolveRecord last_solve_;
 };

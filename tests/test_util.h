@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -19,6 +21,19 @@ inline std::string slurp(const std::filesystem::path& p) {
   std::stringstream b;
   b << f.rdbuf();
   return b.str();
+}
+
+// the number of "key": inside the object "section": of a summary.json text (the
+// first occurrence after the section's key); NaN when absent or null
+inline double summary_number(const std::string& json, const std::string& section, const std::string& key) {
+  const size_t sec = json.find("\"" + section + "\":");
+  if (sec == std::string::npos) return std::nan("");
+  const size_t k = json.find("\"" + key + "\":", sec);
+  if (k == std::string::npos) return std::nan("");
+  const char* start = json.c_str() + k + key.size() + 3;
+  char* end = nullptr;
+  const double v = std::strtod(start, &end);
+  return end == start ? std::nan("") : v;
 }
 
 // the error of loading yaml (named s.yaml) with overrides; fails the test if it loads

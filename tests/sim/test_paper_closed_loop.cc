@@ -20,19 +20,6 @@ namespace {
 
 using cablesim::testing::slurp;
 
-// the number of "key": inside the object "section": of a summary (the first
-// occurrence after the section's key); NaN when absent or null
-double number(const std::string& json, const std::string& section, const std::string& key) {
-  const size_t sec = json.find("\"" + section + "\":");
-  if (sec == std::string::npos) return std::nan("");
-  const size_t k = json.find("\"" + key + "\":", sec);
-  if (k == std::string::npos) return std::nan("");
-  const char* start = json.c_str() + k + key.size() + 3;
-  char* end = nullptr;
-  const double v = std::strtod(start, &end);
-  return end == start ? std::nan("") : v;
-}
-
 class PaperClosedLoop : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -53,7 +40,7 @@ class PaperClosedLoop : public ::testing::Test {
     delete summary_;
   }
   static double get(const std::string& section, const std::string& key) {
-    return number(*summary_, section, key);
+    return cablesim::testing::summary_number(*summary_, section, key);
   }
   static sim::RunResult* result_;
   static std::string* summary_;

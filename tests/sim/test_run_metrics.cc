@@ -6,6 +6,7 @@
 #include "scenarios/scenario.h"
 #include "sim/json.h"
 #include "sim/run_metrics.h"
+#include "tests/test_util.h"
 
 namespace cablesim {
 namespace {
@@ -26,9 +27,7 @@ bridge::Truth taut_truth(const scenario::Scenario& s) {
 }
 
 double field(const std::string& json, const std::string& key) {
-  const auto at = json.find("\"" + key + "\": ");
-  if (at == std::string::npos) return -1;
-  return std::stod(json.substr(at + key.size() + 4));
+  return cablesim::testing::summary_number(json, "constraints", key);
 }
 
 TEST(RunMetrics, SlackIntervalsAndDepth) {

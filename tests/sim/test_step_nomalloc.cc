@@ -17,7 +17,9 @@ using cablesim::testing::g_counting;
 using namespace cablesim;
 
 TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
-  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml");
+  // integral action on and integrating from the start (radius beyond the initial error)
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+                                     {"nmpc.integral.gain=0.5", "nmpc.integral.radius=100"});
   sim::Physics phys(s);
   sim::ClosedLoop loop(s, phys);
   const bridge::Bridge truth_bridge(phys.model(), phys.index(), s);
