@@ -38,14 +38,16 @@ nmpc:
   delay: 0
   weights: {p: 200, v: 200, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
   # the paper's nominal limits: tension [5, 40] N, thrust [2, 40] N, s_z <= -0.3,
-  # sigma <= -10 N, UAV-cable distance >= 1 m, jerk 50 rad/s^3. the NMPC plans
-  # with back-offs so that the simulated truth (inner-loop lag during the
-  # aggressive start) keeps its margins: tension min 5 -> 7 N (truth dipped to
-  # 0 N at 0.9 s), thrust max 40 -> 39 N (truth peaked at 40.2 N), distance
-  # 1 -> 1.03 m (truth dipped to 0.94 m at 0.55 s); s_z and sigma as in the
-  # paper. the state-only rows (s_z, distance) are enforced from node 2 on
-  # (NmpcParams default constraints.state_first_node = 2).
-  constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
+  # sigma <= -10 N, UAV-cable distance >= 1 m, jerk 50 rad/s^3. the slow scheme
+  # needs larger back-offs than the fast one: the NMPC bounds thrust and sigma at
+  # its nodes (0.1 s apart) only, and at 10 Hz the whole first interval is flown,
+  # along which the plan's thrust rises by up to 4.5 N past its node value. with
+  # the fast scheme's back-offs (thrust 39 N, s_z -0.3, sigma -10 N) the truth
+  # reached thrust 43.2 N, s_z -0.19 and sigma -8.4 N. here: thrust max 34 N,
+  # s_z -0.4, sigma -12 N (truth: 38.6 N, -0.311, -10.5 N); tension min 7 N and
+  # distance 1.03 m as in the fast scheme. the price is speed: peak vertical
+  # load speed 3.5 m/s instead of 4.
+  constraints: {tension: [7, 40], thrust: [2, 34], s_z_max: -0.4, sigma_max: -12,
                 min_distance: 1.03, cable_jerk_max: 50}
 # the safety limits the simulated truth is judged by: the paper's values
 limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
