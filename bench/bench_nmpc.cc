@@ -2,12 +2,16 @@
 // 100 Hz), single-threaded, over a closed loop on the nominal model that flies
 // the load from rest to the paper's set point (UAVs on a ring, see
 // test::ring_params): every step the plan is shifted by 1 / rate, the plant
-// moves as far with the first input, and the NMPC is prepared and fed back. per size: median and p99 of the full step (shift +
-// prepare + feedback), of the preparation and of the feedback (measurement to
-// command), the mean number of Newton systems (interior-point iterations)
-// per step, the share of steps restarted with a full QP, failures, and the
-// median full step over the steps that took one Newton system (the fast
-// path, its cost per node interval is what is linear in N) with their share.
+// moves as far with the first input, and the NMPC is prepared and fed back.
+// per size: median and p99 of the full step (shift + prepare + feedback), the
+// median of its thread cpu time (the wall time also counts the time the
+// thread waited for a core: on a loaded machine that grows faster than the
+// work with the step's length), median and p99 of the preparation and of the
+// feedback (measurement to command), the mean number of Newton systems
+// (interior-point iterations) per step, the share of steps restarted with a
+// full QP, failures, and the median full step (wall and cpu) over the steps
+// that took one Newton system (the fast path, its cost per node interval is
+// what is linear in N) with their share.
 //
 //   bench_nmpc [--steps S] [--nodes N] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
 //
@@ -19,6 +23,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -43,6 +48,14 @@ int usage(const char* msg) {
                "[--mode rti|rti_qp|sqp] [--csv FILE] [sizes 2..10 ...]\n",
                msg);
   return 2;
+}
+
+// cpu time of the calling thread (ms): unlike the wall time it does not count
+// the time the thread waits for a core on a shared machine
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e3 * static_cast<double>(ts.tv_sec) + 1e-6 * static_cast<double>(ts.tv_nsec);
 }
 
 // strictly parsed integer in [lo, hi]
@@ -93,11 +106,11 @@ int main(int argc, char** argv) {
   }
 
   std::printf("mode %s, N = %d, %d Hz, %d timed steps per size (ms; newton: mean Newton systems "
-              "per step; one-newton: steps with one, median and share)\n",
+              "per step; cpu: thread cpu time; one: steps with one Newton system, median and share)\n",
               to_string(mode), nodes, rate, steps);
-  std::printf("%4s %5s | %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %6s\n", "uavs", "ntx",
-              "step med", "step p99", "prep med", "prep p99", "fb med", "fb p99", "newton",
-              "restart%", "failures", "one med", "share");
+  std::printf("%4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %8s %6s\n", "uavs",
+              "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99", "fb med", "fb p99",
+              "newton", "restart%", "failures", "one med", "one cpu", "share");
   for (const int n : sizes) {
     NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
     p.horizon = 2.0;
@@ -112,7 +125,7 @@ int main(int argc, char** argv) {
     Rk4 plant(model, 4);
     Eigen::VectorXd x = test::rest_state(n), xn(layout::nx(n));
 
-    std::vector<double> step_ms, fb_ms, prep_ms, one_ms;
+    std::vector<double> step_ms, cpu_ms, fb_ms, prep_ms, one_ms, one_cpu_ms;
     double iters = 0;
     int failures = 0, restarts = 0;
     nmpc.prepare(ref);
@@ -121,27 +134,36 @@ int main(int argc, char** argv) {
       plant.integrate(x, nmpc.input(0), 1.0 / rate, xn);
       x = xn;
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_ms();
       nmpc.shift(1.0 / rate);
       nmpc.prepare(ref);
       const SolveStats st = nmpc.feedback(x);
+      const double cpu = thread_cpu_ms() - c0;
       const double total =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       step_ms.push_back(total);
+      cpu_ms.push_back(cpu);
       prep_ms.push_back(1e3 * st.prepare_time_s);
       fb_ms.push_back(1e3 * st.feedback_time_s);
       iters += st.qp_iterations;
-      if (st.qp_iterations == 1 && !st.restarted) one_ms.push_back(total);
+      if (st.qp_iterations == 1 && !st.restarted) {
+        one_ms.push_back(total);
+        one_cpu_ms.push_back(cpu);
+      }
       restarts += st.restarted;
       failures += st.status != SolveStatus::success;
       if (csv)
         std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, nodes, rate, total, prep_ms.back(),
                      fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
     }
-    std::printf("%4d %5d | %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | %8.3f %5.1f%%\n",
+    const bool any_one = !one_ms.empty();
+    std::printf("%4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | "
+                "%8.3f %8.3f %5.1f%%\n",
                 n, layout::ntx(n), quantile(step_ms, 0.5), quantile(step_ms, 0.99),
-                quantile(prep_ms, 0.5), quantile(prep_ms, 0.99), quantile(fb_ms, 0.5),
-                quantile(fb_ms, 0.99), iters / steps, 100.0 * restarts / steps, failures,
-                one_ms.empty() ? 0.0 : quantile(one_ms, 0.5), 100.0 * one_ms.size() / steps);
+                quantile(cpu_ms, 0.5), quantile(prep_ms, 0.5), quantile(prep_ms, 0.99),
+                quantile(fb_ms, 0.5), quantile(fb_ms, 0.99), iters / steps,
+                100.0 * restarts / steps, failures, any_one ? quantile(one_ms, 0.5) : 0.0,
+                any_one ? quantile(one_cpu_ms, 0.5) : 0.0, 100.0 * one_ms.size() / steps);
     std::fflush(stdout);
   }
   if (csv) std::fclose(csv);
