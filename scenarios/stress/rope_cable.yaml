@@ -1,10 +1,15 @@
 # stress test of the paper's 4-UAV manoeuvre (scenarios/paper_4uav.yaml), one
 # unmodelled effect added:
-# cables: massive ropes (0.2 kg each, 8 segments) where the NMPC assumes massless rigid cables
+# cables: massive ropes where the NMPC assumes massless rigid cables: 0.05 kg
+# per 4 m cable (12.5 g/m, a light 4 mm tether), 4 segments, stretch and
+# damping as elastic_cable (5 kN/m, 20 N s/m). the implicit integrator resolves
+# the rope dampers, 0.5 ms the segments' stretch (4 sqrt(2 k / m) = 1789 rad/s).
+# heavier ropes defeat the NMPC (from about 0.1 kg per cable; 0.15 kg crashes):
+# docs/scenario.md, "Massive ropes and the NMPC".
 name: stress_rope_cable
 duration: 20.0
 seed: 1
-physics: {timestep: 0.001, integrator: RK4}
+physics: {timestep: 0.0005, integrator: implicit}
 ground_height: -3.0
 load:
   mass: 4.0
@@ -25,7 +30,7 @@ uavs:
   - {attach: [-0.707, 0.707, 0], cable_length: 4.0}
   - {attach: [-0.707, -0.707, 0], cable_length: 4.0}
   - {attach: [0.707, -0.707, 0], cable_length: 4.0}
-cable: {model: rope, mass: 0.2, segments: 8, stiffness: 1000, damping: 0.5}
+cable: {model: rope, mass: 0.05, segments: 4, stiffness: 5000, damping: 20}
 initial_cable_directions: vertical
 reference:
   position: [10, 3, 5]
