@@ -21,10 +21,10 @@ nmpc:
   rate: 100
   horizon: 2.0
   nodes: 20
-  # velocity weight 200 -> 150 as in paper_4uav.yaml: peak vertical speed 3.76 -> 3.97 m/s,
-  # position error at 5 s 0.159 -> 0.076 m, the constraint figures within 0.5 N / 0.01
-  # (with 2 and 3 UAVs it does harm: they keep 200); the other weights as in the paper
-  weights: {p: 200, v: 150, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
+  # velocity weight 200 -> 100 (paper_4uav.yaml has 150): peak vertical speed
+  # 3.76 -> 4.21 m/s (with 150: 3.97 m/s), position error at 5 s 0.159 -> 0.024 m, the
+  # constraint figures within 0.3 N / 0.01; the other weights as in the paper
+  weights: {p: 200, v: 100, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
   # the paper's nominal limits: tension [5, 40] N, thrust [2, 40] N, s_z <= -0.3,
   # sigma <= -10 N, UAV-cable distance >= 1 m, jerk 50 rad/s^3. the NMPC plans
   # with back-offs so that the simulated truth (inner-loop lag during the
