@@ -33,7 +33,8 @@ nmpc:
   # 1 -> 1.03 m (truth dipped to 0.94 m at 0.55 s); s_z and sigma as in the
   # paper. the state-only rows (s_z, distance) are enforced from node 2 on
   # (NmpcParams default constraints.state_first_node = 2).
-  constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
+  # 6 UAVs: tension max 40 -> 39 N as well (the truth peaked at 40.3 N; now 39.3 N)
+  constraints: {tension: [7, 39], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
                 min_distance: 1.03, cable_jerk_max: 50}
 # the safety limits the simulated truth is judged by: the paper's values
 limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
