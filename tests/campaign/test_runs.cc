@@ -217,14 +217,29 @@ TEST(CampaignRuns, ARunReplaysAloneFromItsIndex) {
   EXPECT_EQ(text(d / "again" / "scenario.yaml"), text(fs::path(run_dir((d / "out").string(), 3)) / "scenario.yaml"));
 }
 
-TEST(CampaignFalsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
-  const fs::path d = scratch("falsify");
-  const Campaign c = load_campaign(kDir + "falsify_hover.yaml");
+// the falsification of c with two workers, written into d
+FalsifyReport falsify_into(const Campaign& c, const fs::path& d) {
   FalsifyOptions o;
   o.out_dir = d.string();
   o.exe = CABLESIM_BINARY;
   o.jobs = 2;
-  const FalsifyReport rep = falsify(c, o);
+  return falsify(c, o);
+}
+
+// the summary of d/worst_case.yaml run alone, which must end crashed (exit code 1)
+JsonValue replay_crashed_worst_case(const fs::path& d) {
+  const std::string cmd = std::string(CABLESIM_BINARY) + " run " + (d / "worst_case.yaml").string() + " --out " +
+                          (d / "replay").string() + " --no-video 2> /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()) >> 8, 1);
+  const JsonValue s = read_json_file((d / "replay" / "summary.json").string());
+  EXPECT_EQ(s.find("status")->string, "crashed");
+  return s;
+}
+
+TEST(CampaignFalsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
+  const fs::path d = scratch("falsify");
+  const Campaign c = load_campaign(kDir + "falsify_hover.yaml");
+  const FalsifyReport rep = falsify_into(c, d);
   ASSERT_GE(rep.search.best, 0);
   EXPECT_LE(rep.search.evaluations(), c.search.budget);
   const RunRecord& w = rep.search_runs[rep.search.best];
@@ -248,11 +263,7 @@ TEST(CampaignFalsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
   const JsonValue j = read_json_file((d / "falsify.json").string());
   EXPECT_NEAR(j.find("search")->find("margin")->number, rep.search.value(), 1e-9);
   EXPECT_EQ(j.find("random")->find("simulations")->number, rep.search.evaluations());
-  const std::string cmd = std::string(CABLESIM_BINARY) + " run " + (d / "worst_case.yaml").string() + " --out " +
-                          (d / "replay").string() + " --no-video 2> /dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()) >> 8, 1);  // the run crashed
-  const JsonValue s = read_json_file((d / "replay" / "summary.json").string());
-  EXPECT_EQ(s.find("status")->string, "crashed");
+  const JsonValue s = replay_crashed_worst_case(d);
   EXPECT_EQ(s.find("simulated_time")->number, w.metric("simulated_time"));
 }
 
@@ -264,11 +275,7 @@ TEST(CampaignFalsify, FindsTheKnownFallingRegionOfTheHoverScenario) {
 TEST(CampaignFalsify, FindsTheLoadTheNmpcDropsOntoTheFloor) {
   const fs::path d = scratch("falsify_nmpc");
   const Campaign c = load_campaign(kDir + "falsify_nmpc.yaml");
-  FalsifyOptions o;
-  o.out_dir = d.string();
-  o.exe = CABLESIM_BINARY;
-  o.jobs = 2;
-  const FalsifyReport rep = falsify(c, o);
+  const FalsifyReport rep = falsify_into(c, d);
   ASSERT_GE(rep.search.best, 0);
   EXPECT_EQ(rep.search.evaluations(), c.search.budget);
   const double holdable = 4 * (39 - 9.81) / 9.81;
@@ -282,8 +289,12 @@ TEST(CampaignFalsify, FindsTheLoadTheNmpcDropsOntoTheFloor) {
   int violating = 0;
   for (size_t k = 0; k < rep.search_runs.size(); ++k) {
     const double m = std::stod(rep.search_runs[k].parameters[0].second), margin = rep.search.history[k].value;
-    if (m < holdable) EXPECT_GT(margin, 0) << "load " << m << " kg";
-    if (margin < 0) EXPECT_GT(m, holdable) << "load " << m << " kg";
+    if (m < holdable) {
+      EXPECT_GT(margin, 0) << "load " << m << " kg";
+    }
+    if (margin < 0) {
+      EXPECT_GT(m, holdable) << "load " << m << " kg";
+    }
     violating += margin < 0;
   }
   // the light end of the box clearly keeps every limit (at 4 kg by 41 %: the square
@@ -304,11 +315,7 @@ TEST(CampaignFalsify, FindsTheLoadTheNmpcDropsOntoTheFloor) {
               rep.random_margins[rep.random_worst], rep.random_runs[rep.random_worst].parameters[0].second.c_str(),
               random_violating, static_cast<int>(rep.random_runs.size()));
   // the worst case replays alone to the same margin and the same end
-  const std::string cmd = std::string(CABLESIM_BINARY) + " run " + (d / "worst_case.yaml").string() + " --out " +
-                          (d / "replay").string() + " --no-video 2> /dev/null";
-  EXPECT_EQ(std::system(cmd.c_str()) >> 8, 1);  // the run crashed
-  const JsonValue s = read_json_file((d / "replay" / "summary.json").string());
-  EXPECT_EQ(s.find("status")->string, "crashed");
+  const JsonValue s = replay_crashed_worst_case(d);
   EXPECT_EQ(s.find("simulated_time")->number, w.metric("simulated_time"));
   EXPECT_EQ(s.find("constraints")->find("margin_min")->number, w.metric("constraints.margin_min"));
   EXPECT_EQ(s.find("constraints")->find("tension_max_N")->number, w.metric("constraints.tension_max_N"));
