@@ -34,6 +34,7 @@ const std::vector<std::string> kPreferred = {
     "constraints.violated.sigma", "constraints.violated.distance", "constraints.tension_min_N",
     "constraints.tension_max_N", "constraints.thrust_min_N", "constraints.thrust_max_N", "constraints.s_z_max",
     "constraints.sigma_max_N", "constraints.distance_min_m", "constraints.slack_events", "constraints.slack_time_s",
+    "constraints.slack_longest_s", "constraints.slack_depth_max_m",
     "nmpc.solves", "nmpc.fallbacks", "nmpc.time_ms.median", "nmpc.time_ms.p99", "nmpc.time_ms.max"};
 
 std::string bad(const std::string& name, const std::string& what) { return name + ": " + what; }
@@ -329,6 +330,8 @@ std::string campaign_json(const Campaign& c, const std::vector<RunRecord>& rs) {
   distribution(j, "violation_fraction", rs, "constraints.violation_fraction");
   distribution(j, "slack_events", rs, "constraints.slack_events");
   distribution(j, "slack_time_s", rs, "constraints.slack_time_s");
+  distribution(j, "slack_longest_s", rs, "constraints.slack_longest_s");
+  distribution(j, "slack_depth_max_m", rs, "constraints.slack_depth_max_m");
   j.end();
 
   // every tracking field any run reported
