@@ -245,9 +245,12 @@ struct Stage {
   VectorXd Wt;                 // combined weight on g
   VectorXd bl, bu, cl, cu, e;  // rhs terms of the eliminated rows
   VectorXd rcl, rcu, rcsl, rcsu;  // complementarity rhs
-  Eigen::LLT<MatrixXd> llt;    // of M_uu (the stage hessian M, see Workspace)
+  MatrixXd WCD;                // sqrt(Wt) CD (dense accumulation)
+  MatrixXd M;                  // nz x nz, lower: stage hessian of the Riccati
+  Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
   MatrixXd P;                  // nx x nx, cost-to-go hessian (full)
+  MatrixXd PBA;                // nx1 x nz, P_{k+1} BA
   VectorXd p;                  // nx, cost-to-go gradient
   VectorXd h, l, pb;           // nz, nu, nx1
   VectorXd gn;                 // newton gradient, nz
@@ -282,9 +285,12 @@ struct Stage {
     z.setZero(nz);
     rz.setZero(nz);
     rb.setZero(nx1);
+    WCD.setZero(ng, nz);
+    M.setZero(nz, nz);
     llt = Eigen::LLT<MatrixXd>(nu);
     Yt.setZero(nx, nu);
     P.setZero(nx, nx);
+    PBA.setZero(nx1, nz);
     p.setZero(nx);
     h.setZero(nz);
     l.setZero(nu);
@@ -299,11 +305,6 @@ struct Stage {
 // factor() + backward() + forward(); see solve(), prepare() and feedback().
 struct OcpQpSolver::Workspace {
   std::vector<Stage> st;
-  // scratch of factor(), one stage at a time (largest stage sizes): the
-  // stage hessian M (lower), P_{k+1} BA and sqrt(Wt) CD of the dense rows.
-  // shared by the stages, so the per-stage storage swept at every Newton
-  // system is smaller and these stay in cache from stage to stage
-  MatrixXd M, PBA, WCD;
   double n_pairs = 0;     // interior-point pairs (complementarity products)
   bool prepared = false;  // real-time mode: prepare() done, feedback() pending
   VectorXd dx0;           // real-time mode: step of x_0 to the measurement
@@ -342,17 +343,8 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   const int N = dims_.N;
   ws_->st.resize(N + 1);
   ws_->dx0.setZero(dims_.nx[0]);
-  int nz_max = 0, nx1_max = 0, ng_max = 0;
-  for (int k = 0; k <= N; ++k) {
-    const int nx1 = k < N ? dims_.nx[k + 1] : 0;
-    ws_->st[k].allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], nx1);
-    nz_max = std::max(nz_max, dims_.nx[k] + dims_.nu[k]);
-    nx1_max = std::max(nx1_max, nx1);
-    ng_max = std::max(ng_max, dims_.ng[k]);
-  }
-  ws_->M.setZero(nz_max, nz_max);
-  ws_->PBA.setZero(nx1_max, nz_max);
-  ws_->WCD.setZero(ng_max, nz_max);
+  for (int k = 0; k <= N; ++k)
+    ws_->st[k].allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
 }
 
 OcpQpSolver::~OcpQpSolver() = default;
@@ -702,8 +694,7 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
     }
     // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
     // one, the dense ones by one product
-    auto M = this->M.topLeftCorner(s.nz, s.nz);
-    M.triangularView<Eigen::Lower>() = s.H;
+    s.M.triangularView<Eigen::Lower>() = s.H;
     for (int i = 0; i < s.ng; ++i) {
       const int n = s.nnz[i];
       if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
@@ -711,19 +702,19 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
       const double* v = &s.val[static_cast<size_t>(i) * s.nz];
       for (int a = 0; a < n; ++a) {
         const double wa = s.Wt[i] * v[a];
-        for (int c = 0; c <= a; ++c) M(id[a], id[c]) += wa * v[c];
+        for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
       }
     }
     if (s.n_dense > 0) {
-      auto wcd = WCD.topLeftCorner(s.n_dense, s.nz);
+      auto wcd = s.WCD.topRows(s.n_dense);
       for (int j = 0; j < s.n_dense; ++j) {
         const int i = s.dense_rows[j];
         wcd.row(j) = std::sqrt(s.Wt[i]) * s.CD.row(i);
       }
-      lower_add(M, wcd.transpose(), wcd);
+      lower_add(s.M, wcd.transpose(), wcd);
     }
     if (k == n_stages) {
-      s.P = M;
+      s.P = s.M;
       symmetrize(s.P);
       continue;
     }
@@ -735,32 +726,31 @@ bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
     const bool with_x = k > 0 || x0_gain;
     const int ncol = with_x ? s.nz : nu;
     const int mcol = k > 0 ? s.nz : nu;
-    auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
-    PBA.leftCols(ncol).setZero();
+    s.PBA.leftCols(ncol).setZero();
     for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
-      gemm_add(PBA.middleCols(c0, w), n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
+      gemm_add(s.PBA.middleCols(c0, w), n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
     });
     for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
       // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
       // square part on the diagonal by its lower triangle
-      lower_add(M.block(c0, c0, w, w), PBA.block(r0, c0, len, w).transpose(),
+      lower_add(s.M.block(c0, c0, w, w), s.PBA.block(r0, c0, len, w).transpose(),
                 s.BA.block(r0, c0, len, w));
       const int below = ncol - c0 - w;
       if (below > 0)
-        gemm_add(M.block(c0 + w, c0, below, w), PBA.block(r0, c0 + w, len, below).transpose(),
+        gemm_add(s.M.block(c0 + w, c0, below, w), s.PBA.block(r0, c0 + w, len, below).transpose(),
                  s.BA.block(r0, c0, len, w));
     });
-    s.llt.compute(M.topLeftCorner(nu, nu));
+    s.llt.compute(s.M.topLeftCorner(nu, nu));
     if (s.llt.info() != Eigen::Success) return false;
     if (with_x) {
-      s.Yt = M.bottomLeftCorner(nx, nu);
+      s.Yt = s.M.bottomLeftCorner(nx, nu);
       for (Eigen::Index i = 0; i < nx; i += kBlk) {
         auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
         s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
       }
     }
     if (k > 0) {
-      s.P = M.bottomRightCorner(nx, nx);
+      s.P = s.M.bottomRightCorner(nx, nx);
       lower_add(s.P, s.Yt, s.Yt.transpose(), true);
       symmetrize(s.P);
     }
