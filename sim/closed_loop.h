@@ -51,8 +51,6 @@ class ClosedLoop {
   const nmpc::Nmpc& nmpc() const { return *nmpc_; }
   const ReferenceTrajectory& reference() const { return ref_traj_; }
   const std::vector<inner_loop::GeometricController>& inner_loops() const { return inner_; }
-  // m, world: where the NMPC aims minus the reference (integral action; zero when off)
-  const Vec3& target_shift() const { return target_shift_; }
 
  private:
   struct Plan {
