@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -296,14 +297,25 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
   c.seed = static_cast<unsigned>(top.integer("seed", 1, 0, 2147483647));
   {
     MapReader r(src, top.take("set"), "set");  // a map, without duplicate keys
-    for (const auto& kv : r.node()) {
-      const std::string key = kv.first.Scalar();
-      if (key.empty()) fail(src, kv.first, "set", "expected scenario key paths as keys");
-      if (key == "seed") fail(src, kv.first, "set.seed", "the campaign derives each run's seed from its own seed");
-      c.sets.emplace_back(key, value_text(kv.second));
-      nodes.set_keys.push_back(kv.first);
-      r.take(key);
-    }
+    // nested maps mean their leaves (set: {nmpc: {delay: 0}} is set: {nmpc.delay: 0}):
+    // a map value would otherwise replace the base scenario's whole section
+    const std::function<void(const YAML::Node&, const std::string&)> add = [&](const YAML::Node& map,
+                                                                               const std::string& prefix) {
+      for (const auto& kv : map) {
+        const std::string leaf = kv.first.Scalar();
+        if (leaf.empty()) fail(src, kv.first, "set" + prefix, "expected scenario key paths as keys");
+        const std::string key = prefix.empty() ? leaf : prefix.substr(1) + "." + leaf;
+        if (key == "seed") fail(src, kv.first, "set.seed", "the campaign derives each run's seed from its own seed");
+        if (kv.second.IsMap() && kv.second.size() > 0) {
+          add(kv.second, "." + key);
+          continue;
+        }
+        c.sets.emplace_back(key, value_text(kv.second));
+        nodes.set_keys.push_back(kv.first);
+      }
+    };
+    add(r.node(), "");
+    for (const auto& kv : r.node()) r.take(kv.first.Scalar());
   }
   {
     MapReader r(src, top.take("parameters"), "parameters");

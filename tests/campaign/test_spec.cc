@@ -188,6 +188,27 @@ TEST(CampaignSampling, RunYamlLoadsToExactlyTheRunsScenario) {
   }
 }
 
+// a nested map under set: means its leaves; it must not replace the base
+// scenario's section (the load's shape and the uav's arm length stay)
+TEST(CampaignFile, NestedSetKeysMergeIntoTheBaseScenario) {
+  const fs::path d = scratch("nested_set");
+  const Campaign c = load_campaign(write_campaign(d, "runs: 1\nset:\n  load: {mass: 2.5}\n  uav: {mass: 1.25}\n"));
+  ASSERT_EQ(c.sets.size(), 2u);
+  EXPECT_EQ(c.sets[0].first, "load.mass");
+  EXPECT_EQ(c.sets[1].first, "uav.mass");
+  const scenario::Scenario s = load_run(c, plan_run(c, 0));
+  EXPECT_EQ(s.load.mass, 2.5);
+  EXPECT_EQ(s.load.size[0], 0.3);  // from the base file
+  EXPECT_EQ(s.uavs[0].mass, 1.25);
+  EXPECT_EQ(s.uavs[0].arm_length, 0.05);  // from the base file
+  // the same through the command line's --set on the campaign file
+  const Campaign e = load_campaign(write_campaign(d, "runs: 1\n"), {"set.uav.arm_length=0.06"});
+  const scenario::Scenario t = load_run(e, plan_run(e, 0));
+  EXPECT_EQ(t.uavs[0].arm_length, 0.06);
+  EXPECT_EQ(t.uavs[0].rotor_max_thrust, 12.0);
+  EXPECT_EQ(t.load.mass, 2.0);
+}
+
 TEST(CampaignSampling, PlanAtTakesChosenDraws) {
   const Campaign c = load_campaign(kDir + "falsify_hover.yaml");
   const RunPlan p = plan_at(c, 4, {5.5, 4.25});
