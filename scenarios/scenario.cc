@@ -939,6 +939,7 @@ std::vector<double> hover_thrusts(const Scenario& s) {
 
 std::vector<Arr3> initial_uav_positions(const Scenario& s) {
   const std::vector<Arr3> attach = initial_attach_positions(s);
+  const std::vector<double> tension = static_cable_tensions(s);
   std::vector<Arr3> out;
   for (size_t i = 0; i < s.uavs.size(); ++i) {
     Arr3 p = attach[i];
@@ -952,7 +953,7 @@ std::vector<Arr3> initial_uav_positions(const Scenario& s) {
       // elastic cables start stretched by their share of the load's weight
       const Arr3& d = s.initial_cable_directions.at(i);
       const double stretch =
-          s.cable.model == CableModel::elastic ? std::max(static_cable_tensions(s)[i], 0.0) / s.cable.stiffness : 0.0;
+          s.cable.model == CableModel::elastic ? std::max(tension[i], 0.0) / s.cable.stiffness : 0.0;
       const double l = s.uavs[i].cable_length + stretch;
       for (int j = 0; j < 3; ++j) p[j] -= l * d[j];
     }

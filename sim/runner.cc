@@ -2,7 +2,6 @@
 
 #include <unistd.h>
 
-#include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,7 +23,6 @@
 namespace cablesim::sim {
 
 namespace {
-
 
 std::vector<std::string> log_columns(const mjModel* m, const models::ModelIndex& ix) {
   std::vector<std::string> c{"t"};

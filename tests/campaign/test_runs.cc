@@ -16,6 +16,7 @@
 #include "campaign/executor.h"
 #include "campaign/falsify.h"
 #include "campaign/json_value.h"
+#include "scenarios/scenario.h"
 
 namespace cablesim::campaign {
 namespace {
@@ -278,7 +279,7 @@ TEST(CampaignFalsify, FindsTheLoadTheNmpcDropsOntoTheFloor) {
   const FalsifyReport rep = falsify_into(c, d);
   ASSERT_GE(rep.search.best, 0);
   EXPECT_EQ(rep.search.evaluations(), c.search.budget);
-  const double holdable = 4 * (39 - 9.81) / 9.81;
+  const double holdable = 4 * (39 - scenario::kGravity) / scenario::kGravity;
   // violated, by a load the team cannot hold, which reached the floor
   const RunRecord& w = rep.search_runs[rep.search.best];
   const double m_worst = std::stod(w.parameters[0].second);

@@ -16,7 +16,7 @@ using namespace cablesim;
 
 namespace {
 
-constexpr double kG = 9.81;
+constexpr double kG = scenario::kGravity;
 constexpr double kRopeMass = 0.4, kStiffness = 1000;
 constexpr int kSegments = 8;
 
