@@ -47,6 +47,10 @@ constexpr Eigen::Index kBlk = 64;
 // when the block structure of the dynamics is detected
 constexpr int kGap = 4;
 
+// cost of one more row group of [B A] in units of (row x column) entries of
+// its blocks, see detect_groups
+constexpr int kGroupCost = 32;
+
 // dst += lhs * rhs (dst -= lhs * rhs when subtract). no scalar factor: a
 // scaled operand would be evaluated into a heap temporary by Eigen's outer
 // products (inner dimension 1)
@@ -206,12 +210,14 @@ OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
 struct Stage {
   int nx = 0, nu = 0, ng = 0, nz = 0, nx1 = 0;  // nx1: size of x_{k+1} (0 at N)
 
-  // data, stacked once per solve
-  MatrixXd H;       // nz x nz, [R S; S^T Q] + reg I (full)
-  VectorXd gz;      // [r; q]
-  MatrixXd BA;      // nx1 x nz, [B A]
-  VectorXd bk;      // nx1
-  MatrixXd CD;      // ng x nz, [D C]
+  // the stage's blocks of the OcpQpData, read in place (set by load; the
+  // data must not change until the solve or the feedback is done). in z
+  // coordinates the hessian is H = [R S; S^T Q] + reg I, the dynamics
+  // [B A] and the constraint rows [D C]
+  const MatrixXd *A = nullptr, *B = nullptr, *Q = nullptr, *R = nullptr, *S = nullptr;
+  const MatrixXd *C = nullptr, *D = nullptr;
+  const VectorXd *b = nullptr, *q = nullptr, *r = nullptr;
+  double reg = 0;  // regularisation on the diagonal of H
   VectorXd lgm, ugm;                  // bounds, 0 on inactive sides
   VectorXd ml, mu, msl, msu;          // masks: lower/upper active, lower/upper soft
   VectorXd zl, zu, Zl, Zu;            // penalties (0 on hard rows)
@@ -224,7 +230,7 @@ struct Stage {
   int n_grp = 0;
   std::vector<int> grp_row, grp_len, grp_run, grp_nrun;  // first row, rows, offset in run, count
   std::vector<int> run;      // (first column, width) pairs of all groups
-  std::vector<int> run_row;  // runs of one row (scratch)
+  std::vector<int> run_tmp;  // runs of a union (scratch)
   // constraint rows with many nonzeros: their curvature CD^T W CD is added
   // by one dense product (the others row by row)
   int n_dense = 0;
@@ -239,6 +245,9 @@ struct Stage {
   VectorXd rtl, rtu;           // g - lg + sl - tl,  ug + su - g - tu
   VectorXd rsl, rsu;           // zl + Zl sl - lam_l - nl, ...
   VectorXd dlam;               // lam_u - lam_l
+  // their inf-norms (stationarity, equality, inequality), the largest
+  // violation of a row and the sum of the complementarity products
+  double res_s = 0, res_e = 0, res_i = 0, viol = 0, comp = 0;
 
   // newton system
   VectorXd Wl, Wu, Vl, Vu;     // lam/t and the slack-eliminated diagonal
@@ -261,11 +270,6 @@ struct Stage {
 
   void allocate(int nx_, int nu_, int ng_, int nx1_) {
     nx = nx_, nu = nu_, ng = ng_, nx1 = nx1_, nz = nu + nx;
-    H.setZero(nz, nz);
-    gz.setZero(nz);
-    BA.setZero(nx1, nz);
-    bk.setZero(nx1);
-    CD.setZero(ng, nz);
     for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu,
                         &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &bl, &bu, &cl,
                         &cu, &e, &rcl, &rcu, &rcsl, &rcsu, &dg, &dtl, &dtu, &dlaml, &dlamu, &dsl,
@@ -280,7 +284,7 @@ struct Stage {
     grp_run.assign(nx1, 0);
     grp_nrun.assign(nx1, 0);
     run.assign(nx1 * max_run, 0);
-    run_row.assign(max_run, 0);
+    run_tmp.assign(max_run, 0);
     dense_rows.assign(ng, 0);
     z.setZero(nz);
     rz.setZero(nz);
@@ -301,37 +305,56 @@ struct Stage {
   }
 };
 
-// the interior-point machinery on the stages. one Newton system is
-// factor() + backward() + forward(); see solve(), prepare() and feedback().
+// the interior-point machinery on the stages. one Newton system is a
+// backward pass (newton_backward: factorisation, right-hand side and backward
+// sweep, stage by stage from N to 0) and a forward sweep; see solve(),
+// prepare() and feedback(). the work per stage is fused into few passes over
+// the horizon: for long horizons the stages do not fit in the cache, and
+// every pass reads them from memory again.
 struct OcpQpSolver::Workspace {
   std::vector<Stage> st;
   double n_pairs = 0;     // interior-point pairs (complementarity products)
   bool prepared = false;  // real-time mode: prepare() done, feedback() pending
   VectorXd dx0;           // real-time mode: step of x_0 to the measurement
+  std::vector<int> row_runs, row_nrun;  // column runs of the rows of a [B A] (scratch of load)
 
   int N() const { return static_cast<int>(st.size()) - 1; }
   // stacks the data, masks and sparsity; success, nan_detected or invalid_input
   OcpQpStatus load(const OcpQpOptions& o, const OcpQpData& data);
-  // start point: x_0 = x0, the rest from sol (warm, carry) or zero (cold);
-  // constraint slacks from the primal start (cold, warm) or from sol (carry).
-  // v0: lift of a warm start, value of a cold one
+  // start point of stage k (x_0 = x0 is set by the caller): the primal and
+  // dual iterate from sol (warm, carry) or zero (cold); constraint slacks
+  // from the primal start (cold, warm) or from sol (carry). v0: lift of a
+  // warm start, value of a cold one
   enum class Start { cold, warm, carry };
+  void start_stage(int k, OcpQpSolution& sol, Start mode, double v0);
   void start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0);
-  // residuals of the iterate and the stats; returns mu
-  double residuals(const OcpQpSolution& sol, OcpQpStats& stats);
-  // eliminates slacks and duals, Riccati factorisation. x0_gain: also the
-  // feedback gain of x_0 at stage 0 (needed when x_0 changes after it).
-  // returns false if an M_uu is not positive definite.
-  bool factor(const OcpQpSolution& sol, bool x0_gain);
+  // residuals of stage k at the iterate; false if one is not finite
+  bool residual_stage(int k, const OcpQpSolution& sol);
+  // residuals of every stage; false if one is not finite
+  bool residuals(const OcpQpSolution& sol);
+  // the stats from the residuals of the stages; returns mu
+  double residual_stats(OcpQpStats& stats) const;
+  // eliminates slacks and duals, Riccati factorisation of stage k (P_{k+1}
+  // done). x0_gain: also the feedback gain of x_0 at stage 0 (needed when
+  // x_0 changes after it). false if M_uu is not positive definite.
+  bool factor_stage(int k, const OcpQpSolution& sol, bool x0_gain);
   // complementarity right-hand sides lam t - smu (smu = 0: affine predictor)
-  void complementarity_rhs(const OcpQpSolution& sol, double smu);
+  void complementarity_stage(int k, const OcpQpSolution& sol, double smu);
   // Mehrotra corrector: adds the second-order term of the affine step
-  void corrector_rhs(double smu);
-  // newton step, vector part: backward sweep (independent of x_0), then the
-  // forward sweep from the step dx0 of x_0 (nullptr: zero)
-  void backward(const OcpQpSolution& sol);
-  void forward(const OcpQpSolution& sol, const VectorXd* dx0);
-  double step_bound(const OcpQpSolution& sol) const;  // largest step in [0, 1] staying interior
+  void corrector_stage(int k, double smu);
+  // eliminated rows -> newton gradient, then the backward sweep at stage k
+  // (independent of x_0)
+  void backward_stage(int k, const OcpQpSolution& sol);
+  // backward pass of a Newton system, N to 0: (carry: the start point and
+  // the residuals of the stage first,) factorisation, the predictor's
+  // right-hand side and the backward sweep. success, nan_detected (a
+  // residual is not finite) or factorization_failed
+  OcpQpStatus newton_backward(OcpQpSolution& sol, bool x0_gain, bool carry, double lift);
+  // backward pass of the corrector: right-hand side and backward sweep
+  void corrector_backward(const OcpQpSolution& sol, double smu);
+  // forward sweep from the step dx0 of x_0 (nullptr: zero); returns the
+  // largest step in [0, 1] that keeps the iterate interior
+  double forward(const OcpQpSolution& sol, const VectorXd* dx0);
   double complementarity_after(const OcpQpSolution& sol, double alpha) const;
   void update(OcpQpSolution& sol, double alpha);
 };
@@ -343,8 +366,15 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   const int N = dims_.N;
   ws_->st.resize(N + 1);
   ws_->dx0.setZero(dims_.nx[0]);
-  for (int k = 0; k <= N; ++k)
-    ws_->st[k].allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
+  size_t runs = 0, rows = 0;
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = ws_->st[k];
+    s.allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
+    runs = std::max(runs, s.run_tmp.size() * s.nx1);
+    rows = std::max(rows, static_cast<size_t>(s.nx1));
+  }
+  ws_->row_runs.assign(runs, 0);
+  ws_->row_nrun.assign(rows, 0);
 }
 
 OcpQpSolver::~OcpQpSolver() = default;
@@ -360,10 +390,33 @@ namespace {
 
 // ---------------------------------------------------------------- helpers
 
+// a block of [B A] within B or within A (the column runs never straddle them)
+Eigen::Block<const MatrixXd> ba_block(const Stage& s, int r0, int len, int c0, int w) {
+  return c0 < s.nu ? s.B->block(r0, c0, len, w) : s.A->block(r0, c0 - s.nu, len, w);
+}
+
+// out = H z + [r; q]
+void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
+  auto ou = out.head(s.nu);
+  auto ox = out.tail(s.nx);
+  const auto zu = z.head(s.nu);
+  const auto zx = z.tail(s.nx);
+  ox = *s.q;
+  ox.noalias() += s.Q->selfadjointView<Eigen::Lower>() * zx;
+  if (s.nu > 0) {
+    ou = *s.r;
+    ou.noalias() += s.R->selfadjointView<Eigen::Lower>() * zu;
+    ou.noalias() += *s.S * zx;
+    ox.noalias() += s.S->transpose() * zu;
+  }
+  out += s.reg * z;
+}
+
 // out = CD z (rows without an active side give 0 when the rows are sparse)
 void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   if (!s.sparse_rows) {
-    out.noalias() = s.CD * z;
+    out.noalias() = *s.C * z.tail(s.nx);
+    if (s.nu > 0) out.noalias() += *s.D * z.head(s.nu);
     return;
   }
   for (int i = 0; i < s.ng; ++i) {
@@ -375,33 +428,77 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   }
 }
 
+// union of the column runs a (na runs) and b (nb runs) into out, zero gaps
+// shorter than kGap filled, no run across the border nu of B and A; returns
+// the number of runs
+int run_union(const int* a, int na, const int* b, int nb, int nu, int* out) {
+  int n = 0, i = 0, j = 0;
+  while (i < na || j < nb) {
+    const bool from_a = j >= nb || (i < na && a[2 * i] <= b[2 * j]);
+    const int* r = from_a ? &a[2 * i++] : &b[2 * j++];
+    const int c0 = r[0], c1 = r[0] + r[1];
+    if (n > 0) {
+      const int p0 = out[2 * n - 2], pend = p0 + out[2 * n - 1];
+      if ((p0 < nu) == (c0 < nu) && c0 < pend + kGap) {
+        out[2 * n - 1] = std::max(pend, c1) - p0;
+        continue;
+      }
+    }
+    out[2 * n] = c0;
+    out[2 * n + 1] = c1 - c0;
+    ++n;
+  }
+  return n;
+}
+
+int run_width(const int* runs, int n) {
+  int w = 0;
+  for (int a = 0; a < n; ++a) w += runs[2 * a + 1];
+  return w;
+}
+
 // block structure of BA (see Stage); a dense BA gives one group with one run.
-void detect_groups(Stage& s) {
+// consecutive rows share a group (on the union of their column runs) while
+// that costs less than a separate group: len rows on width W cost len W
+// products plus kGroupCost for every group (the call overhead of its block
+// products, which for single rows of a few nonzeros dominates)
+void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_nrun) {
+  // column runs of the nonzeros of every row, short zero gaps filled, no run
+  // across the border of B and A; one pass over the columns (column-major)
+  const int max_run = static_cast<int>(s.run_tmp.size());
+  std::fill(row_nrun.begin(), row_nrun.begin() + s.nx1, 0);
+  for (int j = 0; j < s.nz; ++j) {
+    const double* col = j < s.nu ? &(*s.B)(0, j) : &(*s.A)(0, j - s.nu);
+    for (int r = 0; r < s.nx1; ++r) {
+      if (col[r] == 0.0) continue;
+      int* rr = &row_runs[static_cast<size_t>(r) * max_run];
+      int& n = row_nrun[r];
+      if (n > 0 && (rr[2 * n - 2] < s.nu) == (j < s.nu) && j < rr[2 * n - 2] + rr[2 * n - 1] + kGap) {
+        rr[2 * n - 1] = j + 1 - rr[2 * n - 2];
+      } else {
+        rr[2 * n] = j;
+        rr[2 * n + 1] = 1;
+        ++n;
+      }
+    }
+  }
   s.n_grp = 0;
   int used = 0;
   for (int r = 0; r < s.nx1; ++r) {
-    // column runs of the nonzeros of row r, short zero gaps filled
-    int m = 0, j = 0;
-    while (j < s.nz) {
-      if (s.BA(r, j) == 0.0) {
-        ++j;
-        continue;
-      }
-      int end = j + 1;  // one past the last nonzero of the run
-      for (int q = end; q < s.nz && q < end + kGap; ++q)
-        if (s.BA(r, q) != 0.0) end = q + 1;
-      s.run_row[2 * m] = j;
-      s.run_row[2 * m + 1] = end - j;
-      ++m;
-      j = end;
-    }
-    // extend the last group if the pattern is the same
+    const int m = row_nrun[r];
+    const int* row = &row_runs[static_cast<size_t>(r) * max_run];
+    // join the last group if that is cheaper
     if (s.n_grp > 0) {
-      const int g = s.n_grp - 1;
-      bool same = s.grp_nrun[g] == m;
-      for (int a = 0; same && a < 2 * m; ++a) same = s.run[s.grp_run[g] + a] == s.run_row[a];
-      if (same) {
+      const int g = s.n_grp - 1, len = s.grp_len[g];
+      int* grun = &s.run[s.grp_run[g]];
+      const int mu = run_union(grun, s.grp_nrun[g], row, m, s.nu, s.run_tmp.data());
+      const int wg = run_width(grun, s.grp_nrun[g]);
+      const int wu = run_width(s.run_tmp.data(), mu);
+      if ((len + 1) * wu <= len * wg + run_width(row, m) + kGroupCost) {
         ++s.grp_len[g];
+        s.grp_nrun[g] = mu;
+        for (int a = 0; a < 2 * mu; ++a) grun[a] = s.run_tmp[a];
+        used = s.grp_run[g] + 2 * mu;
         continue;
       }
     }
@@ -410,7 +507,7 @@ void detect_groups(Stage& s) {
     s.grp_len[g] = 1;
     s.grp_run[g] = used;
     s.grp_nrun[g] = m;
-    for (int a = 0; a < 2 * m; ++a) s.run[used + a] = s.run_row[a];
+    for (int a = 0; a < 2 * m; ++a) s.run[used + a] = row[a];
     used += 2 * m;
   }
 }
@@ -430,21 +527,22 @@ void for_blocks(const Stage& s, int ncol, F&& f) {
 // out += BA z
 void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
   for_blocks(s, s.nz, [&](int r0, int len, int c0, int w) {
-    out.segment(r0, len).noalias() += s.BA.block(r0, c0, len, w) * z.segment(c0, w);
+    out.segment(r0, len).noalias() += ba_block(s, r0, len, c0, w) * z.segment(c0, w);
   });
 }
 
 // out.head(ncol) += (BA^T v).head(ncol), ncol = nz or nu
 void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int ncol) {
   for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
-    out.segment(c0, w).noalias() += s.BA.block(r0, c0, len, w).transpose() * v.segment(r0, len);
+    out.segment(c0, w).noalias() += ba_block(s, r0, len, c0, w).transpose() * v.segment(r0, len);
   });
 }
 
 // out += CD^T v (v must vanish on rows without an active side)
 void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out) {
   if (!s.sparse_rows) {
-    out.noalias() += s.CD.transpose() * v;
+    if (s.nu > 0) out.head(s.nu).noalias() += s.D->transpose() * v;
+    out.tail(s.nx).noalias() += s.C->transpose() * v;
     return;
   }
   for (int i = 0; i < s.ng; ++i) {
@@ -497,23 +595,19 @@ OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData&
   n_pairs = 0;
   for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
-    const int nu = s.nu, nx = s.nx;
-    s.H.topLeftCorner(nu, nu) = data.R[k];
-    s.H.bottomLeftCorner(nx, nu) = data.S[k].transpose();
-    s.H.bottomRightCorner(nx, nx) = data.Q[k];
-    // symmetric from the lower triangle
-    s.H.triangularView<Eigen::StrictlyUpper>() = s.H.transpose();
-    s.H.diagonal().array() += o.regularization;
-    s.gz.head(nu) = data.r[k];
-    s.gz.tail(nx) = data.q[k];
+    s.Q = &data.Q[k];
+    s.R = &data.R[k];
+    s.S = &data.S[k];
+    s.q = &data.q[k];
+    s.r = &data.r[k];
+    s.C = &data.C[k];
+    s.D = &data.D[k];
+    s.reg = o.regularization;
     if (k < n_stages) {
-      s.BA.leftCols(nu) = data.B[k];
-      s.BA.rightCols(nx) = data.A[k];
-      s.bk = data.b[k];
+      s.A = &data.A[k];
+      s.B = &data.B[k];
+      s.b = &data.b[k];
     }
-    s.CD.leftCols(nu) = data.D[k];
-    s.CD.rightCols(nx) = data.C[k];
-    long dense_cost = 0;
     for (int i = 0; i < s.ng; ++i) {
       const double lo = data.lg[k][i], up = data.ug[k][i];
       if (std::isnan(lo) || std::isnan(up)) return OcpQpStatus::nan_detected;
@@ -536,20 +630,24 @@ OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData&
       s.Zl[i] = hard ? 0.0 : pen[2];
       s.Zu[i] = hard ? 0.0 : pen[3];
       n_pairs += s.ml[i] + s.mu[i] + s.msl[i] + s.msu[i];
-      // sparsity pattern of the row
-      int n = 0;
-      if (s.ml[i] + s.mu[i] > 0)
-        for (int j = 0; j < s.nz; ++j)
-          if (s.CD(i, j) != 0.0) {
-            s.idx[static_cast<size_t>(i) * s.nz + n] = j;
-            s.val[static_cast<size_t>(i) * s.nz + n++] = s.CD(i, j);
-          }
-      s.nnz[i] = n;
-      dense_cost += static_cast<long>(n) * n;
+      s.nnz[i] = 0;
     }
+    // sparsity pattern of the rows with an active side, column by column
+    // (the blocks are column-major): each row's nonzeros in column order
+    for (int j = 0; j < s.nz && s.ng > 0; ++j) {
+      const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
+      for (int i = 0; i < s.ng; ++i)
+        if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
+          const size_t at = static_cast<size_t>(i) * s.nz + s.nnz[i]++;
+          s.idx[at] = j;
+          s.val[at] = col[i];
+        }
+    }
+    long dense_cost = 0;
+    for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
     // row-wise accumulation pays off when the rows are sparse
     s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
-    if (k < n_stages) detect_groups(s);
+    if (k < n_stages) detect_groups(s, row_runs, row_nrun);
     // rows dense enough for one product (a third of the columns or more)
     s.n_dense = 0;
     for (int i = 0; i < s.ng; ++i)
@@ -558,102 +656,120 @@ OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData&
   return OcpQpStatus::success;
 }
 
-void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0) {
+void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, double v0) {
   const int n_stages = N();
   const bool warm = mode != Start::cold;
-  sol.x[0] = x0;
-  for (int k = 0; k <= n_stages; ++k) {
-    Stage& s = st[k];
-    if (!warm) {
-      if (k > 0) sol.x[k].setZero();
-      sol.u[k].setZero();
-      if (k < n_stages) sol.pi[k].setZero();
+  Stage& s = st[k];
+  if (!warm) {
+    if (k > 0) sol.x[k].setZero();
+    sol.u[k].setZero();
+    if (k < n_stages) sol.pi[k].setZero();
+  }
+  s.z.head(s.nu) = sol.u[k];
+  s.z.tail(s.nx) = sol.x[k];
+  cd_mul(s, s.z, s.g);
+  for (int i = 0; i < s.ng; ++i) {
+    double& sl = sol.sl[k][i];
+    double& su = sol.su[k][i];
+    double& ll = sol.lam_lg[k][i];
+    double& lu = sol.lam_ug[k][i];
+    if (warm) {
+      sl = s.msl[i] > 0 ? std::max(sl, v0) : 0.0;
+      su = s.msu[i] > 0 ? std::max(su, v0) : 0.0;
+      ll = s.ml[i] > 0 ? std::max(ll, v0) : 0.0;
+      lu = s.mu[i] > 0 ? std::max(lu, v0) : 0.0;
+    } else {
+      sl = s.msl[i] * v0;
+      su = s.msu[i] * v0;
+      ll = s.ml[i] * v0;
+      lu = s.mu[i] * v0;
     }
-    s.z.head(s.nu) = sol.u[k];
-    s.z.tail(s.nx) = sol.x[k];
-    cd_mul(s, s.z, s.g);
-    for (int i = 0; i < s.ng; ++i) {
-      double& sl = sol.sl[k][i];
-      double& su = sol.su[k][i];
-      double& ll = sol.lam_lg[k][i];
-      double& lu = sol.lam_ug[k][i];
-      if (warm) {
-        sl = s.msl[i] > 0 ? std::max(sl, v0) : 0.0;
-        su = s.msu[i] > 0 ? std::max(su, v0) : 0.0;
-        ll = s.ml[i] > 0 ? std::max(ll, v0) : 0.0;
-        lu = s.mu[i] > 0 ? std::max(lu, v0) : 0.0;
-      } else {
-        sl = s.msl[i] * v0;
-        su = s.msu[i] * v0;
-        ll = s.ml[i] * v0;
-        lu = s.mu[i] * v0;
-      }
-      double& tl = sol.tl[k][i];
-      double& tu = sol.tu[k][i];
-      double& nl = sol.lam_sl[k][i];
-      double& nu = sol.lam_su[k][i];
-      if (mode == Start::carry) {
-        // consistent with the primal start, but no slack falls below a
-        // tenth of its previous value (the rest of the change of the rows
-        // stays a residual for the Newton step): an active set that changes
-        // keeps the iterate away from the boundary
-        constexpr double kKeep = 0.1;
-        tl = s.ml[i] > 0 ? std::max({s.g[i] - s.lgm[i] + sl, kKeep * tl, v0}) : 1.0;
-        tu = s.mu[i] > 0 ? std::max({s.ugm[i] + su - s.g[i], kKeep * tu, v0}) : 1.0;
-        nl = s.msl[i] > 0 ? std::max({s.zl[i] + s.Zl[i] * sl - ll, kKeep * nl, v0}) : 0.0;
-        nu = s.msu[i] > 0 ? std::max({s.zu[i] + s.Zu[i] * su - lu, kKeep * nu, v0}) : 0.0;
-      } else {
-        // consistent with the primal start where that is interior
-        tl = s.ml[i] > 0 ? std::max(s.g[i] - s.lgm[i] + sl, v0) : 1.0;
-        tu = s.mu[i] > 0 ? std::max(s.ugm[i] + su - s.g[i], v0) : 1.0;
-        nl = s.msl[i] > 0 ? std::max(s.zl[i] + s.Zl[i] * sl - ll, v0) : 0.0;
-        nu = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
-      }
+    double& tl = sol.tl[k][i];
+    double& tu = sol.tu[k][i];
+    double& nl = sol.lam_sl[k][i];
+    double& nu = sol.lam_su[k][i];
+    if (mode == Start::carry) {
+      // consistent with the primal start, but no slack falls below a
+      // tenth of its previous value (the rest of the change of the rows
+      // stays a residual for the Newton step): an active set that changes
+      // keeps the iterate away from the boundary
+      constexpr double kKeep = 0.1;
+      tl = s.ml[i] > 0 ? std::max({s.g[i] - s.lgm[i] + sl, kKeep * tl, v0}) : 1.0;
+      tu = s.mu[i] > 0 ? std::max({s.ugm[i] + su - s.g[i], kKeep * tu, v0}) : 1.0;
+      nl = s.msl[i] > 0 ? std::max({s.zl[i] + s.Zl[i] * sl - ll, kKeep * nl, v0}) : 0.0;
+      nu = s.msu[i] > 0 ? std::max({s.zu[i] + s.Zu[i] * su - lu, kKeep * nu, v0}) : 0.0;
+    } else {
+      // consistent with the primal start where that is interior
+      tl = s.ml[i] > 0 ? std::max(s.g[i] - s.lgm[i] + sl, v0) : 1.0;
+      tu = s.mu[i] > 0 ? std::max(s.ugm[i] + su - s.g[i], v0) : 1.0;
+      nl = s.msl[i] > 0 ? std::max(s.zl[i] + s.Zl[i] * sl - ll, v0) : 0.0;
+      nu = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
     }
   }
 }
 
-double OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol, OcpQpStats& stats) {
+void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0) {
+  sol.x[0] = x0;
+  for (int k = 0; k <= N(); ++k) start_stage(k, sol, mode, v0);
+}
+
+bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol) {
   const int n_stages = N();
+  Stage& s = st[k];
+  s.z.head(s.nu) = sol.u[k];
+  s.z.tail(s.nx) = sol.x[k];
+  cd_mul(s, s.z, s.g);
+  s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
+  hess_mul(s, s.z, s.rz);
+  cdt_add(s, s.dlam, s.rz);
+  s.res_e = 0;
+  if (k < n_stages) {
+    bat_add(s, sol.pi[k], s.rz, s.nz);
+    s.rb.setZero();
+    ba_mul_add(s, s.z, s.rb);
+    s.rb += *s.b - sol.x[k + 1];
+    s.res_e = inf_norm(s.rb);
+  }
+  if (k > 0) {
+    s.rz.tail(s.nx) -= sol.pi[k - 1];
+    s.res_s = inf_norm(s.rz);
+  } else {
+    s.res_s = inf_norm(s.rz.head(s.nu));
+  }
+  const auto& sl = sol.sl[k];
+  const auto& su = sol.su[k];
+  const auto& ll = sol.lam_lg[k];
+  const auto& lu = sol.lam_ug[k];
+  s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - sol.tl[k]);
+  s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - sol.tu[k]);
+  s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - sol.lam_sl[k]);
+  s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - sol.lam_su[k]);
+  s.res_s = std::max({s.res_s, inf_norm(s.rsl), inf_norm(s.rsu)});
+  s.res_i = std::max(inf_norm(s.rtl), inf_norm(s.rtu));
+  s.comp = s.ml.dot(ll.cwiseProduct(sol.tl[k])) + s.mu.dot(lu.cwiseProduct(sol.tu[k])) +
+           s.msl.dot(sol.lam_sl[k].cwiseProduct(sl)) + s.msu.dot(sol.lam_su[k].cwiseProduct(su));
+  s.viol = 0;
+  for (int i = 0; i < s.ng; ++i) {
+    if (s.ml[i] > 0) s.viol = std::max(s.viol, s.lgm[i] - s.g[i]);
+    if (s.mu[i] > 0) s.viol = std::max(s.viol, s.g[i] - s.ugm[i]);
+  }
+  return std::isfinite(s.res_s + s.res_e + s.res_i + s.comp);
+}
+
+bool OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol) {
+  bool ok = true;
+  for (int k = 0; k <= N(); ++k) ok = residual_stage(k, sol) && ok;
+  return ok;
+}
+
+double OcpQpSolver::Workspace::residual_stats(OcpQpStats& stats) const {
   double rs = 0, re = 0, ri = 0, viol = 0, comp = 0;
-  for (int k = 0; k <= n_stages; ++k) {
-    Stage& s = st[k];
-    s.z.head(s.nu) = sol.u[k];
-    s.z.tail(s.nx) = sol.x[k];
-    cd_mul(s, s.z, s.g);
-    s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
-    s.rz.noalias() = s.H * s.z;
-    s.rz += s.gz;
-    cdt_add(s, s.dlam, s.rz);
-    if (k < n_stages) {
-      bat_add(s, sol.pi[k], s.rz, s.nz);
-      s.rb.setZero();
-      ba_mul_add(s, s.z, s.rb);
-      s.rb += s.bk - sol.x[k + 1];
-      re = std::max(re, inf_norm(s.rb));
-    }
-    if (k > 0) {
-      s.rz.tail(s.nx) -= sol.pi[k - 1];
-      rs = std::max(rs, inf_norm(s.rz));
-    } else {
-      rs = std::max(rs, inf_norm(s.rz.head(s.nu)));
-    }
-    const auto& sl = sol.sl[k];
-    const auto& su = sol.su[k];
-    const auto& ll = sol.lam_lg[k];
-    const auto& lu = sol.lam_ug[k];
-    s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - sol.tl[k]);
-    s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - sol.tu[k]);
-    s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - sol.lam_sl[k]);
-    s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - sol.lam_su[k]);
-    rs = std::max({rs, inf_norm(s.rsl), inf_norm(s.rsu)});
-    ri = std::max({ri, inf_norm(s.rtl), inf_norm(s.rtu)});
-    comp += s.ml.dot(ll.cwiseProduct(sol.tl[k])) + s.mu.dot(lu.cwiseProduct(sol.tu[k])) +
-            s.msl.dot(sol.lam_sl[k].cwiseProduct(sl)) + s.msu.dot(sol.lam_su[k].cwiseProduct(su));
-    for (int i = 0; i < s.ng; ++i) {
-      if (s.ml[i] > 0) viol = std::max(viol, s.lgm[i] - s.g[i]);
-      if (s.mu[i] > 0) viol = std::max(viol, s.g[i] - s.ugm[i]);
-    }
+  for (const Stage& s : st) {
+    rs = std::max(rs, s.res_s);
+    re = std::max(re, s.res_e);
+    ri = std::max(ri, s.res_i);
+    viol = std::max(viol, s.viol);
+    comp += s.comp;
   }
   const double mu = n_pairs > 0 ? comp / n_pairs : 0.0;
   stats.res_stationarity = rs;
@@ -664,178 +780,196 @@ double OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol, OcpQpStats& s
   return mu;
 }
 
-bool OcpQpSolver::Workspace::factor(const OcpQpSolution& sol, bool x0_gain) {
+bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool x0_gain) {
   const int n_stages = N();
-  for (int k = n_stages; k >= 0; --k) {
-    Stage& s = st[k];
-    const auto& sl = sol.sl[k];
-    const auto& su = sol.su[k];
-    for (int i = 0; i < s.ng; ++i) {
-      double w = 0;
-      if (s.ml[i] > 0) {
-        s.Wl[i] = sol.lam_lg[k][i] / sol.tl[k][i];
-        if (s.msl[i] > 0) {
-          s.Vl[i] = s.Zl[i] + s.Wl[i] + sol.lam_sl[k][i] / sl[i];
-          w += s.Wl[i] * (s.Zl[i] + sol.lam_sl[k][i] / sl[i]) / s.Vl[i];
-        } else {
-          w += s.Wl[i];
-        }
-      }
-      if (s.mu[i] > 0) {
-        s.Wu[i] = sol.lam_ug[k][i] / sol.tu[k][i];
-        if (s.msu[i] > 0) {
-          s.Vu[i] = s.Zu[i] + s.Wu[i] + sol.lam_su[k][i] / su[i];
-          w += s.Wu[i] * (s.Zu[i] + sol.lam_su[k][i] / su[i]) / s.Vu[i];
-        } else {
-          w += s.Wu[i];
-        }
-      }
-      s.Wt[i] = w;
-    }
-    // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
-    // one, the dense ones by one product
-    s.M.triangularView<Eigen::Lower>() = s.H;
-    for (int i = 0; i < s.ng; ++i) {
-      const int n = s.nnz[i];
-      if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
-      const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-      const double* v = &s.val[static_cast<size_t>(i) * s.nz];
-      for (int a = 0; a < n; ++a) {
-        const double wa = s.Wt[i] * v[a];
-        for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
+  Stage& s = st[k];
+  const auto& sl = sol.sl[k];
+  const auto& su = sol.su[k];
+  for (int i = 0; i < s.ng; ++i) {
+    double w = 0;
+    if (s.ml[i] > 0) {
+      s.Wl[i] = sol.lam_lg[k][i] / sol.tl[k][i];
+      if (s.msl[i] > 0) {
+        s.Vl[i] = s.Zl[i] + s.Wl[i] + sol.lam_sl[k][i] / sl[i];
+        w += s.Wl[i] * (s.Zl[i] + sol.lam_sl[k][i] / sl[i]) / s.Vl[i];
+      } else {
+        w += s.Wl[i];
       }
     }
-    if (s.n_dense > 0) {
-      auto wcd = s.WCD.topRows(s.n_dense);
-      for (int j = 0; j < s.n_dense; ++j) {
-        const int i = s.dense_rows[j];
-        wcd.row(j) = std::sqrt(s.Wt[i]) * s.CD.row(i);
-      }
-      lower_add(s.M, wcd.transpose(), wcd);
-    }
-    if (k == n_stages) {
-      s.P = s.M;
-      symmetrize(s.P);
-      continue;
-    }
-    const Stage& n1 = st[k + 1];
-    const int nu = s.nu, nx = s.nx;
-    // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, block by block
-    // (at k = 0 only the input columns unless the x_0 gain is wanted; the
-    // gain needs only the input columns of M, x rows included)
-    const bool with_x = k > 0 || x0_gain;
-    const int ncol = with_x ? s.nz : nu;
-    const int mcol = k > 0 ? s.nz : nu;
-    s.PBA.leftCols(ncol).setZero();
-    for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
-      gemm_add(s.PBA.middleCols(c0, w), n1.P.middleCols(r0, len), s.BA.block(r0, c0, len, w));
-    });
-    for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
-      // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
-      // square part on the diagonal by its lower triangle
-      lower_add(s.M.block(c0, c0, w, w), s.PBA.block(r0, c0, len, w).transpose(),
-                s.BA.block(r0, c0, len, w));
-      const int below = ncol - c0 - w;
-      if (below > 0)
-        gemm_add(s.M.block(c0 + w, c0, below, w), s.PBA.block(r0, c0 + w, len, below).transpose(),
-                 s.BA.block(r0, c0, len, w));
-    });
-    s.llt.compute(s.M.topLeftCorner(nu, nu));
-    if (s.llt.info() != Eigen::Success) return false;
-    if (with_x) {
-      s.Yt = s.M.bottomLeftCorner(nx, nu);
-      for (Eigen::Index i = 0; i < nx; i += kBlk) {
-        auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
-        s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
+    if (s.mu[i] > 0) {
+      s.Wu[i] = sol.lam_ug[k][i] / sol.tu[k][i];
+      if (s.msu[i] > 0) {
+        s.Vu[i] = s.Zu[i] + s.Wu[i] + sol.lam_su[k][i] / su[i];
+        w += s.Wu[i] * (s.Zu[i] + sol.lam_su[k][i] / su[i]) / s.Vu[i];
+      } else {
+        w += s.Wu[i];
       }
     }
-    if (k > 0) {
-      s.P = s.M.bottomRightCorner(nx, nx);
-      lower_add(s.P, s.Yt, s.Yt.transpose(), true);
-      symmetrize(s.P);
+    s.Wt[i] = w;
+  }
+  // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
+  // one, the dense ones by one product
+  s.M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
+  s.M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
+  s.M.bottomRightCorner(s.nx, s.nx).triangularView<Eigen::Lower>() = *s.Q;
+  s.M.diagonal().array() += s.reg;
+  for (int i = 0; i < s.ng; ++i) {
+    const int n = s.nnz[i];
+    if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
+    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+    const double* v = &s.val[static_cast<size_t>(i) * s.nz];
+    for (int a = 0; a < n; ++a) {
+      const double wa = s.Wt[i] * v[a];
+      for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
     }
+  }
+  if (s.n_dense > 0) {
+    auto wcd = s.WCD.topRows(s.n_dense);
+    for (int j = 0; j < s.n_dense; ++j) {
+      const int i = s.dense_rows[j];
+      const double sw = std::sqrt(s.Wt[i]);
+      wcd.row(j).head(s.nu) = sw * s.D->row(i);
+      wcd.row(j).tail(s.nx) = sw * s.C->row(i);
+    }
+    lower_add(s.M, wcd.transpose(), wcd);
+  }
+  if (k == n_stages) {
+    s.P = s.M;
+    symmetrize(s.P);
+    return true;
+  }
+  const Stage& n1 = st[k + 1];
+  const int nu = s.nu, nx = s.nx;
+  // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, block by block
+  // (at k = 0 only the input columns unless the x_0 gain is wanted; the
+  // gain needs only the input columns of M, x rows included)
+  const bool with_x = k > 0 || x0_gain;
+  const int ncol = with_x ? s.nz : nu;
+  const int mcol = k > 0 ? s.nz : nu;
+  s.PBA.leftCols(ncol).setZero();
+  for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
+    gemm_add(s.PBA.middleCols(c0, w), n1.P.middleCols(r0, len), ba_block(s, r0, len, c0, w));
+  });
+  for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
+    // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
+    // square part on the diagonal by its lower triangle
+    lower_add(s.M.block(c0, c0, w, w), s.PBA.block(r0, c0, len, w).transpose(),
+              ba_block(s, r0, len, c0, w));
+    const int below = ncol - c0 - w;
+    if (below > 0)
+      gemm_add(s.M.block(c0 + w, c0, below, w), s.PBA.block(r0, c0 + w, len, below).transpose(),
+               ba_block(s, r0, len, c0, w));
+  });
+  s.llt.compute(s.M.topLeftCorner(nu, nu));
+  if (s.llt.info() != Eigen::Success) return false;
+  if (with_x) {
+    s.Yt = s.M.bottomLeftCorner(nx, nu);
+    for (Eigen::Index i = 0; i < nx; i += kBlk) {
+      auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
+      s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
+    }
+  }
+  if (k > 0) {
+    s.P = s.M.bottomRightCorner(nx, nx);
+    lower_add(s.P, s.Yt, s.Yt.transpose(), true);
+    symmetrize(s.P);
   }
   return true;
 }
 
-void OcpQpSolver::Workspace::complementarity_rhs(const OcpQpSolution& sol, double smu) {
-  for (int k = 0; k <= N(); ++k) {
-    Stage& s = st[k];
-    s.rcl = (s.ml.array() * (sol.lam_lg[k].array() * sol.tl[k].array() - smu)).matrix();
-    s.rcu = (s.mu.array() * (sol.lam_ug[k].array() * sol.tu[k].array() - smu)).matrix();
-    s.rcsl = (s.msl.array() * (sol.lam_sl[k].array() * sol.sl[k].array() - smu)).matrix();
-    s.rcsu = (s.msu.array() * (sol.lam_su[k].array() * sol.su[k].array() - smu)).matrix();
-  }
+void OcpQpSolver::Workspace::complementarity_stage(int k, const OcpQpSolution& sol, double smu) {
+  Stage& s = st[k];
+  s.rcl = (s.ml.array() * (sol.lam_lg[k].array() * sol.tl[k].array() - smu)).matrix();
+  s.rcu = (s.mu.array() * (sol.lam_ug[k].array() * sol.tu[k].array() - smu)).matrix();
+  s.rcsl = (s.msl.array() * (sol.lam_sl[k].array() * sol.sl[k].array() - smu)).matrix();
+  s.rcsu = (s.msu.array() * (sol.lam_su[k].array() * sol.su[k].array() - smu)).matrix();
 }
 
-void OcpQpSolver::Workspace::corrector_rhs(double smu) {
-  for (int k = 0; k <= N(); ++k) {
-    Stage& s = st[k];
-    s.rcl.array() += s.ml.array() * (s.dlaml.array() * s.dtl.array() - smu);
-    s.rcu.array() += s.mu.array() * (s.dlamu.array() * s.dtu.array() - smu);
-    s.rcsl.array() += s.msl.array() * (s.dnl.array() * s.dsl.array() - smu);
-    s.rcsu.array() += s.msu.array() * (s.dnu.array() * s.dsu.array() - smu);
-  }
+void OcpQpSolver::Workspace::corrector_stage(int k, double smu) {
+  Stage& s = st[k];
+  s.rcl.array() += s.ml.array() * (s.dlaml.array() * s.dtl.array() - smu);
+  s.rcu.array() += s.mu.array() * (s.dlamu.array() * s.dtu.array() - smu);
+  s.rcsl.array() += s.msl.array() * (s.dnl.array() * s.dsl.array() - smu);
+  s.rcsu.array() += s.msu.array() * (s.dnu.array() * s.dsu.array() - smu);
 }
 
-void OcpQpSolver::Workspace::backward(const OcpQpSolution& sol) {
-  const int n_stages = N();
+void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol) {
+  Stage& s = st[k];
   // eliminated rows -> newton gradient
-  for (int k = 0; k <= n_stages; ++k) {
-    Stage& s = st[k];
-    const auto& sl = sol.sl[k];
-    const auto& su = sol.su[k];
-    for (int i = 0; i < s.ng; ++i) {
-      double bl = 0, bu = 0;
-      if (s.ml[i] > 0) {
-        const double a = s.rcl[i] / sol.tl[k][i] + s.Wl[i] * s.rtl[i];
-        if (s.msl[i] > 0) {
-          s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
-          bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
-        } else {
-          bl = a;
-        }
+  const auto& sl = sol.sl[k];
+  const auto& su = sol.su[k];
+  for (int i = 0; i < s.ng; ++i) {
+    double bl = 0, bu = 0;
+    if (s.ml[i] > 0) {
+      const double a = s.rcl[i] / sol.tl[k][i] + s.Wl[i] * s.rtl[i];
+      if (s.msl[i] > 0) {
+        s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
+        bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
+      } else {
+        bl = a;
       }
-      if (s.mu[i] > 0) {
-        const double a = s.rcu[i] / sol.tu[k][i] + s.Wu[i] * s.rtu[i];
-        if (s.msu[i] > 0) {
-          s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
-          bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
-        } else {
-          bu = a;
-        }
-      }
-      s.bl[i] = bl;
-      s.bu[i] = bu;
-      s.e[i] = bl - bu;
     }
-    s.gn = s.rz;
-    cdt_add(s, s.e, s.gn);
+    if (s.mu[i] > 0) {
+      const double a = s.rcu[i] / sol.tu[k][i] + s.Wu[i] * s.rtu[i];
+      if (s.msu[i] > 0) {
+        s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
+        bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
+      } else {
+        bu = a;
+      }
+    }
+    s.bl[i] = bl;
+    s.bu[i] = bu;
+    s.e[i] = bl - bu;
   }
-  // backward pass on the vectors
-  st[n_stages].p = st[n_stages].gn;
-  for (int k = n_stages - 1; k >= 0; --k) {
-    Stage& s = st[k];
-    const Stage& n1 = st[k + 1];
-    s.pb = n1.p;
-    s.pb.noalias() += n1.P.selfadjointView<Eigen::Lower>() * s.rb;
-    s.h = s.gn;
-    bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
-    s.l = s.h.head(s.nu);
-    s.llt.matrixL().solveInPlace(s.l);
-    if (k > 0) {
-      s.p = s.h.tail(s.nx);
-      s.p.noalias() -= s.Yt * s.l;
-    }
+  s.gn = s.rz;
+  cdt_add(s, s.e, s.gn);
+  // backward sweep on the vectors
+  if (k == N()) {
+    s.p = s.gn;
+    return;
+  }
+  const Stage& n1 = st[k + 1];
+  s.pb = n1.p;
+  s.pb.noalias() += n1.P.selfadjointView<Eigen::Lower>() * s.rb;
+  s.h = s.gn;
+  bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
+  s.l = s.h.head(s.nu);
+  s.llt.matrixL().solveInPlace(s.l);
+  if (k > 0) {
+    s.p = s.h.tail(s.nx);
+    s.p.noalias() -= s.Yt * s.l;
   }
 }
 
-void OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0) {
+OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_gain, bool carry,
+                                                    double lift) {
+  for (int k = N(); k >= 0; --k) {
+    if (carry) {
+      start_stage(k, sol, Start::carry, lift);
+      if (!residual_stage(k, sol)) return OcpQpStatus::nan_detected;
+    }
+    if (!factor_stage(k, sol, x0_gain)) return OcpQpStatus::factorization_failed;
+    complementarity_stage(k, sol, 0.0);
+    backward_stage(k, sol);
+  }
+  return OcpQpStatus::success;
+}
+
+void OcpQpSolver::Workspace::corrector_backward(const OcpQpSolution& sol, double smu) {
+  for (int k = N(); k >= 0; --k) {
+    corrector_stage(k, smu);
+    backward_stage(k, sol);
+  }
+}
+
+double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0) {
   const int n_stages = N();
   if (dx0)
     st[0].dz.tail(st[0].nx) = *dx0;
   else
     st[0].dz.tail(st[0].nx).setZero();
+  double a = 1.0;
   for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
     if (k < n_stages) {
@@ -876,13 +1010,7 @@ void OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* d
         s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / sol.tu[k][i];
       }
     }
-  }
-}
-
-double OcpQpSolver::Workspace::step_bound(const OcpQpSolution& sol) const {
-  double a = 1.0;
-  for (int k = 0; k <= N(); ++k) {
-    const Stage& s = st[k];
+    // the step to the boundary
     a = max_step(sol.tl[k], s.dtl, s.ml, a);
     a = max_step(sol.tu[k], s.dtu, s.mu, a);
     a = max_step(sol.lam_lg[k], s.dlaml, s.ml, a);
@@ -958,9 +1086,10 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
 
   OcpQpStatus status = OcpQpStatus::max_iterations;
   for (int it = 0;; ++it) {
-    const double mu = w.residuals(sol, stats_);
+    const bool finite_res = w.residuals(sol);
+    const double mu = w.residual_stats(stats_);
     stats_.iterations = it;
-    if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu)) {
+    if (!finite_res) {
       status = OcpQpStatus::nan_detected;
       break;
     }
@@ -973,27 +1102,24 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       status = OcpQpStatus::max_iterations;
       break;
     }
-    if (!w.factor(sol, false)) {
-      status = OcpQpStatus::factorization_failed;
+    // predictor (affine scaling)
+    if (const OcpQpStatus s = w.newton_backward(sol, false, false, 0.0); s != OcpQpStatus::success) {
+      status = s;
       break;
     }
-    // predictor (affine scaling)
-    w.complementarity_rhs(sol, 0.0);
-    w.backward(sol);
-    w.forward(sol, nullptr);
+    double bound = w.forward(sol, nullptr);
     if (w.n_pairs > 0) {
       // centring parameter from the affine step, then the corrector
-      const double mu_aff = w.complementarity_after(sol, w.step_bound(sol));
+      const double mu_aff = w.complementarity_after(sol, bound);
       const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
       // floor at a tenth of the tolerance: driving mu far below it blows up the
       // barrier weights (1e17) and breaks the Riccati factorisation
       const double smu = std::max(ratio * ratio * ratio * mu, 0.1 * o.tol_complementarity);
-      w.corrector_rhs(smu);
-      w.backward(sol);
-      w.forward(sol, nullptr);
+      w.corrector_backward(sol, smu);
+      bound = w.forward(sol, nullptr);
     }
     double alpha = 1.0;
-    if (w.n_pairs > 0) alpha = std::min(1.0, o.tau * w.step_bound(sol));
+    if (w.n_pairs > 0) alpha = std::min(1.0, o.tau * bound);
     if (!std::isfinite(alpha)) {
       status = OcpQpStatus::nan_detected;
       break;
@@ -1020,27 +1146,21 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::prepare_time_s, t_start, s); };
 
   if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
-  w.start(data.x0, sol, Workspace::Start::carry, o.rt_lift);
-  const double mu = w.residuals(sol, stats_);
-  if (!std::isfinite(stats_.res_stationarity + stats_.res_equality + stats_.res_inequality + mu))
-    return finish(OcpQpStatus::nan_detected);
-  if (!w.factor(sol, true)) return finish(OcpQpStatus::factorization_failed);
+  // start point, residuals, factorisation and the predictor's backward
+  // sweep in one pass
+  sol.x[0] = data.x0;
+  if (const OcpQpStatus s = w.newton_backward(sol, true, true, o.rt_lift); s != OcpQpStatus::success)
+    return finish(s);
+  const double mu = w.residual_stats(stats_);
   // Mehrotra's predictor-corrector with the predicted x_0 (dx_0 = 0): the
   // affine step sets the centring and the second-order term; vector sweeps
   // only, the factorisation is shared
-  w.complementarity_rhs(sol, 0.0);
   if (w.n_pairs > 0) {
-    w.backward(sol);
-    w.forward(sol, nullptr);
-    const double mu_aff = w.complementarity_after(sol, w.step_bound(sol));
+    const double mu_aff = w.complementarity_after(sol, w.forward(sol, nullptr));
     const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
-    w.corrector_rhs(std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
-  }
-  w.backward(sol);
-  // the step length this would give if x_0 stays at data.x0
-  if (w.n_pairs > 0) {
-    w.forward(sol, nullptr);
-    stats_.step_length = std::min(1.0, o.tau * w.step_bound(sol));
+    w.corrector_backward(sol, std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
+    // the step length this would give if x_0 stays at data.x0
+    stats_.step_length = std::min(1.0, o.tau * w.forward(sol, nullptr));
   }
   w.prepared = true;
   return finish(OcpQpStatus::success);
@@ -1055,8 +1175,8 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   if (!x0.allFinite()) return finish(OcpQpStatus::nan_detected);
   // forward sweep from the step of x_0 (prepared start point -> measurement)
   w.dx0 = x0 - sol.x[0];
-  w.forward(sol, &w.dx0);
-  const double alpha = w.n_pairs > 0 ? std::min(1.0, options_.tau * w.step_bound(sol)) : 1.0;
+  const double bound = w.forward(sol, &w.dx0);
+  const double alpha = w.n_pairs > 0 ? std::min(1.0, options_.tau * bound) : 1.0;
   stats_.iterations = 1;
   stats_.step_length = alpha;
   if (!std::isfinite(alpha)) return finish(OcpQpStatus::nan_detected);
@@ -1067,8 +1187,7 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   s.z.head(s.nu) = sol.u[0];
   s.z.tail(s.nx) = sol.x[0];
   s.dlam = sol.lam_ug[0] - sol.lam_lg[0];
-  s.rz.noalias() = s.H * s.z;
-  s.rz += s.gz;
+  hess_mul(s, s.z, s.rz);
   cdt_add(s, s.dlam, s.rz);
   if (w.N() > 0) bat_add(s, sol.pi[0], s.rz, s.nz);
   sol.lam_x0 = s.rz.tail(s.nx);

@@ -33,16 +33,20 @@
 // reuses the factorisation of the predictor.
 // structure: exact zeros are detected at every solve (cheap scan) and exploited:
 // constraint rows of [D C] with few nonzeros are handled row by row (the
-// dense ones by one product), and [B A] is cut into groups of rows with the
-// same nonzero column runs (e.g. cable rows that depend only on their own
-// cable), which cut the Riccati products into sub-block products. callers
-// should write exact zeros (setZero on the block) where the structure is zero.
+// dense ones by one product), and [B A] is cut into groups of consecutive
+// rows on the union of their nonzero column runs (e.g. the rows of a cable,
+// which depend only on that cable), which cut the Riccati products into
+// sub-block products; rows join a group while that is cheaper than a block
+// product of their own. callers should write exact zeros (setZero on the
+// block) where the structure is zero.
 //
 // real-time mode: prepare() and feedback() split one interior-point Newton
 // step around the arrival of x0 (see below).
 //
 // memory: OcpQpData, OcpQpSolution and OcpQpSolver allocate everything in their
-// constructors from the dims. solve() allocates nothing, never throws and
+// constructors from the dims. the solver reads the matrices and vectors of the
+// data in place (no copy): they must stay alive and unchanged during solve()
+// and from prepare() to its feedback(). solve() allocates nothing, never throws and
 // reports through OcpQpStatus / OcpQpStats. callers write the data in place,
 // e.g. data.A[k].noalias() = ..., data.Q[k].setZero(); they must not resize a
 // block (solve() returns invalid_input if a block has the wrong size).
@@ -210,7 +214,8 @@ class OcpQpSolver {
   //     Mehrotra's predictor-corrector right-hand side from the affine step
   //     at x_0 = data.x0, the backward sweep.
   //   feedback(x0, sol): the forward sweep from x_0 = x0 (vector operations
-  //     only), the step to the boundary (fraction tau), sol updated.
+  //     only; it reads the data passed to prepare(), which must not have
+  //     changed), the step to the boundary (fraction tau), sol updated.
   // stats(): residuals of the start point; step_length is the fraction of the
   // Newton step that keeps every interior-point variable interior (fraction
   // tau of the way to the boundary at most): after prepare() predicted for
