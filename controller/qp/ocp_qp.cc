@@ -254,12 +254,9 @@ struct Stage {
   VectorXd Wt;                 // combined weight on g
   VectorXd bl, bu, cl, cu, e;  // rhs terms of the eliminated rows
   VectorXd rcl, rcu, rcsl, rcsu;  // complementarity rhs
-  MatrixXd WCD;                // sqrt(Wt) CD (dense accumulation)
-  MatrixXd M;                  // nz x nz, lower: stage hessian of the Riccati
   Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
   MatrixXd P;                  // nx x nx, cost-to-go hessian (full)
-  MatrixXd PBA;                // nx1 x nz, P_{k+1} BA
   VectorXd p;                  // nx, cost-to-go gradient
   VectorXd h, l, pb;           // nz, nu, nx1
   VectorXd gn;                 // newton gradient, nz
@@ -289,12 +286,9 @@ struct Stage {
     z.setZero(nz);
     rz.setZero(nz);
     rb.setZero(nx1);
-    WCD.setZero(ng, nz);
-    M.setZero(nz, nz);
     llt = Eigen::LLT<MatrixXd>(nu);
     Yt.setZero(nx, nu);
     P.setZero(nx, nx);
-    PBA.setZero(nx1, nz);
     p.setZero(nx);
     h.setZero(nz);
     l.setZero(nu);
@@ -317,6 +311,11 @@ struct OcpQpSolver::Workspace {
   bool prepared = false;  // real-time mode: prepare() done, feedback() pending
   VectorXd dx0;           // real-time mode: step of x_0 to the measurement
   std::vector<int> row_runs, row_nrun;  // column runs of the rows of a [B A] (scratch of load)
+  // scratch of factor_stage(), one stage at a time (largest stage sizes): the
+  // stage hessian M (nz x nz, lower), P_{k+1} [B A] (nx1 x nz) and sqrt(Wt)
+  // [D C] of the dense rows. shared by the stages: the per-stage storage is
+  // smaller and these stay in cache from stage to stage
+  MatrixXd M, PBA, WCD;
 
   int N() const { return static_cast<int>(st.size()) - 1; }
   // stacks the data, masks and sparsity; success, nan_detected or invalid_input
@@ -366,15 +365,21 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   const int N = dims_.N;
   ws_->st.resize(N + 1);
   ws_->dx0.setZero(dims_.nx[0]);
-  size_t runs = 0, rows = 0;
+  size_t runs = 0;
+  int nz = 0, nx1 = 0, ng = 0;
   for (int k = 0; k <= N; ++k) {
     Stage& s = ws_->st[k];
     s.allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
     runs = std::max(runs, s.run_tmp.size() * s.nx1);
-    rows = std::max(rows, static_cast<size_t>(s.nx1));
+    nz = std::max(nz, s.nz);
+    nx1 = std::max(nx1, s.nx1);
+    ng = std::max(ng, s.ng);
   }
   ws_->row_runs.assign(runs, 0);
-  ws_->row_nrun.assign(rows, 0);
+  ws_->row_nrun.assign(nx1, 0);
+  ws_->M.setZero(nz, nz);
+  ws_->PBA.setZero(nx1, nz);
+  ws_->WCD.setZero(ng, nz);
 }
 
 OcpQpSolver::~OcpQpSolver() = default;
@@ -809,10 +814,11 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   }
   // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
   // one, the dense ones by one product
-  s.M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
-  s.M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
-  s.M.bottomRightCorner(s.nx, s.nx).triangularView<Eigen::Lower>() = *s.Q;
-  s.M.diagonal().array() += s.reg;
+  auto M = this->M.topLeftCorner(s.nz, s.nz);
+  M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
+  M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
+  M.bottomRightCorner(s.nx, s.nx).triangularView<Eigen::Lower>() = *s.Q;
+  M.diagonal().array() += s.reg;
   for (int i = 0; i < s.ng; ++i) {
     const int n = s.nnz[i];
     if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
@@ -820,21 +826,21 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
     const double* v = &s.val[static_cast<size_t>(i) * s.nz];
     for (int a = 0; a < n; ++a) {
       const double wa = s.Wt[i] * v[a];
-      for (int c = 0; c <= a; ++c) s.M(id[a], id[c]) += wa * v[c];
+      for (int c = 0; c <= a; ++c) M(id[a], id[c]) += wa * v[c];
     }
   }
   if (s.n_dense > 0) {
-    auto wcd = s.WCD.topRows(s.n_dense);
+    auto wcd = WCD.topLeftCorner(s.n_dense, s.nz);
     for (int j = 0; j < s.n_dense; ++j) {
       const int i = s.dense_rows[j];
       const double sw = std::sqrt(s.Wt[i]);
       wcd.row(j).head(s.nu) = sw * s.D->row(i);
       wcd.row(j).tail(s.nx) = sw * s.C->row(i);
     }
-    lower_add(s.M, wcd.transpose(), wcd);
+    lower_add(M, wcd.transpose(), wcd);
   }
   if (k == n_stages) {
-    s.P = s.M;
+    s.P = M;
     symmetrize(s.P);
     return true;
   }
@@ -846,31 +852,32 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   const bool with_x = k > 0 || x0_gain;
   const int ncol = with_x ? s.nz : nu;
   const int mcol = k > 0 ? s.nz : nu;
-  s.PBA.leftCols(ncol).setZero();
+  auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
+  PBA.leftCols(ncol).setZero();
   for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
-    gemm_add(s.PBA.middleCols(c0, w), n1.P.middleCols(r0, len), ba_block(s, r0, len, c0, w));
+    gemm_add(PBA.middleCols(c0, w), n1.P.middleCols(r0, len), ba_block(s, r0, len, c0, w));
   });
   for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
     // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
     // square part on the diagonal by its lower triangle
-    lower_add(s.M.block(c0, c0, w, w), s.PBA.block(r0, c0, len, w).transpose(),
+    lower_add(M.block(c0, c0, w, w), PBA.block(r0, c0, len, w).transpose(),
               ba_block(s, r0, len, c0, w));
     const int below = ncol - c0 - w;
     if (below > 0)
-      gemm_add(s.M.block(c0 + w, c0, below, w), s.PBA.block(r0, c0 + w, len, below).transpose(),
+      gemm_add(M.block(c0 + w, c0, below, w), PBA.block(r0, c0 + w, len, below).transpose(),
                ba_block(s, r0, len, c0, w));
   });
-  s.llt.compute(s.M.topLeftCorner(nu, nu));
+  s.llt.compute(M.topLeftCorner(nu, nu));
   if (s.llt.info() != Eigen::Success) return false;
   if (with_x) {
-    s.Yt = s.M.bottomLeftCorner(nx, nu);
+    s.Yt = M.bottomLeftCorner(nx, nu);
     for (Eigen::Index i = 0; i < nx; i += kBlk) {
       auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
       s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
     }
   }
   if (k > 0) {
-    s.P = s.M.bottomRightCorner(nx, nx);
+    s.P = M.bottomRightCorner(nx, nx);
     lower_add(s.P, s.Yt, s.Yt.transpose(), true);
     symmetrize(s.P);
   }
