@@ -13,7 +13,13 @@
 // that took one Newton system (the fast path, its cost per node interval is
 // what is linear in N) with their share.
 //
-//   bench_nmpc [--steps S] [--nodes N] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
+//   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
+//
+// several horizons (--nodes 20,40) fly side by side: one NMPC per horizon,
+// their steps interleaved in blocks of kBlock steps (each NMPC's memory stays
+// warm within a block as in a lone run), so a change of the machine's speed
+// hits every horizon alike; each row gives the ratio of its medians to the
+// first horizon's.
 //
 // --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
 // feedback_ms, iterations, restarted) for render/plots.py --bench.
@@ -24,6 +30,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,7 +51,7 @@ double quantile(std::vector<double> v, double q) {
 
 int usage(const char* msg) {
   std::fprintf(stderr,
-               "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N] [--rate HZ] "
+               "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] "
                "[--mode rti|rti_qp|sqp] [--csv FILE] [sizes 2..10 ...]\n",
                msg);
   return 2;
@@ -67,10 +74,48 @@ bool parse_int(const char* s, int lo, int hi, int& out) {
   return true;
 }
 
+constexpr int kBlock = 50;
+
+// one closed loop of the bench: an NMPC with its reference and plant, and
+// the timings of its steps
+struct Loop {
+  Loop(const NmpcParams& p, int n)
+      : nmpc(p), ref(p), model(p.model), plant(model, 4), x(test::rest_state(n)), xn(layout::nx(n)) {
+    ref.set_constant(Vec3(10, 3, 5), Vec4(0.6533, 0.2706, -0.2706, 0.6533).normalized(),
+                     p.model.load_mass * 9.81 / n);
+  }
+  Nmpc nmpc;
+  Reference ref;
+  const LoadCableModel model;  // plant: the nominal model driven by the first input
+  Rk4 plant;
+  Eigen::VectorXd x, xn;
+  std::vector<double> step_ms, cpu_ms, fb_ms, prep_ms, one_ms, one_cpu_ms;
+  double iters = 0;
+  int failures = 0, restarts = 0;
+};
+
+// strictly parsed comma-separated list of integers in [lo, hi]
+bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
+  out.clear();
+  std::string item;
+  for (const char* c = s;; ++c) {
+    if (*c == ',' || *c == '\0') {
+      int v = 0;
+      if (!parse_int(item.c_str(), lo, hi, v)) return false;
+      out.push_back(v);
+      item.clear();
+      if (*c == '\0') return true;
+    } else {
+      item += *c;
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  int steps = 2000, nodes = 20, rate = 100;
+  int steps = 2000, rate = 100;
+  std::vector<int> horizons = {20};
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
   std::vector<int> sizes;
@@ -81,7 +126,8 @@ int main(int argc, char** argv) {
       if (!has_value) return usage((arg + " needs a value").c_str());
       const char* v = argv[++a];
       if (arg == "--steps" && !parse_int(v, 1, 1000000, steps)) return usage("--steps: 1..1000000");
-      if (arg == "--nodes" && !parse_int(v, 2, 1000, nodes)) return usage("--nodes: 2..1000");
+      if (arg == "--nodes" && !parse_list(v, 2, 1000, horizons))
+        return usage("--nodes: 2..1000, several comma-separated");
       if (arg == "--rate" && !parse_int(v, 1, 10000, rate)) return usage("--rate: 1..10000 Hz");
       if (arg == "--csv") csv_path = v;
       if (arg == "--mode") {
@@ -105,65 +151,69 @@ int main(int argc, char** argv) {
     std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n");
   }
 
-  std::printf("mode %s, N = %d, %d Hz, %d timed steps per size (ms; newton: mean Newton systems "
-              "per step; cpu: thread cpu time; one: steps with one Newton system, median and share)\n",
-              to_string(mode), nodes, rate, steps);
-  std::printf("%4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %8s %6s\n", "uavs",
-              "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99", "fb med", "fb p99",
-              "newton", "restart%", "failures", "one med", "one cpu", "share");
+  std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
+              "systems per step; cpu: thread cpu time; one: steps with one Newton system, median "
+              "and share; ratio: medians of step and one-Newton step over the first horizon's)\n",
+              to_string(mode), rate, steps);
+  std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %8s %6s | %5s %5s\n",
+              "uavs", "N", "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99",
+              "fb med", "fb p99", "newton", "restart%", "failures", "one med", "one cpu", "share",
+              "ratio", "one");
   for (const int n : sizes) {
-    NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
-    p.horizon = 2.0;
-    p.nodes = nodes;
-    p.solver.mode = mode;
-    Nmpc nmpc(p);
-    Reference ref(p);
-    ref.set_constant(Vec3(10, 3, 5), Vec4(0.6533, 0.2706, -0.2706, 0.6533).normalized(),
-                     p.model.load_mass * 9.81 / n);
-    // plant: the nominal model driven by the first input of every solution
-    const LoadCableModel model(p.model);
-    Rk4 plant(model, 4);
-    Eigen::VectorXd x = test::rest_state(n), xn(layout::nx(n));
-
-    std::vector<double> step_ms, cpu_ms, fb_ms, prep_ms, one_ms, one_cpu_ms;
-    double iters = 0;
-    int failures = 0, restarts = 0;
-    nmpc.prepare(ref);
-    nmpc.feedback(x);  // initialisation step, not timed
-    for (int k = 0; k < steps; ++k) {
-      plant.integrate(x, nmpc.input(0), 1.0 / rate, xn);
-      x = xn;
-      const auto t0 = std::chrono::steady_clock::now();
-      const double c0 = thread_cpu_ms();
-      nmpc.shift(1.0 / rate);
-      nmpc.prepare(ref);
-      const SolveStats st = nmpc.feedback(x);
-      const double cpu = thread_cpu_ms() - c0;
-      const double total =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-      step_ms.push_back(total);
-      cpu_ms.push_back(cpu);
-      prep_ms.push_back(1e3 * st.prepare_time_s);
-      fb_ms.push_back(1e3 * st.feedback_time_s);
-      iters += st.qp_iterations;
-      if (st.qp_iterations == 1 && !st.restarted) {
-        one_ms.push_back(total);
-        one_cpu_ms.push_back(cpu);
-      }
-      restarts += st.restarted;
-      failures += st.status != SolveStatus::success;
-      if (csv)
-        std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, nodes, rate, total, prep_ms.back(),
-                     fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
+    std::vector<std::unique_ptr<Loop>> loops;
+    for (const int nodes : horizons) {
+      NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
+      p.horizon = 2.0;
+      p.nodes = nodes;
+      p.solver.mode = mode;
+      loops.push_back(std::make_unique<Loop>(p, n));
+      Loop& l = *loops.back();
+      l.nmpc.prepare(l.ref);
+      l.nmpc.feedback(l.x);  // initialisation step, not timed
     }
-    const bool any_one = !one_ms.empty();
-    std::printf("%4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | "
-                "%8.3f %8.3f %5.1f%%\n",
-                n, layout::ntx(n), quantile(step_ms, 0.5), quantile(step_ms, 0.99),
-                quantile(cpu_ms, 0.5), quantile(prep_ms, 0.5), quantile(prep_ms, 0.99),
-                quantile(fb_ms, 0.5), quantile(fb_ms, 0.99), iters / steps,
-                100.0 * restarts / steps, failures, any_one ? quantile(one_ms, 0.5) : 0.0,
-                any_one ? quantile(one_cpu_ms, 0.5) : 0.0, 100.0 * one_ms.size() / steps);
+    for (int k0 = 0; k0 < steps; k0 += kBlock)
+      for (size_t h = 0; h < loops.size(); ++h)
+        for (int k = k0; k < std::min(steps, k0 + kBlock); ++k) {
+          Loop& l = *loops[h];
+          l.plant.integrate(l.x, l.nmpc.input(0), 1.0 / rate, l.xn);
+          l.x = l.xn;
+          const auto t0 = std::chrono::steady_clock::now();
+          const double c0 = thread_cpu_ms();
+          l.nmpc.shift(1.0 / rate);
+          l.nmpc.prepare(l.ref);
+          const SolveStats st = l.nmpc.feedback(l.x);
+          const double cpu = thread_cpu_ms() - c0;
+          const double total =
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+          l.step_ms.push_back(total);
+          l.cpu_ms.push_back(cpu);
+          l.prep_ms.push_back(1e3 * st.prepare_time_s);
+          l.fb_ms.push_back(1e3 * st.feedback_time_s);
+          l.iters += st.qp_iterations;
+          if (st.qp_iterations == 1 && !st.restarted) {
+            l.one_ms.push_back(total);
+            l.one_cpu_ms.push_back(cpu);
+          }
+          l.restarts += st.restarted;
+          l.failures += st.status != SolveStatus::success;
+          if (csv)
+            std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, horizons[h], rate, total,
+                         l.prep_ms.back(), l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
+        }
+    double step0 = 0, one0 = 0;
+    for (size_t h = 0; h < loops.size(); ++h) {
+      const Loop& l = *loops[h];
+      const double step = quantile(l.step_ms, 0.5);
+      const double one = l.one_ms.empty() ? 0.0 : quantile(l.one_ms, 0.5);
+      if (h == 0) step0 = step, one0 = one;
+      std::printf("%4d %4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | "
+                  "%8.3f %8.3f %5.1f%% | %5.2f %5.2f\n",
+                  n, horizons[h], layout::ntx(n), step, quantile(l.step_ms, 0.99),
+                  quantile(l.cpu_ms, 0.5), quantile(l.prep_ms, 0.5), quantile(l.prep_ms, 0.99),
+                  quantile(l.fb_ms, 0.5), quantile(l.fb_ms, 0.99), l.iters / steps,
+                  100.0 * l.restarts / steps, l.failures, one, l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
+                  100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0);
+    }
     std::fflush(stdout);
   }
   if (csv) std::fclose(csv);
