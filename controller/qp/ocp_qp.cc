@@ -318,7 +318,10 @@ struct OcpQpSolver::Workspace {
   MatrixXd M, PBA, WCD;
 
   int N() const { return static_cast<int>(st.size()) - 1; }
-  // stacks the data, masks and sparsity; success, nan_detected or invalid_input
+  // the data of stage k in place, its masks and sparsity (n_pairs counts its
+  // pairs); success, nan_detected or invalid_input
+  OcpQpStatus load_stage(const OcpQpOptions& o, const OcpQpData& data, int k);
+  // every stage (n_pairs from 0)
   OcpQpStatus load(const OcpQpOptions& o, const OcpQpData& data);
   // start point of stage k (x_0 = x0 is set by the caller): the primal and
   // dual iterate from sol (warm, carry) or zero (cold); constraint slacks
@@ -344,11 +347,15 @@ struct OcpQpSolver::Workspace {
   // eliminated rows -> newton gradient, then the backward sweep at stage k
   // (independent of x_0)
   void backward_stage(int k, const OcpQpSolution& sol);
-  // backward pass of a Newton system, N to 0: (carry: the start point and
-  // the residuals of the stage first,) factorisation, the predictor's
-  // right-hand side and the backward sweep. success, nan_detected (a
-  // residual is not finite) or factorization_failed
-  OcpQpStatus newton_backward(OcpQpSolution& sol, bool x0_gain, bool carry, double lift);
+  // backward pass of a Newton system, N to 0: (real-time mode, when carry
+  // is given: the data, the start point and the residuals of the stage
+  // first,) factorisation, the predictor's right-hand side and the backward
+  // sweep. success, nan_detected, invalid_input (data) or factorization_failed
+  struct Carry {
+    const OcpQpOptions& o;
+    const OcpQpData& data;
+  };
+  OcpQpStatus newton_backward(OcpQpSolution& sol, bool x0_gain, const Carry* carry);
   // backward pass of the corrector: right-hand side and backward sweep
   void corrector_backward(const OcpQpSolution& sol, double smu);
   // forward sweep from the step dx0 of x_0 (nullptr: zero); returns the
@@ -595,69 +602,73 @@ bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
 
 // ---------------------------------------------------------------- interior point
 
-OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData& data) {
+OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQpData& data, int k) {
   const int n_stages = N();
-  n_pairs = 0;
-  for (int k = 0; k <= n_stages; ++k) {
-    Stage& s = st[k];
-    s.Q = &data.Q[k];
-    s.R = &data.R[k];
-    s.S = &data.S[k];
-    s.q = &data.q[k];
-    s.r = &data.r[k];
-    s.C = &data.C[k];
-    s.D = &data.D[k];
-    s.reg = o.regularization;
-    if (k < n_stages) {
-      s.A = &data.A[k];
-      s.B = &data.B[k];
-      s.b = &data.b[k];
-    }
-    for (int i = 0; i < s.ng; ++i) {
-      const double lo = data.lg[k][i], up = data.ug[k][i];
-      if (std::isnan(lo) || std::isnan(up)) return OcpQpStatus::nan_detected;
-      if (lo == kInf || up == -kInf || lo > up) return OcpQpStatus::invalid_input;
-      const bool hard = data.hard[k][i];
-      const double pen[4] = {data.zl[k][i], data.zu[k][i], data.Zl[k][i], data.Zu[k][i]};
-      if (!hard)
-        for (double v : pen) {
-          if (std::isnan(v)) return OcpQpStatus::nan_detected;
-          if (!(v >= 0) || !finite(v)) return OcpQpStatus::invalid_input;
-        }
-      s.ml[i] = finite(lo) ? 1.0 : 0.0;
-      s.mu[i] = finite(up) ? 1.0 : 0.0;
-      s.lgm[i] = finite(lo) ? lo : 0.0;
-      s.ugm[i] = finite(up) ? up : 0.0;
-      s.msl[i] = hard ? 0.0 : s.ml[i];
-      s.msu[i] = hard ? 0.0 : s.mu[i];
-      s.zl[i] = hard ? 0.0 : pen[0];
-      s.zu[i] = hard ? 0.0 : pen[1];
-      s.Zl[i] = hard ? 0.0 : pen[2];
-      s.Zu[i] = hard ? 0.0 : pen[3];
-      n_pairs += s.ml[i] + s.mu[i] + s.msl[i] + s.msu[i];
-      s.nnz[i] = 0;
-    }
-    // sparsity pattern of the rows with an active side, column by column
-    // (the blocks are column-major): each row's nonzeros in column order
-    for (int j = 0; j < s.nz && s.ng > 0; ++j) {
-      const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
-      for (int i = 0; i < s.ng; ++i)
-        if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
-          const size_t at = static_cast<size_t>(i) * s.nz + s.nnz[i]++;
-          s.idx[at] = j;
-          s.val[at] = col[i];
-        }
-    }
-    long dense_cost = 0;
-    for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
-    // row-wise accumulation pays off when the rows are sparse
-    s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
-    if (k < n_stages) detect_groups(s, row_runs, row_nrun);
-    // rows dense enough for one product (a third of the columns or more)
-    s.n_dense = 0;
-    for (int i = 0; i < s.ng; ++i)
-      if (3 * s.nnz[i] >= s.nz) s.dense_rows[s.n_dense++] = i;
+  Stage& s = st[k];
+  s.Q = &data.Q[k];
+  s.R = &data.R[k];
+  s.S = &data.S[k];
+  s.q = &data.q[k];
+  s.r = &data.r[k];
+  s.C = &data.C[k];
+  s.D = &data.D[k];
+  s.reg = o.regularization;
+  if (k < n_stages) {
+    s.A = &data.A[k];
+    s.B = &data.B[k];
+    s.b = &data.b[k];
   }
+  for (int i = 0; i < s.ng; ++i) {
+    const double lo = data.lg[k][i], up = data.ug[k][i];
+    if (std::isnan(lo) || std::isnan(up)) return OcpQpStatus::nan_detected;
+    if (lo == kInf || up == -kInf || lo > up) return OcpQpStatus::invalid_input;
+    const bool hard = data.hard[k][i];
+    const double pen[4] = {data.zl[k][i], data.zu[k][i], data.Zl[k][i], data.Zu[k][i]};
+    if (!hard)
+      for (double v : pen) {
+        if (std::isnan(v)) return OcpQpStatus::nan_detected;
+        if (!(v >= 0) || !finite(v)) return OcpQpStatus::invalid_input;
+      }
+    s.ml[i] = finite(lo) ? 1.0 : 0.0;
+    s.mu[i] = finite(up) ? 1.0 : 0.0;
+    s.lgm[i] = finite(lo) ? lo : 0.0;
+    s.ugm[i] = finite(up) ? up : 0.0;
+    s.msl[i] = hard ? 0.0 : s.ml[i];
+    s.msu[i] = hard ? 0.0 : s.mu[i];
+    s.zl[i] = hard ? 0.0 : pen[0];
+    s.zu[i] = hard ? 0.0 : pen[1];
+    s.Zl[i] = hard ? 0.0 : pen[2];
+    s.Zu[i] = hard ? 0.0 : pen[3];
+    n_pairs += s.ml[i] + s.mu[i] + s.msl[i] + s.msu[i];
+    s.nnz[i] = 0;
+  }
+  // sparsity pattern of the rows with an active side, column by column
+  // (the blocks are column-major): each row's nonzeros in column order
+  for (int j = 0; j < s.nz && s.ng > 0; ++j) {
+    const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
+    for (int i = 0; i < s.ng; ++i)
+      if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
+        const size_t at = static_cast<size_t>(i) * s.nz + s.nnz[i]++;
+        s.idx[at] = j;
+        s.val[at] = col[i];
+      }
+  }
+  long dense_cost = 0;
+  for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
+  // row-wise accumulation pays off when the rows are sparse
+  s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
+  if (k < n_stages) detect_groups(s, row_runs, row_nrun);
+  // rows dense enough for one product (a third of the columns or more)
+  s.n_dense = 0;
+  for (int i = 0; i < s.ng; ++i)
+    if (3 * s.nnz[i] >= s.nz) s.dense_rows[s.n_dense++] = i;
+  return OcpQpStatus::success;
+}
+
+OcpQpStatus OcpQpSolver::Workspace::load(const OcpQpOptions& o, const OcpQpData& data) {
+  n_pairs = 0;
+  for (int k = 0; k <= N(); ++k)
+    if (const OcpQpStatus s = load_stage(o, data, k); s != OcpQpStatus::success) return s;
   return OcpQpStatus::success;
 }
 
@@ -949,11 +960,14 @@ void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol) {
   }
 }
 
-OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_gain, bool carry,
-                                                    double lift) {
+OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_gain,
+                                                    const Carry* carry) {
+  if (carry) n_pairs = 0;
   for (int k = N(); k >= 0; --k) {
     if (carry) {
-      start_stage(k, sol, Start::carry, lift);
+      if (const OcpQpStatus s = load_stage(carry->o, carry->data, k); s != OcpQpStatus::success)
+        return s;
+      start_stage(k, sol, Start::carry, carry->o.rt_lift);
       if (!residual_stage(k, sol)) return OcpQpStatus::nan_detected;
     }
     if (!factor_stage(k, sol, x0_gain)) return OcpQpStatus::factorization_failed;
@@ -1072,11 +1086,11 @@ OcpQpStatus stamp(OcpQpStats& stats, double OcpQpStats::*time, std::chrono::stea
 }
 }  // namespace
 
-OcpQpStatus OcpQpSolver::begin(const OcpQpData& data, const OcpQpSolution& sol) {
+OcpQpStatus OcpQpSolver::begin(const OcpQpData& data, const OcpQpSolution& sol, bool load) {
   stats_ = OcpQpStats{};
   ws_->prepared = false;
   if (!sizes_ok(dims_, data, sol)) return OcpQpStatus::invalid_input;
-  return ws_->load(options_, data);
+  return load ? ws_->load(options_, data) : OcpQpStatus::success;
 }
 
 OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
@@ -1085,7 +1099,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
   Workspace& w = *ws_;
   auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::solve_time_s, t_start, s); };
 
-  if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
+  if (const OcpQpStatus s = begin(data, sol, true); s != OcpQpStatus::success) return finish(s);
   if (o.warm_start)
     w.start(data.x0, sol, Workspace::Start::warm, o.warm_start_min);
   else
@@ -1110,7 +1124,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       break;
     }
     // predictor (affine scaling)
-    if (const OcpQpStatus s = w.newton_backward(sol, false, false, 0.0); s != OcpQpStatus::success) {
+    if (const OcpQpStatus s = w.newton_backward(sol, false, nullptr); s != OcpQpStatus::success) {
       status = s;
       break;
     }
@@ -1152,11 +1166,12 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   Workspace& w = *ws_;
   auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::prepare_time_s, t_start, s); };
 
-  if (const OcpQpStatus s = begin(data, sol); s != OcpQpStatus::success) return finish(s);
-  // start point, residuals, factorisation and the predictor's backward
-  // sweep in one pass
+  if (const OcpQpStatus s = begin(data, sol, false); s != OcpQpStatus::success) return finish(s);
+  // data, start point, residuals, factorisation and the predictor's
+  // backward sweep in one pass
   sol.x[0] = data.x0;
-  if (const OcpQpStatus s = w.newton_backward(sol, true, true, o.rt_lift); s != OcpQpStatus::success)
+  const Workspace::Carry carry{o, data};
+  if (const OcpQpStatus s = w.newton_backward(sol, true, &carry); s != OcpQpStatus::success)
     return finish(s);
   const double mu = w.residual_stats(stats_);
   // Mehrotra's predictor-corrector with the predicted x_0 (dx_0 = 0): the

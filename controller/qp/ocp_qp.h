@@ -222,8 +222,10 @@ class OcpQpSolver {
   // x0 = data.x0, after feedback() (iterations = 1) the one taken; it is near
   // 1 when the active set does not change. success means a step was taken,
   // not that the QP is solved. feedback() without a prepare() since the last
-  // solve or feedback returns invalid_input. both never throw and allocate
-  // nothing.
+  // solve or feedback returns invalid_input. prepare() goes over the stages
+  // once, from N to 0: on invalid data (invalid_input, nan_detected) the
+  // slacks of the later stages in sol may already be set from the data. both
+  // never throw and allocate nothing.
   OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol);
   OcpQpStatus feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol);
 
@@ -234,8 +236,9 @@ class OcpQpSolver {
   void set_options(const OcpQpOptions& options);
 
  private:
-  // common entry of solve() and prepare(): stats reset, sizes checked, data stacked
-  OcpQpStatus begin(const OcpQpData& data, const OcpQpSolution& sol);
+  // common entry of solve() and prepare(): stats reset, sizes checked, the
+  // data loaded (load = false: prepare() loads it stage by stage)
+  OcpQpStatus begin(const OcpQpData& data, const OcpQpSolution& sol, bool load);
 
   struct Workspace;
   OcpQpDims dims_;
