@@ -769,7 +769,10 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol) {
     if (s.ml[i] > 0) s.viol = std::max(s.viol, s.lgm[i] - s.g[i]);
     if (s.mu[i] > 0) s.viol = std::max(s.viol, s.g[i] - s.ugm[i]);
   }
-  return std::isfinite(s.res_s + s.res_e + s.res_i + s.comp);
+  // a NaN anywhere in the residuals (the norms' max may skip one)
+  double probe = s.rz.sum() + s.rtl.sum() + s.rtu.sum() + s.rsl.sum() + s.rsu.sum() + s.comp;
+  if (k < n_stages) probe += s.rb.sum();
+  return std::isfinite(probe);
 }
 
 bool OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol) {

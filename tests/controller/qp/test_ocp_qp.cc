@@ -814,5 +814,33 @@ TEST(OcpQpRealTime, FeedbackNeedsAPreparedStep) {
   EXPECT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::success);
 }
 
+// prepare() checks the data stage by stage inside its one pass over the
+// horizon: every bad datum is reported as solve() reports it, whichever
+// stage holds it, and leaves no step to feed back
+TEST(OcpQpRealTime, PrepareReportsBadDataAsSolveDoes) {
+  const auto d = OcpQpDims::uniform(5, 4, 2, 3, 1);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int which = 0; which < 7; ++which) {
+    Known kn = make_known(d, 61, false, true, true);
+    switch (which) {
+      case 0: kn.qp.Q[2](1, 1) = nan; break;
+      case 1: kn.qp.A[3](0, 2) = nan; break;
+      case 2: kn.qp.lg[1][0] = nan; break;
+      case 3: kn.qp.C[4](1, 0) = nan; break;
+      case 4: kn.qp.lg[3][1] = 2.0, kn.qp.ug[3][1] = 1.0; break;  // lg > ug
+      case 5: kn.qp.hard[0][2] = false, kn.qp.Zu[0][2] = -1.0; break;  // negative penalty
+      default: kn.qp.R[1] = -10.0 * Eigen::MatrixXd::Identity(2, 2); break;  // concave in u
+    }
+    OcpQpSolver solver(d);
+    OcpQpSolution s(d);
+    const OcpQpStatus solved = solver.solve(kn.qp, s);
+    ASSERT_NE(solved, OcpQpStatus::success) << which;
+    OcpQpSolution r(d);
+    EXPECT_EQ(solver.prepare(kn.qp, r), solved) << which;
+    EXPECT_EQ(solver.stats().status, solved) << which;
+    EXPECT_EQ(solver.feedback(kn.qp.x0, r), OcpQpStatus::invalid_input) << which;
+  }
+}
+
 }  // namespace
 }  // namespace cablesim::qp
