@@ -440,9 +440,12 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   }
 }
 
-// union of the column runs a (na runs) and b (nb runs) into out, zero gaps
-// shorter than kGap filled, no run across the border nu of B and A; returns
-// the number of runs
+// whether column c joins the column run [c0, end): a zero gap shorter than
+// kGap is filled, and no run crosses the border nu of B and A
+bool joins_run(int c0, int end, int c, int nu) { return (c0 < nu) == (c < nu) && c < end + kGap; }
+
+// union of the column runs a (na runs) and b (nb runs) into out (runs joined
+// as by joins_run); returns the number of runs
 int run_union(const int* a, int na, const int* b, int nb, int nu, int* out) {
   int n = 0, i = 0, j = 0;
   while (i < na || j < nb) {
@@ -451,7 +454,7 @@ int run_union(const int* a, int na, const int* b, int nb, int nu, int* out) {
     const int c0 = r[0], c1 = r[0] + r[1];
     if (n > 0) {
       const int p0 = out[2 * n - 2], pend = p0 + out[2 * n - 1];
-      if ((p0 < nu) == (c0 < nu) && c0 < pend + kGap) {
+      if (joins_run(p0, pend, c0, nu)) {
         out[2 * n - 1] = std::max(pend, c1) - p0;
         continue;
       }
@@ -475,8 +478,8 @@ int run_width(const int* runs, int n) {
 // products plus kGroupCost for every group (the call overhead of its block
 // products, which for single rows of a few nonzeros dominates)
 void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_nrun) {
-  // column runs of the nonzeros of every row, short zero gaps filled, no run
-  // across the border of B and A; one pass over the columns (column-major)
+  // column runs of the nonzeros of every row (joined as by joins_run); one
+  // pass over the columns (column-major)
   const int max_run = static_cast<int>(s.run_tmp.size());
   std::fill(row_nrun.begin(), row_nrun.begin() + s.nx1, 0);
   for (int j = 0; j < s.nz; ++j) {
@@ -485,7 +488,7 @@ void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_n
       if (col[r] == 0.0) continue;
       int* rr = &row_runs[static_cast<size_t>(r) * max_run];
       int& n = row_nrun[r];
-      if (n > 0 && (rr[2 * n - 2] < s.nu) == (j < s.nu) && j < rr[2 * n - 2] + rr[2 * n - 1] + kGap) {
+      if (n > 0 && joins_run(rr[2 * n - 2], rr[2 * n - 2] + rr[2 * n - 1], j, s.nu)) {
         rr[2 * n - 1] = j + 1 - rr[2 * n - 2];
       } else {
         rr[2 * n] = j;
@@ -1207,16 +1210,11 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   if (!std::isfinite(alpha)) return finish(OcpQpStatus::nan_detected);
   if (alpha < 1e-12) return finish(OcpQpStatus::step_too_small);
   w.update(sol, alpha);
-  // multiplier of x_0 = x0 from the stage-0 gradient at the new point
-  Stage& s = w.st[0];
-  s.z.head(s.nu) = sol.u[0];
-  s.z.tail(s.nx) = sol.x[0];
-  s.dlam = sol.lam_ug[0] - sol.lam_lg[0];
-  hess_mul(s, s.z, s.rz);
-  cdt_add(s, s.dlam, s.rz);
-  if (w.N() > 0) bat_add(s, sol.pi[0], s.rz, s.nz);
-  sol.lam_x0 = s.rz.tail(s.nx);
-  return finish(sol.lam_x0.allFinite() ? OcpQpStatus::success : OcpQpStatus::nan_detected);
+  // multiplier of x_0 = x0: the x-part of the stage-0 gradient at the new
+  // point without it (as at the end of solve())
+  const bool finite_res = w.residual_stage(0, sol);
+  sol.lam_x0 = w.st[0].rz.tail(w.st[0].nx);
+  return finish(finite_res ? OcpQpStatus::success : OcpQpStatus::nan_detected);
 }
 
 }  // namespace cablesim::qp
