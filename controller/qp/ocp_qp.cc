@@ -235,6 +235,13 @@ struct Stage {
   // by one dense product (the others row by row)
   int n_dense = 0;
   std::vector<int> dense_rows;
+  // declared structure (OcpQpSolver::set_structure): the pattern's count per
+  // row of [D C] (its columns stay in idx), and the offsets (column-major,
+  // ascending) of the pattern's entries of R and Q (lower triangles) and S;
+  // hess_sparse: H z and the stage hessian from these lists
+  std::vector<int> pnnz;
+  std::vector<int> hr, hs, hq;
+  bool hess_sparse = false;
 
   VectorXd z;  // [u; x] of the iterate (the iterate itself lives in the solution)
 
@@ -273,6 +280,7 @@ struct Stage {
                         &dsu, &dnl, &dnu})
       v->setZero(ng);
     nnz.assign(ng, 0);
+    pnnz.assign(ng, 0);
     idx.assign(static_cast<size_t>(ng) * nz, 0);
     val.assign(static_cast<size_t>(ng) * nz, 0.0);
     const size_t max_run = 2 * (static_cast<size_t>(nz) / 2 + 1);
@@ -307,6 +315,7 @@ struct Stage {
 // every pass reads them from memory again.
 struct OcpQpSolver::Workspace {
   std::vector<Stage> st;
+  bool fixed = false;     // a declared structure replaces the sparsity scans
   double n_pairs = 0;     // interior-point pairs (complementarity products)
   bool prepared = false;  // real-time mode: prepare() done, feedback() pending
   VectorXd dx0;           // real-time mode: step of x_0 to the measurement
@@ -359,8 +368,10 @@ struct OcpQpSolver::Workspace {
   // backward pass of the corrector: right-hand side and backward sweep
   void corrector_backward(const OcpQpSolution& sol, double smu);
   // forward sweep from the step dx0 of x_0 (nullptr: zero); returns the
-  // largest step in [0, 1] that keeps the iterate interior
-  double forward(const OcpQpSolution& sol, const VectorXd* dx0);
+  // largest step in [0, 1] that keeps the iterate interior. the step of the
+  // dynamics multipliers (one product with every P) only when duals (update
+  // needs it; the step bound does not)
+  double forward(const OcpQpSolution& sol, const VectorXd* dx0, bool duals);
   double complementarity_after(const OcpQpSolution& sol, double alpha) const;
   void update(OcpQpSolution& sol, double alpha);
 };
@@ -414,6 +425,31 @@ void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   const auto zu = z.head(s.nu);
   const auto zx = z.tail(s.nx);
   ox = *s.q;
+  if (s.hess_sparse) {
+    // symmetric lists: an off-diagonal entry acts on both sides
+    const auto sym = [](const MatrixXd& m, const std::vector<int>& offs, const auto& v, auto& o) {
+      const int n = static_cast<int>(m.rows());
+      for (const int off : offs) {
+        const int i = off % n, j = off / n;
+        const double a = m.data()[off];
+        o[i] += a * v[j];
+        if (i != j) o[j] += a * v[i];
+      }
+    };
+    sym(*s.Q, s.hq, zx, ox);
+    if (s.nu > 0) {
+      ou = *s.r;
+      sym(*s.R, s.hr, zu, ou);
+      for (const int off : s.hs) {
+        const int a = off % s.nu, b = off / s.nu;
+        const double v = s.S->data()[off];
+        ou[a] += v * zx[b];
+        ox[b] += v * zu[a];
+      }
+    }
+    out += s.reg * z;
+    return;
+  }
   ox.noalias() += s.Q->selfadjointView<Eigen::Lower>() * zx;
   if (s.nu > 0) {
     ou = *s.r;
@@ -567,36 +603,56 @@ void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out) {
   }
 }
 
-bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
+template <class V>
+bool len(const V& v, size_t n) {
+  return v.size() == n;
+}
+
+// the blocks and vectors of the data have the sizes of the dims
+bool sizes_ok(const OcpQpDims& d, const OcpQpData& D) {
   const size_t N = static_cast<size_t>(d.N);
-  auto len = [](const auto& v, size_t n) { return v.size() == n; };
-  if (!len(D.A, N) || !len(D.B, N) || !len(D.b, N) || !len(s.pi, N)) return false;
+  if (!len(D.A, N) || !len(D.B, N) || !len(D.b, N)) return false;
   for (const auto* v : {&D.Q, &D.S, &D.R, &D.C, &D.D})
     if (!len(*v, N + 1)) return false;
-  for (const auto* v : {&D.q, &D.r, &D.lg, &D.ug, &D.zl, &D.zu, &D.Zl, &D.Zu, &s.x, &s.u,
-                        &s.lam_lg, &s.lam_ug, &s.sl, &s.su, &s.tl, &s.tu, &s.lam_sl, &s.lam_su})
+  for (const auto* v : {&D.q, &D.r, &D.lg, &D.ug, &D.zl, &D.zu, &D.Zl, &D.Zu})
     if (!len(*v, N + 1)) return false;
   if (!len(D.hard, N + 1)) return false;
-  if (D.x0.size() != d.nx[0] || s.lam_x0.size() != d.nx[0]) return false;
+  if (D.x0.size() != d.nx[0]) return false;
   for (int k = 0; k <= d.N; ++k) {
     const int nx = d.nx[k], nu = d.nu[k], ng = d.ng[k];
     auto mat = [](const MatrixXd& m, int r, int c) { return m.rows() == r && m.cols() == c; };
     if (k < d.N) {
       const int nx1 = d.nx[k + 1];
-      if (!mat(D.A[k], nx1, nx) || !mat(D.B[k], nx1, nu) || D.b[k].size() != nx1 ||
-          s.pi[k].size() != nx1)
-        return false;
+      if (!mat(D.A[k], nx1, nx) || !mat(D.B[k], nx1, nu) || D.b[k].size() != nx1) return false;
     }
     if (!mat(D.Q[k], nx, nx) || !mat(D.S[k], nu, nx) || !mat(D.R[k], nu, nu) ||
         !mat(D.C[k], ng, nx) || !mat(D.D[k], ng, nu))
       return false;
-    if (D.q[k].size() != nx || D.r[k].size() != nu || s.x[k].size() != nx || s.u[k].size() != nu)
-      return false;
-    for (const auto* v : {&D.lg[k], &D.ug[k], &D.zl[k], &D.zu[k], &D.Zl[k], &D.Zu[k], &s.lam_lg[k],
-                          &s.lam_ug[k], &s.sl[k], &s.su[k], &s.tl[k], &s.tu[k], &s.lam_sl[k],
-                          &s.lam_su[k]})
+    if (D.q[k].size() != nx || D.r[k].size() != nu) return false;
+    for (const auto* v : {&D.lg[k], &D.ug[k], &D.zl[k], &D.zu[k], &D.Zl[k], &D.Zu[k]})
       if (v->size() != ng) return false;
     if (D.hard[k].size() != ng) return false;
+  }
+  return true;
+}
+
+// ... and so do the solution's
+bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
+  if (!sizes_ok(d, D)) return false;
+  const size_t N = static_cast<size_t>(d.N);
+  if (!len(s.pi, N)) return false;
+  for (const auto* v : {&s.x, &s.u, &s.lam_lg, &s.lam_ug, &s.sl, &s.su, &s.tl, &s.tu, &s.lam_sl,
+                        &s.lam_su})
+    if (!len(*v, N + 1)) return false;
+  if (s.lam_x0.size() != d.nx[0]) return false;
+  for (int k = 0; k <= d.N; ++k) {
+    const int ng = d.ng[k];
+    if ((k < d.N && s.pi[k].size() != d.nx[k + 1]) || s.x[k].size() != d.nx[k] ||
+        s.u[k].size() != d.nu[k])
+      return false;
+    for (const auto* v : {&s.lam_lg[k], &s.lam_ug[k], &s.sl[k], &s.su[k], &s.tl[k], &s.tu[k],
+                          &s.lam_sl[k], &s.lam_su[k]})
+      if (v->size() != ng) return false;
   }
   return true;
 }
@@ -645,22 +701,35 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
     n_pairs += s.ml[i] + s.mu[i] + s.msl[i] + s.msu[i];
     s.nnz[i] = 0;
   }
-  // sparsity pattern of the rows with an active side, column by column
-  // (the blocks are column-major): each row's nonzeros in column order
-  for (int j = 0; j < s.nz && s.ng > 0; ++j) {
-    const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
-    for (int i = 0; i < s.ng; ++i)
-      if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
-        const size_t at = static_cast<size_t>(i) * s.nz + s.nnz[i]++;
-        s.idx[at] = j;
-        s.val[at] = col[i];
+  if (fixed) {
+    // declared structure: the pattern's entries of the rows with an active side
+    for (int i = 0; i < s.ng; ++i) {
+      if (s.ml[i] + s.mu[i] == 0) continue;
+      s.nnz[i] = s.pnnz[i];
+      const size_t at = static_cast<size_t>(i) * s.nz;
+      for (int a = 0; a < s.nnz[i]; ++a) {
+        const int j = s.idx[at + a];
+        s.val[at + a] = j < s.nu ? (*s.D)(i, j) : (*s.C)(i, j - s.nu);
       }
+    }
+  } else {
+    // sparsity pattern of the rows with an active side, column by column
+    // (the blocks are column-major): each row's nonzeros in column order
+    for (int j = 0; j < s.nz && s.ng > 0; ++j) {
+      const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
+      for (int i = 0; i < s.ng; ++i)
+        if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
+          const size_t at = static_cast<size_t>(i) * s.nz + s.nnz[i]++;
+          s.idx[at] = j;
+          s.val[at] = col[i];
+        }
+    }
   }
   long dense_cost = 0;
   for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
   // row-wise accumulation pays off when the rows are sparse
   s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
-  if (k < n_stages) detect_groups(s, row_runs, row_nrun);
+  if (k < n_stages && !fixed) detect_groups(s, row_runs, row_nrun);
   // rows dense enough for one product (a third of the columns or more)
   s.n_dense = 0;
   for (int i = 0; i < s.ng; ++i)
@@ -832,9 +901,16 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
   // one, the dense ones by one product
   auto M = this->M.topLeftCorner(s.nz, s.nz);
-  M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
-  M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
-  M.bottomRightCorner(s.nx, s.nx).triangularView<Eigen::Lower>() = *s.Q;
+  if (s.hess_sparse) {
+    M.triangularView<Eigen::Lower>().setZero();
+    for (const int off : s.hr) M(off % s.nu, off / s.nu) = s.R->data()[off];
+    for (const int off : s.hs) M(s.nu + off / s.nu, off % s.nu) = s.S->data()[off];
+    for (const int off : s.hq) M(s.nu + off % s.nx, s.nu + off / s.nx) = s.Q->data()[off];
+  } else {
+    M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
+    M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
+    M.bottomRightCorner(s.nx, s.nx).triangularView<Eigen::Lower>() = *s.Q;
+  }
   M.diagonal().array() += s.reg;
   for (int i = 0; i < s.ng; ++i) {
     const int n = s.nnz[i];
@@ -990,7 +1066,7 @@ void OcpQpSolver::Workspace::corrector_backward(const OcpQpSolution& sol, double
   }
 }
 
-double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0) {
+double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0, bool duals) {
   const int n_stages = N();
   if (dx0)
     st[0].dz.tail(st[0].nx) = *dx0;
@@ -1009,8 +1085,10 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
       auto dx1 = n1.dz.tail(n1.nx);
       dx1 = s.rb;
       ba_mul_add(s, s.dz, dx1);
-      s.dpi = n1.p;
-      s.dpi.noalias() += n1.P.selfadjointView<Eigen::Lower>() * dx1;
+      if (duals) {
+        s.dpi = n1.p;
+        s.dpi.noalias() += n1.P.selfadjointView<Eigen::Lower>() * dx1;
+      }
     }
     // recover the eliminated variables
     cd_mul(s, s.dz, s.dg);
@@ -1134,7 +1212,8 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       status = s;
       break;
     }
-    double bound = w.forward(sol, nullptr);
+    // (without pairs this is the step taken)
+    double bound = w.forward(sol, nullptr, w.n_pairs == 0);
     if (w.n_pairs > 0) {
       // centring parameter from the affine step, then the corrector
       const double mu_aff = w.complementarity_after(sol, bound);
@@ -1143,7 +1222,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       // barrier weights (1e17) and breaks the Riccati factorisation
       const double smu = std::max(ratio * ratio * ratio * mu, 0.1 * o.tol_complementarity);
       w.corrector_backward(sol, smu);
-      bound = w.forward(sol, nullptr);
+      bound = w.forward(sol, nullptr, true);
     }
     double alpha = 1.0;
     if (w.n_pairs > 0) alpha = std::min(1.0, o.tau * bound);
@@ -1184,11 +1263,11 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   // affine step sets the centring and the second-order term; vector sweeps
   // only, the factorisation is shared
   if (w.n_pairs > 0) {
-    const double mu_aff = w.complementarity_after(sol, w.forward(sol, nullptr));
+    const double mu_aff = w.complementarity_after(sol, w.forward(sol, nullptr, false));
     const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
     w.corrector_backward(sol, std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
     // the step length this would give if x_0 stays at data.x0
-    stats_.step_length = std::min(1.0, o.tau * w.forward(sol, nullptr));
+    stats_.step_length = std::min(1.0, o.tau * w.forward(sol, nullptr, false));
   }
   w.prepared = true;
   return finish(OcpQpStatus::success);
@@ -1203,7 +1282,7 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   if (!x0.allFinite()) return finish(OcpQpStatus::nan_detected);
   // forward sweep from the step of x_0 (prepared start point -> measurement)
   w.dx0 = x0 - sol.x[0];
-  const double bound = w.forward(sol, &w.dx0);
+  const double bound = w.forward(sol, &w.dx0, true);
   const double alpha = w.n_pairs > 0 ? std::min(1.0, options_.tau * bound) : 1.0;
   stats_.iterations = 1;
   stats_.step_length = alpha;
@@ -1215,6 +1294,102 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   const bool finite_res = w.residual_stage(0, sol);
   sol.lam_x0 = w.st[0].rz.tail(w.st[0].nx);
   return finish(finite_res ? OcpQpStatus::success : OcpQpStatus::nan_detected);
+}
+
+// ---------------------------------------------------------------- declared structure
+
+namespace {
+// column-major offsets of the nonzeros of m (lower triangle only if lower)
+void nonzero_offsets(const MatrixXd& m, bool lower, std::vector<int>& out) {
+  out.clear();
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = lower ? j : 0; i < m.rows(); ++i)
+      if (m(i, j) != 0.0) out.push_back(static_cast<int>(j * m.rows() + i));
+}
+
+// nonzeros of m (lower triangle only if lower) whose offset is not in the sorted list
+long outside_offsets(const MatrixXd& m, bool lower, const std::vector<int>& offs) {
+  long n = 0;
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = lower ? j : 0; i < m.rows(); ++i)
+      if (m(i, j) != 0.0 &&
+          !std::binary_search(offs.begin(), offs.end(), static_cast<int>(j * m.rows() + i)))
+        ++n;
+  return n;
+}
+}  // namespace
+
+void OcpQpSolver::set_structure(const OcpQpData& pattern) {
+  require(sizes_ok(dims_, pattern), "set_structure: the pattern's blocks do not have the sizes of the dims");
+  Workspace& w = *ws_;
+  const int N = dims_.N;
+  for (int k = 0; k <= N; ++k) {
+    Stage& s = w.st[k];
+    // rows of [D C], columns in order
+    std::fill(s.pnnz.begin(), s.pnnz.end(), 0);
+    for (int j = 0; j < s.nz; ++j)
+      for (int i = 0; i < s.ng; ++i) {
+        const double v = j < s.nu ? pattern.D[k](i, j) : pattern.C[k](i, j - s.nu);
+        if (v != 0.0) s.idx[static_cast<size_t>(i) * s.nz + s.pnnz[i]++] = j;
+      }
+    // hessian lists, used when they are much shorter than the dense blocks
+    nonzero_offsets(pattern.R[k], true, s.hr);
+    nonzero_offsets(pattern.S[k], false, s.hs);
+    nonzero_offsets(pattern.Q[k], true, s.hq);
+    const size_t nh = s.hr.size() + s.hs.size() + s.hq.size();
+    s.hess_sparse = 8 * nh < static_cast<size_t>(s.nz) * s.nz;
+    // row groups of [B A]
+    if (k < N) {
+      s.A = &pattern.A[k];
+      s.B = &pattern.B[k];
+      detect_groups(s, w.row_runs, w.row_nrun);
+      s.A = s.B = nullptr;
+    }
+  }
+  w.fixed = true;
+  w.prepared = false;
+}
+
+void OcpQpSolver::clear_structure() {
+  Workspace& w = *ws_;
+  for (Stage& s : w.st) s.hess_sparse = false;
+  w.fixed = false;
+  w.prepared = false;
+}
+
+long OcpQpSolver::outside_structure(const OcpQpData& data) const {
+  require(sizes_ok(dims_, data), "outside_structure: the data's blocks do not have the sizes of the dims");
+  const Workspace& w = *ws_;
+  if (!w.fixed) return 0;
+  long n = 0;
+  for (int k = 0; k <= dims_.N; ++k) {
+    const Stage& s = w.st[k];
+    n += outside_offsets(data.R[k], true, s.hr) + outside_offsets(data.S[k], false, s.hs) +
+         outside_offsets(data.Q[k], true, s.hq);
+    // [D C]: the row's pattern columns
+    for (int i = 0; i < s.ng; ++i) {
+      const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+      for (int j = 0; j < s.nz; ++j) {
+        const double v = j < s.nu ? data.D[k](i, j) : data.C[k](i, j - s.nu);
+        if (v != 0.0 && !std::binary_search(id, id + s.pnnz[i], j)) ++n;
+      }
+    }
+    if (k == dims_.N) continue;
+    // [B A]: the column runs of the row's group
+    for (int g = 0; g < s.n_grp; ++g)
+      for (int r = s.grp_row[g]; r < s.grp_row[g] + s.grp_len[g]; ++r)
+        for (int j = 0; j < s.nz; ++j) {
+          const double v = j < s.nu ? data.B[k](r, j) : data.A[k](r, j - s.nu);
+          if (v == 0.0) continue;
+          bool in = false;
+          for (int a = 0; a < s.grp_nrun[g] && !in; ++a) {
+            const int c0 = s.run[s.grp_run[g] + 2 * a];
+            in = j >= c0 && j < c0 + s.run[s.grp_run[g] + 2 * a + 1];
+          }
+          if (!in) ++n;
+        }
+  }
+  return n;
 }
 
 }  // namespace cablesim::qp

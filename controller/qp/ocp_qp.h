@@ -235,6 +235,24 @@ class OcpQpSolver {
   // throws std::invalid_argument on invalid options (configuration time only).
   void set_options(const OcpQpOptions& options);
 
+  // declared structure (configuration time; allocates, throws
+  // std::invalid_argument if a block of pattern does not have the sizes of
+  // the dims): the entries of Q, R (lower triangles), S, A, B, C and D that
+  // are nonzero in pattern are the only ones that can be nonzero. the solver
+  // then reads the data by this structure instead of scanning it for zeros at
+  // every solve (for large stages the scans and the products with the zeros
+  // cost memory traffic). the data of every later solve must be zero outside
+  // the pattern: such an entry may be read or skipped. the row groups of
+  // [B A] may cover a few more entries than the pattern (see the header
+  // comment); outside_structure() checks against what the solver uses.
+  void set_structure(const OcpQpData& pattern);
+  // back to the scans at every solve
+  void clear_structure();
+  // number of entries of data that are nonzero outside the declared
+  // structure (0 without one): a check for tests, it reads every block.
+  // throws std::invalid_argument on wrong sizes.
+  long outside_structure(const OcpQpData& data) const;
+
  private:
   // common entry of solve() and prepare(): stats reset, sizes checked, the
   // data loaded (load = false: prepare() loads it stage by stage)

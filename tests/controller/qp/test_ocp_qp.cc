@@ -63,9 +63,33 @@ void make_arrow(MatrixXd& A, MatrixXd& B) {
   }
 }
 
+// a sparse stage hessian in [u; x] ordering (a dominant diagonal, one
+// off-diagonal pair in every third row, some of them in S, and one in Q's
+// corner) and rows of [D C] with three nonzeros each, one on an input if
+// the stage has inputs (a row on x_0 alone would leave its multiplier free)
+void make_sparse(int k, int nu, MatrixXd& H, MatrixXd& C, MatrixXd& D, Rng& rng) {
+  const int nz = static_cast<int>(H.rows());
+  H.setZero();
+  for (int i = 0; i < nz; ++i) H(i, i) = rng.uni(1.0, 2.0);
+  for (int i = 3; i < nz; i += 3) {
+    const int j = (5 * i + k) % i;
+    H(i, j) = H(j, i) = rng.uni(-0.2, 0.2);
+  }
+  H(nz - 1, nu) = H(nu, nz - 1) = rng.uni(0.05, 0.2);
+  for (int i = 0; i < C.rows(); ++i) {
+    const int keep[3] = {(3 * i + k) % (nu > 0 ? nu : nz), (7 * i + 1) % nz, (11 * i + 2) % nz};
+    for (int j = 0; j < nz; ++j) {
+      if (j == keep[0] || j == keep[1] || j == keep[2]) continue;
+      (j < nu ? D(i, j) : C(i, j - nu)) = 0.0;
+    }
+  }
+}
+
 // random dynamics and cost. psd: Q_k only semi-definite (rank nx/2, Gauss-Newton like).
-// arrow: structured sparse dynamics (make_arrow).
-void random_dynamics_cost(const OcpQpDims& d, OcpQpData& qp, Rng& rng, bool psd, bool arrow = false) {
+// arrow: structured sparse dynamics (make_arrow). sparse: sparse hessian
+// and constraint rows (make_sparse; psd is then ignored).
+void random_dynamics_cost(const OcpQpDims& d, OcpQpData& qp, Rng& rng, bool psd, bool arrow = false,
+                          bool sparse = false) {
   for (int k = 0; k < d.N; ++k) {
     qp.A[k] = MatrixXd::Identity(d.nx[k + 1], d.nx[k]) +
               rng.mat(d.nx[k + 1], d.nx[k], 0.3 / std::sqrt(d.nx[k]));
@@ -80,13 +104,14 @@ void random_dynamics_cost(const OcpQpDims& d, OcpQpData& qp, Rng& rng, bool psd,
     MatrixXd H = G * G.transpose() / rank;  // [u; x] ordering
     H.topLeftCorner(nu, nu) += 0.1 * MatrixXd::Identity(nu, nu);
     if (!psd) H.bottomRightCorner(nx, nx) += 0.1 * MatrixXd::Identity(nx, nx);
+    qp.C[k] = rng.mat(d.ng[k], nx);
+    qp.D[k] = rng.mat(d.ng[k], nu);
+    if (sparse) make_sparse(k, nu, H, qp.C[k], qp.D[k], rng);
     qp.R[k] = H.topLeftCorner(nu, nu);
     qp.S[k] = H.topRightCorner(nu, nx);
     qp.Q[k] = H.bottomRightCorner(nx, nx);
     qp.q[k] = rng.vec(nx);
     qp.r[k] = rng.vec(nu);
-    qp.C[k] = rng.mat(d.ng[k], nx);
-    qp.D[k] = rng.mat(d.ng[k], nu);
   }
   qp.x0 = rng.vec(d.nx[0]);
 }
@@ -345,12 +370,12 @@ struct Known {
 };
 
 Known make_known(const OcpQpDims& d, unsigned seed, bool psd, bool soft, bool hard,
-                 bool arrow = false) {
+                 bool arrow = false, bool sparse = false) {
   Known kn(d);
   OcpQpData& qp = kn.qp;
   OcpQpSolution& s = kn.sol;
   Rng rng(seed);
-  random_dynamics_cost(d, qp, rng, psd, arrow);
+  random_dynamics_cost(d, qp, rng, psd, arrow, sparse);
   s.x[0] = qp.x0;
   for (int k = 0; k < d.N; ++k) {
     s.u[k] = rng.vec(d.nu[k]);
@@ -512,6 +537,94 @@ TEST(OcpQp, StructuredSparseDynamicsMatchReferences) {
     ASSERT_EQ(solver.solve(qp, s), OcpQpStatus::success);
     expect_matches_dense(d0, s, dense_solve(d0, qp, {}), 1e-6);
   }
+}
+
+// the primal and dual iterates of two solutions agree to tol
+void expect_same_iterate(const OcpQpDims& d, const OcpQpSolution& a, const OcpQpSolution& b,
+                         double tol) {
+  for (int k = 0; k <= d.N; ++k) {
+    expect_near(a.x[k], b.x[k], tol, "x", k);
+    expect_near(a.u[k], b.u[k], tol, "u", k);
+    if (k < d.N) expect_near(a.pi[k], b.pi[k], tol, "pi", k);
+    expect_near(a.lam_lg[k], b.lam_lg[k], tol, "lam_lg", k);
+    expect_near(a.lam_ug[k], b.lam_ug[k], tol, "lam_ug", k);
+    expect_near(a.tl[k], b.tl[k], tol, "tl", k);
+    expect_near(a.sl[k], b.sl[k], tol, "sl", k);
+  }
+  expect_near(a.lam_x0, b.lam_x0, tol, "lam_x0", 0);
+}
+
+// a declared structure replaces the scans: solve() and the real-time step
+// give what they give without it, with sparse and with dense hessians, and
+// outside_structure() counts the data's nonzeros the pattern lacks
+TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
+  const Size sizes[] = {{6, 31, 12, 10, 3}, {5, 49, 16, 20, 4}};
+  unsigned seed = 450;
+  for (const Size& z : sizes)
+    for (bool sparse : {false, true}) {
+      const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+      Known kn = make_known(d, seed++, !sparse, true, true, true, sparse);
+      OcpQpSolver scan(d, tight()), declared(d, tight());
+      declared.set_structure(kn.qp);
+      EXPECT_EQ(declared.outside_structure(kn.qp), 0);
+      EXPECT_EQ(scan.outside_structure(kn.qp), 0);  // nothing declared
+      OcpQpSolution a(d), b(d);
+      ASSERT_EQ(scan.solve(kn.qp, a), OcpQpStatus::success);
+      ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
+      EXPECT_EQ(scan.stats().iterations, declared.stats().iterations);
+      expect_matches_known(kn, b, 1e-6);
+      expect_same_iterate(d, a, b, 1e-6);
+      // a real-time step from the solution, fed back a moved x0
+      Rng rng(seed);
+      const VectorXd x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.05);
+      ASSERT_EQ(scan.prepare(kn.qp, a), OcpQpStatus::success);
+      ASSERT_EQ(declared.prepare(kn.qp, b), OcpQpStatus::success);
+      EXPECT_EQ(scan.stats().step_length, declared.stats().step_length);
+      ASSERT_EQ(scan.feedback(x0, a), OcpQpStatus::success);
+      ASSERT_EQ(declared.feedback(x0, b), OcpQpStatus::success);
+      expect_same_iterate(d, a, b, 1e-6);
+      // entries missing from the pattern are counted (a constraint entry, a
+      // hessian entry below the diagonal)
+      OcpQpData pattern = kn.qp;
+      Eigen::Index i = 0, j = 0;  // the first nonzero of C_1 (column-major)
+      while (kn.qp.C[1](i, j) == 0.0) {
+        if (++i == kn.qp.C[1].rows()) {
+          i = 0;
+          ++j;
+        }
+      }
+      pattern.C[1](i, j) = 0.0;
+      Eigen::Index r = 1, c = 0;  // the first nonzero below the diagonal of Q_2
+      while (kn.qp.Q[2](r, c) == 0.0) {
+        if (++c == r) {
+          c = 0;
+          ++r;
+        }
+      }
+      pattern.Q[2](r, c) = pattern.Q[2](c, r) = 0.0;
+      declared.set_structure(pattern);
+      EXPECT_EQ(declared.outside_structure(kn.qp), 2);
+      if (sparse) {
+        // sparse stages go by the lists: the entries the pattern lacks are
+        // not read, the QP solved is the one without them
+        OcpQpData dropped = kn.qp;
+        dropped.C[1](i, j) = 0.0;
+        dropped.Q[2](r, c) = dropped.Q[2](c, r) = 0.0;
+        ASSERT_EQ(scan.solve(dropped, a), OcpQpStatus::success);
+        ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
+        expect_same_iterate(d, a, b, 1e-6);
+      }
+      // back to the scans
+      declared.clear_structure();
+      EXPECT_EQ(declared.outside_structure(kn.qp), 0);
+      ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
+      expect_matches_known(kn, b, 1e-6);
+      // a pattern of the wrong sizes
+      OcpQpData bad = kn.qp;
+      bad.Q[0].resize(2, 2);
+      EXPECT_THROW(declared.set_structure(bad), std::invalid_argument);
+      EXPECT_THROW(declared.outside_structure(bad), std::invalid_argument);
+    }
 }
 
 TEST(OcpQp, SoftViolationReported) {
