@@ -77,10 +77,6 @@ void Constraints::evaluate(const CRef& x, const CRef& u, bool terminal, VRef g,
   const int n = n_, ntx = model_.ntx();
   const ModelParams& mp = model_.params();
   const bool jac = C != nullptr;
-  if (jac) {
-    C->setZero();
-    if (!terminal) D->setZero();
-  }
   const Vec4 q = x.segment<4>(kQ);
   const Mat3 R = quat_to_rot(q);
   int row = 0;
@@ -171,8 +167,9 @@ void Constraints::evaluate(const CRef& x, const CRef& u, bool terminal, VRef g,
         const Vec3 wv = rd.cross(sj) - li * si.cross(sj);
         const double d = wv.norm();
         g[row] = d;
-        if (jac && d > 1e-12) {
-          const Vec3 wh = wv / d;
+        if (jac) {
+          // (no direction at d = 0: the row's entries are zero)
+          const Vec3 wh = d > 1e-12 ? Vec3(wv / d) : Vec3::Zero();
           C->block<1, 3>(row, kTQ) =
               wh.transpose() * hat(sj) * R * hat(mp.attach[i] - mp.attach[j]);
           C->block<1, 2>(row, ts(i)) = (li * wh.transpose() * hat(sj)) * sphere_basis(si);

@@ -39,6 +39,8 @@ class Constraints {
 
   // row values g(x, u) and, when C and D are given, the Jacobians w.r.t. the
   // tangent state (rows x ntx) and the input (rows x nu). terminal: u unused.
+  // only the structural entries of C and D are written, the same ones at
+  // every point: the others must be zero on entry (e.g. MatrixXd::Zero once).
   void evaluate(const CRef& x, const CRef& u, bool terminal, VRef g, Eigen::MatrixXd* C,
                 Eigen::MatrixXd* D);
 

@@ -12,7 +12,6 @@ double TrackingCost::state_terms(const CRef& x, const CRef& xr, double scale, Ei
   const bool lin = Q != nullptr;
   const double k = 2.0 * scale;
   double cost = 0.0;
-  if (lin) Q->setZero();
   // vector blocks with identity Jacobian: (ambient index, tangent index, weight)
   const auto linear_block = [&](int ia, int it, double w) {
     const Vec3 y = x.segment<3>(ia) - xr.segment<3>(ia);
@@ -52,7 +51,6 @@ double TrackingCost::input_terms(const CRef& u, const CRef& ur, double scale, Ei
                                  Eigen::VectorXd* r) const {
   const double k = 2.0 * scale;
   double cost = 0.0;
-  if (R) R->setZero();
   for (int i = 0; i < n_; ++i) {
     const Vec3 yc = u.segment<3>(c(i)) - ur.segment<3>(c(i));
     const double yt = u[t(i)] - ur[t(i)];

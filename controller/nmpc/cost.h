@@ -21,10 +21,13 @@ class TrackingCost {
  public:
   TrackingCost(const LoadCableModel& model, const WeightParams& weights);
 
-  // scale * ||y_x||^2; with Q, q non-null also the QP terms (Q is overwritten)
+  // scale * ||y_x||^2; with Q, q non-null also the QP terms. only the
+  // structural entries of Q (the diagonal and the attitude block) and R (the
+  // diagonal) are written, the same ones at every point: the others must be
+  // zero on entry (e.g. MatrixXd::Zero once).
   double state_terms(const CRef& x, const CRef& x_ref, double scale, Eigen::MatrixXd* Q,
                      Eigen::VectorXd* q) const;
-  // scale * ||y_u||^2; with R, r non-null also the QP terms (R is overwritten)
+  // scale * ||y_u||^2; with R, r non-null also the QP terms
   double input_terms(const CRef& u, const CRef& u_ref, double scale, Eigen::MatrixXd* R,
                      Eigen::VectorXd* r) const;
 

@@ -292,8 +292,6 @@ void TangentLinearization::compute(const CRef& x, const CRef& x_next, const CRef
   t_.bottomRows<3>() = sens.load.middleRows<3>(kW);
 
   // load rows times the retraction derivative E of the current node
-  A.setZero();
-  B.setZero();
   A.topLeftCorner(12, 6) = t_.leftCols<6>();
   A.block(0, kTQ, 12, 3).noalias() = t_.middleCols<4>(kQ) * quat_tangent(x.segment<4>(kQ));
   A.block(0, kTW, 12, 3) = t_.middleCols<3>(kW);

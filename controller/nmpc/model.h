@@ -129,6 +129,9 @@ class Rk4 {
 // A = d(Phi(x (+) dx, u) (-) x_next)/d dx and B = d(...)/du at 0. exact for
 // the quaternion part; for the cable directions the derivative of the log map
 // is taken at zero gap (exact once the shooting gaps are closed).
+// compute() writes only the structural entries of A and B (the same ones at
+// every point: the load rows, each cable's own block); the others are left
+// as they are and must be zero on entry (e.g. MatrixXd::Zero once).
 class TangentLinearization {
  public:
   explicit TangentLinearization(int n);

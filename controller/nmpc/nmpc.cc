@@ -91,11 +91,14 @@ struct Nmpc::Impl {
   // --- helpers (all allocation-free) ---
   bool normalize_state(const Eigen::Ref<const VectorXd>& in, VectorXd& out) const;
   void hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X, std::vector<VectorXd>& U);
+  double node_blocks(int k, const VectorXd& x, const VectorXd& u, const VectorXd& x1,
+                     const VectorXd& xref, const VectorXd& uref);
+  void declare_structure();
   void linearize();
   void prepare_step();
   void zero_primal();
   void release_state_rows(int k);
-  double kkt_residual(double x0_residual);
+  double kkt_residual(int k);
   double path_violation();
   void step(const qp::OcpQpSolution& sol);
   void shift_trajectory(std::vector<VectorXd>& X, std::vector<VectorXd>& U, double dt);
@@ -153,6 +156,7 @@ struct Nmpc::Impl {
   bool rt_restarted = false;  // the prepared step comes from a cold QP solve
   int rt_newton = 0;          // Newton systems of the preparation
   qp::OcpQpStatus rt_prepare_status = qp::OcpQpStatus::success;
+  // KKT residual and cost at the linearisation point (by linearize())
   double kkt_prepared = 0.0, cost_prepared = 0.0;
   SolveStats stats;
 };
@@ -211,6 +215,7 @@ Nmpc::Impl::Impl(const NmpcParams& params)
   for (int k = 0; k < N; ++k) ur[k] = ref.u[k];
   fill_penalties();
   clear_multipliers();
+  declare_structure();
 }
 
 // the constraint bounds enter the QP as lg = lower - g, ug = upper - g
@@ -273,24 +278,85 @@ void Nmpc::Impl::hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X,
 }
 
 // QP data at the current iterate (everything but x0) and the KKT residual
-void Nmpc::Impl::linearize() {
-  double c = 0.0;
-  for (int k = 0; k < N; ++k) {
-    rk4.integrate(xs[k], us[k], dt, phi, &sens);
-    lin.compute(xs[k], xs[k + 1], phi, sens, data.A[k], data.B[k], data.b[k]);
-    c += cost.state_terms(xs[k], xr[k], dt, &data.Q[k], &data.q[k]);
-    c += cost.input_terms(us[k], ur[k], dt, &data.R[k], &data.r[k]);
-    con.evaluate(xs[k], us[k], false, g[k], &data.C[k], &data.D[k]);
-    data.lg[k] = lower_s - g[k];
-    data.ug[k] = upper_s - g[k];
-    release_state_rows(k);
+// the QP blocks of node k into data (and g[k]): k < N the dynamics from x
+// to the next node x1 with the input u, the stage cost and the path rows;
+// k = N the terminal cost and rows (u: the last input, for their sizes).
+// only the structural entries of the blocks are written (see
+// declare_structure). returns the node's cost
+double Nmpc::Impl::node_blocks(int k, const VectorXd& x, const VectorXd& u, const VectorXd& x1,
+                               const VectorXd& xref, const VectorXd& uref) {
+  if (k == N) {
+    con.evaluate(x, u, true, g[N], &data.C[N], nullptr);
+    return cost.state_terms(x, xref, 1.0, &data.Q[N], &data.q[N]);
   }
-  c += cost.state_terms(xs[N], xr[N], 1.0, &data.Q[N], &data.q[N]);
-  con.evaluate(xs[N], us[N - 1], true, g[N], &data.C[N], nullptr);
-  data.lg[N] = lower_t - g[N];
-  data.ug[N] = upper_t - g[N];
-  release_state_rows(N);
+  rk4.integrate(x, u, dt, phi, &sens);
+  lin.compute(x, x1, phi, sens, data.A[k], data.B[k], data.b[k]);
+  con.evaluate(x, u, false, g[k], &data.C[k], &data.D[k]);
+  return cost.state_terms(x, xref, dt, &data.Q[k], &data.q[k]) +
+         cost.input_terms(u, uref, dt, &data.R[k], &data.r[k]);
+}
+
+namespace {
+// a deterministic generic point: no entry is zero or symmetric by accident,
+// unit quaternion and cable directions, tensions > 0
+void generic_point(int n, double a, VectorXd& x, VectorXd& u) {
+  for (Eigen::Index i = 0; i < x.size(); ++i) x[i] = std::sin(a + 1.6180339887 * (i + 1));
+  for (Eigen::Index i = 0; i < u.size(); ++i) u[i] = std::cos(a + 2.4142135624 * (i + 1));
+  x.segment<4>(kQ).normalize();
+  for (int i = 0; i < n; ++i) {
+    x.segment<3>(s(i)).normalize();
+    u[t(i)] = 5.0 + std::abs(u[t(i)]);
+  }
+}
+}  // namespace
+
+// the structure of the QP blocks, declared once to the QP solver: the union
+// of their nonzeros at three generic points. the blocks are never cleared
+// after it: node_blocks writes the same entries at every point, so the data
+// stay zero outside the structure (checked by structure_violations())
+void Nmpc::Impl::declare_structure() {
+  qp::OcpQpData pattern(dims);
+  VectorXd x(nx(n)), x1(nx(n)), xref(nx(n)), u(nu(n)), uref(nu(n));
+  for (int trial = 0; trial < 3; ++trial)
+    for (int k = 0; k <= N; ++k) {
+      const double a = 0.37 * (3 * trial + k);
+      generic_point(n, a, x, u);
+      generic_point(n, a + 0.11, x1, uref);
+      generic_point(n, a + 0.23, xref, uref);
+      node_blocks(k, x, u, x1, xref, uref);
+      pattern.Q[k] += data.Q[k].cwiseAbs();
+      pattern.R[k] += data.R[k].cwiseAbs();
+      pattern.C[k] += data.C[k].cwiseAbs();
+      pattern.D[k] += data.D[k].cwiseAbs();
+      if (k == N) continue;
+      pattern.A[k] += data.A[k].cwiseAbs();
+      pattern.B[k] += data.B[k].cwiseAbs();
+    }
+  solver.set_structure(pattern);
+  for (int k = 0; k <= N; ++k) {
+    for (Eigen::MatrixXd* m : {&data.Q[k], &data.R[k], &data.C[k], &data.D[k]}) m->setZero();
+    if (k < N) {
+      data.A[k].setZero();
+      data.B[k].setZero();
+    }
+  }
+}
+
+// the QP data at the iterate, node by node; each node's KKT residual is
+// taken while its blocks are still in cache
+void Nmpc::Impl::linearize() {
+  double c = 0.0, kkt = 0.0;
+  for (int k = 0; k <= N; ++k) {
+    const bool term = k == N;
+    const int kp = std::min(k + 1, N), ku = std::min(k, N - 1);
+    c += node_blocks(k, xs[k], us[ku], xs[kp], xr[k], ur[ku]);
+    data.lg[k] = (term ? lower_t : lower_s) - g[k];
+    data.ug[k] = (term ? upper_t : upper_s) - g[k];
+    release_state_rows(k);
+    kkt = std::max(kkt, kkt_residual(k));
+  }
   cost_prepared = c;
+  kkt_prepared = kkt;
   linearized = true;
   rt_prepared = false;
 }
@@ -343,43 +409,43 @@ void Nmpc::Impl::release_state_rows(int k) {
 // optimal slacks sl = max(0, lower - g), su = max(0, g - upper): stationarity,
 // shooting gaps, lam (g - lower + sl) = 0, (cap - lam) sl = 0 and
 // 0 <= lam <= cap = l1 + quadratic sl (same for the upper side). the
-// stationarity w.r.t. x_0 is excluded (its multiplier is free).
-double Nmpc::Impl::kkt_residual(double x0_residual) {
-  double res = x0_residual;
-  for (int k = 0; k <= N; ++k) {
-    const VectorXd& ll = sol.lam_lg[k];
-    const VectorXd& lu = sol.lam_ug[k];
-    VectorXd& dl = k == N ? dlam_t : dlam_s;
-    dl = lu - ll;
-    // stationarity
-    if (k > 0) {
-      gx = data.q[k] - sol.pi[k - 1];
-      gx.noalias() += data.C[k].transpose() * dl;
-      if (k < N) gx.noalias() += data.A[k].transpose() * sol.pi[k];
-      res = std::max(res, gx.cwiseAbs().maxCoeff());
+// stationarity w.r.t. x_0 is excluded (its multiplier is free), and so is
+// the initial-state residual (the caller adds it). the terms of node k, from
+// its QP data.
+double Nmpc::Impl::kkt_residual(int k) {
+  double res = 0.0;
+  const VectorXd& ll = sol.lam_lg[k];
+  const VectorXd& lu = sol.lam_ug[k];
+  VectorXd& dl = k == N ? dlam_t : dlam_s;
+  dl = lu - ll;
+  // stationarity
+  if (k > 0) {
+    gx = data.q[k] - sol.pi[k - 1];
+    gx.noalias() += data.C[k].transpose() * dl;
+    if (k < N) gx.noalias() += data.A[k].transpose() * sol.pi[k];
+    res = std::max(res, gx.cwiseAbs().maxCoeff());
+  }
+  if (k < N) {
+    gu = data.r[k];
+    gu.noalias() += data.D[k].transpose() * dl;
+    gu.noalias() += data.B[k].transpose() * sol.pi[k];
+    res = std::max(res, gu.cwiseAbs().maxCoeff());
+    res = std::max(res, data.b[k].cwiseAbs().maxCoeff());
+  }
+  // complementarity and the bounds of the soft-row multipliers
+  for (int i = 0; i < data.lg[k].size(); ++i) {
+    const double lg = data.lg[k][i], ug = data.ug[k][i];
+    if (std::isfinite(lg)) {
+      const double sl = std::max(0.0, lg);
+      const double cap = data.zl[k][i] + data.Zl[k][i] * sl;
+      res = std::max({res, ll[i] * std::max(0.0, -lg), std::abs((cap - ll[i]) * sl),
+                      ll[i] - cap, -ll[i]});
     }
-    if (k < N) {
-      gu = data.r[k];
-      gu.noalias() += data.D[k].transpose() * dl;
-      gu.noalias() += data.B[k].transpose() * sol.pi[k];
-      res = std::max(res, gu.cwiseAbs().maxCoeff());
-      res = std::max(res, data.b[k].cwiseAbs().maxCoeff());
-    }
-    // complementarity and the bounds of the soft-row multipliers
-    for (int i = 0; i < data.lg[k].size(); ++i) {
-      const double lg = data.lg[k][i], ug = data.ug[k][i];
-      if (std::isfinite(lg)) {
-        const double sl = std::max(0.0, lg);
-        const double cap = data.zl[k][i] + data.Zl[k][i] * sl;
-        res = std::max({res, ll[i] * std::max(0.0, -lg), std::abs((cap - ll[i]) * sl),
-                        ll[i] - cap, -ll[i]});
-      }
-      if (std::isfinite(ug)) {
-        const double su = std::max(0.0, -ug);
-        const double cap = data.zu[k][i] + data.Zu[k][i] * su;
-        res = std::max({res, lu[i] * std::max(0.0, ug), std::abs((cap - lu[i]) * su),
-                        lu[i] - cap, -lu[i]});
-      }
+    if (std::isfinite(ug)) {
+      const double su = std::max(0.0, -ug);
+      const double cap = data.zu[k][i] + data.Zu[k][i] * su;
+      res = std::max({res, lu[i] * std::max(0.0, ug), std::abs((cap - lu[i]) * su),
+                      lu[i] - cap, -lu[i]});
     }
   }
   return res;
@@ -532,7 +598,6 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   m.heading = ref.heading;
   if (m.initialized && !m.reinit_pending) {
     m.linearize();
-    m.kkt_prepared = m.kkt_residual(0.0);
     if (m.p.solver.mode == SolverMode::rti && m.rt_warm) m.prepare_step();
   } else {
     m.linearized = false;
@@ -567,10 +632,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
   }
   const bool sqp = m.p.solver.mode == SolverMode::sqp;
   const bool rt = m.p.solver.mode == SolverMode::rti && m.rt_warm;
-  if (!m.linearized) {
-    m.linearize();
-    m.kkt_prepared = m.kkt_residual(0.0);
-  }
+  if (!m.linearized) m.linearize();
   if (rt && !m.rt_prepared) m.prepare_step();
 
   local_coordinates(m.xs[0], m.xmeas, m.dx0);
@@ -640,9 +702,8 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
     // re-linearise at the new iterate for the next iteration and the check
     m.linearize();
     local_coordinates(m.xs[0], m.xmeas, m.dx0);
-    kkt = m.kkt_residual(m.dx0.cwiseAbs().maxCoeff());
+    kkt = std::max(m.kkt_prepared, m.dx0.cwiseAbs().maxCoeff());
     cost_at = m.cost_prepared;
-    m.kkt_prepared = kkt;
   }
   st.status = status;
   st.kkt_residual = kkt;
@@ -653,6 +714,8 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
   m.set_output_from_iterate();
   return done(st);
 }
+
+long Nmpc::structure_violations() const { return impl_->solver.outside_structure(impl_->data); }
 
 void Nmpc::shift() { shift(impl_->dt); }
 

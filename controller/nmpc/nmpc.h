@@ -117,6 +117,10 @@ class Nmpc {
   const UavReference& uav_reference(int i, int k) const;
   UavReference uav_reference_at(int i, double tau) const;
   const SolveStats& stats() const;
+  // nonzero entries of the current QP data outside the structure declared to
+  // the QP solver at construction (0 unless a block writes an entry the
+  // structure probe did not see): a check for tests, it reads every block.
+  long structure_violations() const;
 
  private:
   struct Impl;

@@ -201,7 +201,7 @@ TEST_P(Derivatives, TangentShootingLinearization) {
   test::random_point(n, rng, x, u);
   Rk4Sensitivity S(n);
   rk4.integrate(x, u, 0.1, phi, &S);
-  MatrixXd A(ntx(n), ntx(n)), B(ntx(n), nu(n));
+  MatrixXd A = MatrixXd::Zero(ntx(n), ntx(n)), B = MatrixXd::Zero(ntx(n), nu(n));
   const auto fd_of = [&](const VectorXd& xnext) {
     return fd_jacobian(ntx(n) + nu(n), ntx(n), [&](const VectorXd& d, VectorXd& y) {
       VectorXd xp(nx(n)), yp(nx(n));
@@ -266,7 +266,7 @@ TEST_P(Derivatives, ConstraintJacobians) {
     EXPECT_EQ(ng, terminal ? n + n * (n - 1) : 7 * n + n * (n - 1));
     VectorXd x, u, g(ng);
     test::random_point(n, rng, x, u);
-    MatrixXd C(ng, ntx(n)), D(ng, nu(n));
+    MatrixXd C = MatrixXd::Zero(ng, ntx(n)), D = MatrixXd::Zero(ng, nu(n));
     con.evaluate(x, u, terminal, g, &C, terminal ? nullptr : &D);
     // values without Jacobians agree
     VectorXd g2(ng);
@@ -334,7 +334,7 @@ TEST_P(Derivatives, TrackingCostGaussNewtonTerms) {
     for (int i = 0; i < n; ++i) y.segment<9>(12 + 9 * i) = xx.segment<9>(s(i)) - xr.segment<9>(s(i));
     return y;
   };
-  MatrixXd Q(ntx(n), ntx(n)), R(nu(n), nu(n));
+  MatrixXd Q = MatrixXd::Zero(ntx(n), ntx(n)), R = MatrixXd::Zero(nu(n), nu(n));
   VectorXd q(ntx(n)), r(nu(n));
   const double vx = cost.state_terms(x, xr, scale, &Q, &q);
   const VectorXd y = residual(x);

@@ -531,3 +531,37 @@ TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
   EXPECT_EQ(st.status, SolveStatus::success);
   EXPECT_LT(st.max_violation, 1e-3);
 }
+
+// the QP blocks are written entry by entry and never cleared: they must stay
+// inside the structure the NMPC declared to the QP solver at construction.
+// checked at every step of a closed loop on the nominal model (the plant
+// moved by RK4 with the first input) that flies from rest to a tilted,
+// turned pose, for several team sizes and the rti and sqp modes
+TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
+  for (const int n : {2, 4, 7})
+    for (const SolverMode mode : {SolverMode::rti, SolverMode::sqp}) {
+      NmpcParams p = test::ring_params(n);
+      p.solver.mode = mode;
+      p.solver.max_iterations = 3;
+      Nmpc nmpc(p);
+      EXPECT_EQ(nmpc.structure_violations(), 0);
+      Reference ref(p);
+      ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
+      const LoadCableModel model(p.model);
+      Rk4 rk4(model, p.solver.rk4_substeps);
+      VectorXd x = test::rest_state(n), xn(nx(n));
+      for (int step = 0; step < 80; ++step) {
+        nmpc.prepare(ref);
+        const SolveStats st = nmpc.feedback(x);
+        ASSERT_NE(st.status, SolveStatus::qp_failure) << "n " << n << " step " << step;
+        ASSERT_NE(st.status, SolveStatus::nan_detected) << "n " << n << " step " << step;
+        ASSERT_EQ(nmpc.structure_violations(), 0) << "n " << n << " step " << step;
+        rk4.integrate(x, nmpc.input(0), nmpc.dt(), xn);
+        x = xn;
+        nmpc.shift();
+      }
+      // the flight went somewhere: the load moved and turned
+      EXPECT_GT(x.segment<3>(kP).norm(), 0.5) << "n " << n;
+      EXPECT_GT(quat_angle(x.segment<4>(kQ), Vec4(1, 0, 0, 0)), 0.1) << "n " << n;
+    }
+}
