@@ -128,7 +128,7 @@ struct Nmpc::Impl {
   std::vector<VectorXd> xr, ur;
   std::vector<double> heading;
   // linearisation workspace
-  VectorXd phi, xtmp, dx0, gx, gu, xmeas, xlast;
+  VectorXd phi, xtmp, dx0, gx, gu, gu_t, xmeas, xlast;  // gu_t: empty (no terminal input)
   Rk4Sensitivity sens;
   std::vector<VectorXd> g;              // constraint values per node
   VectorXd lower_s, upper_s, l1_s, quad_s, lower_t, upper_t, l1_t, quad_t;
@@ -188,6 +188,7 @@ Nmpc::Impl::Impl(const NmpcParams& params)
       dx0(ntx(n)),
       gx(ntx(n)),
       gu(nu(n)),
+      gu_t(0),
       xmeas(nx(n)),
       xlast(nx(n)),
       sens(n),
@@ -418,17 +419,12 @@ double Nmpc::Impl::kkt_residual(int k) {
   const VectorXd& lu = sol.lam_ug[k];
   VectorXd& dl = k == N ? dlam_t : dlam_s;
   dl = lu - ll;
-  // stationarity
-  if (k > 0) {
-    gx = data.q[k] - sol.pi[k - 1];
-    gx.noalias() += data.C[k].transpose() * dl;
-    if (k < N) gx.noalias() += data.A[k].transpose() * sol.pi[k];
-    res = std::max(res, gx.cwiseAbs().maxCoeff());
-  }
+  // stationarity (by the declared structure of the blocks)
+  VectorXd& gu_k = k < N ? gu : gu_t;
+  solver.stage_gradient(data, k, dl, k > 0 ? &sol.pi[k - 1] : nullptr, k < N ? &sol.pi[k] : nullptr,
+                        gu_k, gx);
+  if (k > 0) res = std::max(res, gx.cwiseAbs().maxCoeff());
   if (k < N) {
-    gu = data.r[k];
-    gu.noalias() += data.D[k].transpose() * dl;
-    gu.noalias() += data.B[k].transpose() * sol.pi[k];
     res = std::max(res, gu.cwiseAbs().maxCoeff());
     res = std::max(res, data.b[k].cwiseAbs().maxCoeff());
   }

@@ -92,10 +92,29 @@ void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false)
   }
 }
 
-// copy the lower triangle of a square matrix into its upper triangle
-void symmetrize(MatrixXd& m) {
-  for (Eigen::Index j = 1; j < m.cols(); ++j)
-    m.col(j).head(j) = m.row(j).head(j).transpose();
+// asks the cache for the bytes [p, p + bytes): the stages are separate
+// allocations, so a sweep over the horizon jumps to memory that hardware
+// prefetchers do not predict. a sweep prefetches the next stage while it
+// works on the current one
+void prefetch(const void* p, size_t bytes) {
+  const char* c = static_cast<const char*>(p);
+  for (size_t o = 0; o < bytes; o += 64) __builtin_prefetch(c + o);
+}
+template <class M>
+void prefetch(const M& m) {
+  prefetch(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
+}
+
+// dst += P.middleCols(r0, len) * rhs for a symmetric P stored in its lower
+// triangle only: the rows above r0 from the transposed block left of the
+// diagonal, the diagonal block as a symmetric one, the rows below as stored
+template <class Dst, class Rhs>
+void sym_cols_add(Dst&& dst, const MatrixXd& P, int r0, int len, const Rhs& rhs) {
+  const int n = static_cast<int>(P.rows()), r1 = r0 + len;
+  if (r0 > 0) gemm_add(dst.topRows(r0), P.block(r0, 0, len, r0).transpose(), rhs);
+  dst.middleRows(r0, len).noalias() +=
+      P.block(r0, r0, len, len).template selfadjointView<Eigen::Lower>() * rhs;
+  if (r1 < n) gemm_add(dst.bottomRows(n - r1), P.block(r1, r0, n - r1, len), rhs);
 }
 
 }  // namespace
@@ -259,13 +278,14 @@ struct Stage {
   // newton system
   VectorXd Wl, Wu, Vl, Vu;     // lam/t and the slack-eliminated diagonal
   VectorXd Wt;                 // combined weight on g
-  VectorXd bl, bu, cl, cu, e;  // rhs terms of the eliminated rows
+  VectorXd cl, cu, e;          // rhs terms of the eliminated rows
   VectorXd rcl, rcu, rcsl, rcsu;  // complementarity rhs
   Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
-  MatrixXd P;                  // nx x nx, cost-to-go hessian (full)
+  MatrixXd P;                  // nx x nx, cost-to-go hessian (lower triangle; the upper is never touched)
   VectorXd p;                  // nx, cost-to-go gradient
   VectorXd h, l, pb;           // nz, nu, nx1
+  VectorXd Prb;                // nx1, P_{k+1} rb (the corrector reuses the predictor's)
   VectorXd gn;                 // newton gradient, nz
 
   // step
@@ -275,7 +295,7 @@ struct Stage {
   void allocate(int nx_, int nu_, int ng_, int nx1_) {
     nx = nx_, nu = nu_, ng = ng_, nx1 = nx1_, nz = nu + nx;
     for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu,
-                        &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &bl, &bu, &cl,
+                        &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &cl,
                         &cu, &e, &rcl, &rcu, &rcsl, &rcsu, &dg, &dtl, &dtu, &dlaml, &dlamu, &dsl,
                         &dsu, &dnl, &dnu})
       v->setZero(ng);
@@ -301,6 +321,7 @@ struct Stage {
     h.setZero(nz);
     l.setZero(nu);
     pb.setZero(nx1);
+    Prb.setZero(nx1);
     gn.setZero(nz);
     dz.setZero(nz);
     dpi.setZero(nx1);
@@ -319,6 +340,8 @@ struct OcpQpSolver::Workspace {
   double n_pairs = 0;     // interior-point pairs (complementarity products)
   bool prepared = false;  // real-time mode: prepare() done, feedback() pending
   VectorXd dx0;           // real-time mode: step of x_0 to the measurement
+  // last forward sweep: sums over the pairs of lam t, lam dt + dlam t, dlam dt
+  double comp_sum[3] = {0, 0, 0};
   std::vector<int> row_runs, row_nrun;  // column runs of the rows of a [B A] (scratch of load)
   // scratch of factor_stage(), one stage at a time (largest stage sizes): the
   // stage hessian M (nz x nz, lower), P_{k+1} [B A] (nx1 x nz) and sqrt(Wt)
@@ -354,8 +377,9 @@ struct OcpQpSolver::Workspace {
   // Mehrotra corrector: adds the second-order term of the affine step
   void corrector_stage(int k, double smu);
   // eliminated rows -> newton gradient, then the backward sweep at stage k
-  // (independent of x_0)
-  void backward_stage(int k, const OcpQpSolution& sol);
+  // (independent of x_0). corrector: only the complementarity right-hand
+  // side changed since the last sweep (P_{k+1} rb is kept)
+  void backward_stage(int k, const OcpQpSolution& sol, bool corrector);
   // backward pass of a Newton system, N to 0: (real-time mode, when carry
   // is given: the data, the start point and the residuals of the stage
   // first,) factorisation, the predictor's right-hand side and the backward
@@ -367,12 +391,16 @@ struct OcpQpSolver::Workspace {
   OcpQpStatus newton_backward(OcpQpSolution& sol, bool x0_gain, const Carry* carry);
   // backward pass of the corrector: right-hand side and backward sweep
   void corrector_backward(const OcpQpSolution& sol, double smu);
+  // the memory a vector sweep (forward or corrector backward) reads at stage k
+  void prefetch_sweep(int k, const OcpQpSolution& sol) const;
   // forward sweep from the step dx0 of x_0 (nullptr: zero); returns the
   // largest step in [0, 1] that keeps the iterate interior. the step of the
   // dynamics multipliers (one product with every P) only when duals (update
   // needs it; the step bound does not)
   double forward(const OcpQpSolution& sol, const VectorXd* dx0, bool duals);
-  double complementarity_after(const OcpQpSolution& sol, double alpha) const;
+  // mean complementarity product after the step of the last forward sweep
+  // scaled by alpha (from the sums of its products, a quadratic in alpha)
+  double complementarity_after(double alpha) const;
   void update(OcpQpSolution& sol, double alpha);
 };
 
@@ -933,8 +961,7 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
     lower_add(M, wcd.transpose(), wcd);
   }
   if (k == n_stages) {
-    s.P = M;
-    symmetrize(s.P);
+    s.P.triangularView<Eigen::Lower>() = M;
     return true;
   }
   const Stage& n1 = st[k + 1];
@@ -948,7 +975,7 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
   PBA.leftCols(ncol).setZero();
   for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
-    gemm_add(PBA.middleCols(c0, w), n1.P.middleCols(r0, len), ba_block(s, r0, len, c0, w));
+    sym_cols_add(PBA.middleCols(c0, w), n1.P, r0, len, ba_block(s, r0, len, c0, w));
   });
   for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
     // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
@@ -970,9 +997,8 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
     }
   }
   if (k > 0) {
-    s.P = M.bottomRightCorner(nx, nx);
+    s.P.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
     lower_add(s.P, s.Yt, s.Yt.transpose(), true);
-    symmetrize(s.P);
   }
   return true;
 }
@@ -993,7 +1019,7 @@ void OcpQpSolver::Workspace::corrector_stage(int k, double smu) {
   s.rcsu.array() += s.msu.array() * (s.dnu.array() * s.dsu.array() - smu);
 }
 
-void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol) {
+void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol, bool corrector) {
   Stage& s = st[k];
   // eliminated rows -> newton gradient
   const auto& sl = sol.sl[k];
@@ -1018,8 +1044,6 @@ void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol) {
         bu = a;
       }
     }
-    s.bl[i] = bl;
-    s.bu[i] = bu;
     s.e[i] = bl - bu;
   }
   s.gn = s.rz;
@@ -1030,8 +1054,8 @@ void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol) {
     return;
   }
   const Stage& n1 = st[k + 1];
-  s.pb = n1.p;
-  s.pb.noalias() += n1.P.selfadjointView<Eigen::Lower>() * s.rb;
+  if (!corrector) s.Prb.noalias() = n1.P.selfadjointView<Eigen::Lower>() * s.rb;
+  s.pb = n1.p + s.Prb;
   s.h = s.gn;
   bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
   s.l = s.h.head(s.nu);
@@ -1054,16 +1078,45 @@ OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_
     }
     if (!factor_stage(k, sol, x0_gain)) return OcpQpStatus::factorization_failed;
     complementarity_stage(k, sol, 0.0);
-    backward_stage(k, sol);
+    backward_stage(k, sol, false);
   }
   return OcpQpStatus::success;
 }
 
 void OcpQpSolver::Workspace::corrector_backward(const OcpQpSolution& sol, double smu) {
+  prefetch_sweep(N(), sol);
   for (int k = N(); k >= 0; --k) {
+    if (k > 0) prefetch_sweep(k - 1, sol);
     corrector_stage(k, smu);
-    backward_stage(k, sol);
+    backward_stage(k, sol, true);
   }
+}
+
+void OcpQpSolver::Workspace::prefetch_sweep(int k, const OcpQpSolution& sol) const {
+  const Stage& s = st[k];
+  if (k < N()) {
+    prefetch(s.Yt);
+    prefetch(s.llt.matrixLLT());
+    for (int g = 0; g < s.n_grp; ++g)
+      for (int a = 0; a < s.grp_nrun[g]; ++a) {
+        const int c0 = s.run[s.grp_run[g] + 2 * a], w = s.run[s.grp_run[g] + 2 * a + 1];
+        for (int c = c0; c < c0 + w; ++c)
+          prefetch(c < s.nu ? &(*s.B)(s.grp_row[g], c) : &(*s.A)(s.grp_row[g], c - s.nu),
+                   sizeof(double) * s.grp_len[g]);
+      }
+  }
+  if (s.sparse_rows)
+    for (int i = 0; i < s.ng; ++i) {
+      const size_t at = static_cast<size_t>(i) * s.nz, n = s.nnz[i];
+      prefetch(&s.val[at], n * sizeof(double));
+      prefetch(&s.idx[at], n * sizeof(int));
+    }
+  for (const VectorXd* v : {&s.ml, &s.mu, &s.msl, &s.msu, &s.cl, &s.cu, &s.Wl, &s.Wu, &s.Vl, &s.Vu,
+                            &s.rcl, &s.rcu, &s.rcsl, &s.rcsu, &s.rtl, &s.rtu, &s.dtl, &s.dtu,
+                            &s.dlaml, &s.dlamu, &s.dsl, &s.dsu, &s.dnl, &s.dnu, &sol.lam_lg[k],
+                            &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.tl[k], &sol.tu[k],
+                            &sol.lam_sl[k], &sol.lam_su[k]})
+    prefetch(*v);
 }
 
 double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0, bool duals) {
@@ -1073,9 +1126,17 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
   else
     st[0].dz.tail(st[0].nx).setZero();
   double a = 1.0;
+  double c[3] = {0, 0, 0};  // comp_sum
+  const auto pair = [&c](double lam, double t, double dlam, double dt) {
+    c[0] += lam * t;
+    c[1] += lam * dt + dlam * t;
+    c[2] += dlam * dt;
+  };
+  prefetch_sweep(0, sol);
   for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
     if (k < n_stages) {
+      prefetch_sweep(k + 1, sol);
       Stage& n1 = st[k + 1];
       auto du = s.dz.head(s.nu);
       du = s.l;
@@ -1102,17 +1163,21 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
         if (s.msl[i] > 0) {
           s.dsl[i] = (-s.cl[i] - s.Wl[i] * dg) / s.Vl[i];
           s.dnl[i] = -(s.rcsl[i] + sol.lam_sl[k][i] * s.dsl[i]) / sl[i];
+          pair(sol.lam_sl[k][i], sl[i], s.dnl[i], s.dsl[i]);
         }
         s.dtl[i] = dg + s.dsl[i] + s.rtl[i];
         s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / sol.tl[k][i];
+        pair(sol.lam_lg[k][i], sol.tl[k][i], s.dlaml[i], s.dtl[i]);
       }
       if (s.mu[i] > 0) {
         if (s.msu[i] > 0) {
           s.dsu[i] = (-s.cu[i] + s.Wu[i] * dg) / s.Vu[i];
           s.dnu[i] = -(s.rcsu[i] + sol.lam_su[k][i] * s.dsu[i]) / su[i];
+          pair(sol.lam_su[k][i], su[i], s.dnu[i], s.dsu[i]);
         }
         s.dtu[i] = -dg + s.dsu[i] + s.rtu[i];
         s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / sol.tu[k][i];
+        pair(sol.lam_ug[k][i], sol.tu[k][i], s.dlamu[i], s.dtu[i]);
       }
     }
     // the step to the boundary
@@ -1125,18 +1190,12 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
     a = max_step(sol.lam_sl[k], s.dnl, s.msl, a);
     a = max_step(sol.lam_su[k], s.dnu, s.msu, a);
   }
+  for (int i = 0; i < 3; ++i) comp_sum[i] = c[i];
   return a;
 }
 
-double OcpQpSolver::Workspace::complementarity_after(const OcpQpSolution& sol, double a) const {
-  double comp = 0;
-  for (int k = 0; k <= N(); ++k) {
-    const Stage& s = st[k];
-    comp += s.ml.dot((sol.lam_lg[k] + a * s.dlaml).cwiseProduct(sol.tl[k] + a * s.dtl)) +
-            s.mu.dot((sol.lam_ug[k] + a * s.dlamu).cwiseProduct(sol.tu[k] + a * s.dtu)) +
-            s.msl.dot((sol.lam_sl[k] + a * s.dnl).cwiseProduct(sol.sl[k] + a * s.dsl)) +
-            s.msu.dot((sol.lam_su[k] + a * s.dnu).cwiseProduct(sol.su[k] + a * s.dsu));
-  }
+double OcpQpSolver::Workspace::complementarity_after(double a) const {
+  const double comp = comp_sum[0] + a * (comp_sum[1] + a * comp_sum[2]);
   return n_pairs > 0 ? comp / n_pairs : 0.0;
 }
 
@@ -1216,7 +1275,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
     double bound = w.forward(sol, nullptr, w.n_pairs == 0);
     if (w.n_pairs > 0) {
       // centring parameter from the affine step, then the corrector
-      const double mu_aff = w.complementarity_after(sol, bound);
+      const double mu_aff = w.complementarity_after(bound);
       const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
       // floor at a tenth of the tolerance: driving mu far below it blows up the
       // barrier weights (1e17) and breaks the Riccati factorisation
@@ -1263,7 +1322,7 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   // affine step sets the centring and the second-order term; vector sweeps
   // only, the factorisation is shared
   if (w.n_pairs > 0) {
-    const double mu_aff = w.complementarity_after(sol, w.forward(sol, nullptr, false));
+    const double mu_aff = w.complementarity_after(w.forward(sol, nullptr, false));
     const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
     w.corrector_backward(sol, std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
     // the step length this would give if x_0 stays at data.x0
@@ -1355,6 +1414,45 @@ void OcpQpSolver::clear_structure() {
   for (Stage& s : w.st) s.hess_sparse = false;
   w.fixed = false;
   w.prepared = false;
+}
+
+void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& dlam,
+                                 const VectorXd* pi_prev, const VectorXd* pi, VectorXd& gu,
+                                 VectorXd& gx) const {
+  const Workspace& w = *ws_;
+  const Stage& s = w.st[k];
+  gu = data.r[k];
+  gx = data.q[k];
+  if (pi_prev) gx -= *pi_prev;
+  if (!w.fixed) {
+    gx.noalias() += data.C[k].transpose() * dlam;
+    if (s.nu > 0) gu.noalias() += data.D[k].transpose() * dlam;
+    if (pi) {
+      gx.noalias() += data.A[k].transpose() * *pi;
+      gu.noalias() += data.B[k].transpose() * *pi;
+    }
+    return;
+  }
+  // [D C]^T dlam by the rows' pattern columns
+  for (int i = 0; i < s.ng; ++i) {
+    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+    for (int a = 0; a < s.pnnz[i]; ++a) {
+      const int j = id[a];
+      if (j < s.nu)
+        gu[j] += data.D[k](i, j) * dlam[i];
+      else
+        gx[j - s.nu] += data.C[k](i, j - s.nu) * dlam[i];
+    }
+  }
+  // [B A]^T pi by the row groups' blocks
+  if (pi)
+    for_blocks(s, s.nz, [&](int r0, int len, int c0, int wd) {
+      const auto v = pi->segment(r0, len);
+      if (c0 < s.nu)
+        gu.segment(c0, wd).noalias() += data.B[k].block(r0, c0, len, wd).transpose() * v;
+      else
+        gx.segment(c0 - s.nu, wd).noalias() += data.A[k].block(r0, c0 - s.nu, len, wd).transpose() * v;
+    });
 }
 
 long OcpQpSolver::outside_structure(const OcpQpData& data) const {

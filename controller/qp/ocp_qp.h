@@ -248,6 +248,16 @@ class OcpQpSolver {
   void set_structure(const OcpQpData& pattern);
   // back to the scans at every solve
   void clear_structure();
+  // gradient of the lagrangian (sign convention above) of stage k at x = 0,
+  // u = 0: gu = r_k + D_k^T dlam + B_k^T pi_k, gx = q_k - pi_{k-1} + C_k^T dlam
+  // + A_k^T pi_k (dlam = lam_ug - lam_lg; pi_prev = pi_{k-1}, nullptr at k = 0;
+  // pi = pi_k, nullptr at k = N). with a declared structure it reads only the
+  // structure's entries of the blocks. gu, gx must have the sizes nu[k],
+  // nx[k] (nothing is checked: a caller's helper, e.g. for the KKT residual
+  // of an SQP); allocates nothing.
+  void stage_gradient(const OcpQpData& data, int k, const Eigen::VectorXd& dlam,
+                      const Eigen::VectorXd* pi_prev, const Eigen::VectorXd* pi,
+                      Eigen::VectorXd& gu, Eigen::VectorXd& gx) const;
   // number of entries of data that are nonzero outside the declared
   // structure (0 without one): a check for tests, it reads every block.
   // throws std::invalid_argument on wrong sizes.

@@ -555,8 +555,9 @@ void expect_same_iterate(const OcpQpDims& d, const OcpQpSolution& a, const OcpQp
 }
 
 // a declared structure replaces the scans: solve() and the real-time step
-// give what they give without it, with sparse and with dense hessians, and
-// outside_structure() counts the data's nonzeros the pattern lacks
+// give what they give without it, with sparse and with dense hessians, so
+// does stage_gradient(), and outside_structure() counts the data's nonzeros
+// the pattern lacks
 TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
   const Size sizes[] = {{6, 31, 12, 10, 3}, {5, 49, 16, 20, 4}};
   unsigned seed = 450;
@@ -583,6 +584,25 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       ASSERT_EQ(scan.feedback(x0, a), OcpQpStatus::success);
       ASSERT_EQ(declared.feedback(x0, b), OcpQpStatus::success);
       expect_same_iterate(d, a, b, 1e-6);
+      // the stage gradient at zero, by the structure and by the dense blocks
+      for (const int k : {0, 2, d.N}) {
+        const VectorXd dlam = rng.vec(d.ng[k]);
+        const VectorXd* pp = k > 0 ? &kn.sol.pi[k - 1] : nullptr;
+        const VectorXd* pk = k < d.N ? &kn.sol.pi[k] : nullptr;
+        VectorXd eu = kn.qp.r[k] + kn.qp.D[k].transpose() * dlam;
+        VectorXd ex = kn.qp.q[k] + kn.qp.C[k].transpose() * dlam;
+        if (pp) ex -= *pp;
+        if (pk) {
+          eu += kn.qp.B[k].transpose() * *pk;
+          ex += kn.qp.A[k].transpose() * *pk;
+        }
+        for (const OcpQpSolver* solver : {&scan, &declared}) {
+          VectorXd gu(d.nu[k]), gx(d.nx[k]);
+          solver->stage_gradient(kn.qp, k, dlam, pp, pk, gu, gx);
+          expect_near(gu, eu, 1e-12, "gradient u", k);
+          expect_near(gx, ex, 1e-12, "gradient x", k);
+        }
+      }
       // entries missing from the pattern are counted (a constraint entry, a
       // hessian entry below the diagonal)
       OcpQpData pattern = kn.qp;
