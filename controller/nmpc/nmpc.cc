@@ -278,7 +278,6 @@ void Nmpc::Impl::hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X,
   }
 }
 
-// QP data at the current iterate (everything but x0) and the KKT residual
 // the QP blocks of node k into data (and g[k]): k < N the dynamics from x
 // to the next node x1 with the input u, the stage cost and the path rows;
 // k = N the terminal cost and rows (u: the last input, for their sizes).
@@ -321,6 +320,7 @@ void Nmpc::Impl::declare_structure() {
   for (int trial = 0; trial < 3; ++trial)
     for (int k = 0; k <= N; ++k) {
       const double a = 0.37 * (3 * trial + k);
+      // node, next node and reference at three different points
       generic_point(n, a, x, u);
       generic_point(n, a + 0.11, x1, uref);
       generic_point(n, a + 0.23, xref, uref);

@@ -240,8 +240,9 @@ struct Stage {
   VectorXd lgm, ugm;                  // bounds, 0 on inactive sides
   VectorXd ml, mu, msl, msu;          // masks: lower/upper active, lower/upper soft
   VectorXd zl, zu, Zl, Zu;            // penalties (0 on hard rows)
-  std::vector<int> nnz, idx;          // sparsity of CD rows (idx: ng x nz, row-major)
+  std::vector<int> nnz, idx;          // sparsity of CD rows: row i's columns at idx[row_at[i]...]
   std::vector<double> val;            // the nonzeros of CD, same layout as idx
+  std::vector<size_t> row_at;         // i nz (room for any row), packed for a declared structure
   bool sparse_rows = false;           // CD z and CD^T v row by row
   // block structure of BA: groups of consecutive rows whose nonzeros lie in
   // the same column runs (e.g. the load rows, dense, and the rows of each
@@ -292,6 +293,10 @@ struct Stage {
   VectorXd dz, dpi, dg;
   VectorXd dtl, dtu, dlaml, dlamu, dsl, dsu, dnl, dnu;
 
+  void stride_rows() {
+    for (int i = 0; i < ng; ++i) row_at[i] = static_cast<size_t>(i) * nz;
+  }
+
   void allocate(int nx_, int nu_, int ng_, int nx1_) {
     nx = nx_, nu = nu_, ng = ng_, nx1 = nx1_, nz = nu + nx;
     for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu,
@@ -301,6 +306,8 @@ struct Stage {
       v->setZero(ng);
     nnz.assign(ng, 0);
     pnnz.assign(ng, 0);
+    row_at.assign(ng, 0);
+    stride_rows();
     idx.assign(static_cast<size_t>(ng) * nz, 0);
     val.assign(static_cast<size_t>(ng) * nz, 0.0);
     const size_t max_run = 2 * (static_cast<size_t>(nz) / 2 + 1);
@@ -496,8 +503,8 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
     return;
   }
   for (int i = 0; i < s.ng; ++i) {
-    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-    const double* v = &s.val[static_cast<size_t>(i) * s.nz];
+    const int* id = &s.idx[s.row_at[i]];
+    const double* v = &s.val[s.row_at[i]];
     double acc = 0;
     for (int a = 0; a < s.nnz[i]; ++a) acc += v[a] * z[id[a]];
     out[i] = acc;
@@ -625,8 +632,8 @@ void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out) {
     return;
   }
   for (int i = 0; i < s.ng; ++i) {
-    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-    const double* cv = &s.val[static_cast<size_t>(i) * s.nz];
+    const int* id = &s.idx[s.row_at[i]];
+    const double* cv = &s.val[s.row_at[i]];
     for (int a = 0; a < s.nnz[i]; ++a) out[id[a]] += cv[a] * v[i];
   }
 }
@@ -734,7 +741,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
     for (int i = 0; i < s.ng; ++i) {
       if (s.ml[i] + s.mu[i] == 0) continue;
       s.nnz[i] = s.pnnz[i];
-      const size_t at = static_cast<size_t>(i) * s.nz;
+      const size_t at = s.row_at[i];
       for (int a = 0; a < s.nnz[i]; ++a) {
         const int j = s.idx[at + a];
         s.val[at + a] = j < s.nu ? (*s.D)(i, j) : (*s.C)(i, j - s.nu);
@@ -747,7 +754,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
       const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
       for (int i = 0; i < s.ng; ++i)
         if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
-          const size_t at = static_cast<size_t>(i) * s.nz + s.nnz[i]++;
+          const size_t at = s.row_at[i] + s.nnz[i]++;
           s.idx[at] = j;
           s.val[at] = col[i];
         }
@@ -943,8 +950,8 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   for (int i = 0; i < s.ng; ++i) {
     const int n = s.nnz[i];
     if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
-    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
-    const double* v = &s.val[static_cast<size_t>(i) * s.nz];
+    const int* id = &s.idx[s.row_at[i]];
+    const double* v = &s.val[s.row_at[i]];
     for (int a = 0; a < n; ++a) {
       const double wa = s.Wt[i] * v[a];
       for (int c = 0; c <= a; ++c) M(id[a], id[c]) += wa * v[c];
@@ -1107,7 +1114,7 @@ void OcpQpSolver::Workspace::prefetch_sweep(int k, const OcpQpSolution& sol) con
   }
   if (s.sparse_rows)
     for (int i = 0; i < s.ng; ++i) {
-      const size_t at = static_cast<size_t>(i) * s.nz, n = s.nnz[i];
+      const size_t at = s.row_at[i], n = s.nnz[i];
       prefetch(&s.val[at], n * sizeof(double));
       prefetch(&s.idx[at], n * sizeof(int));
     }
@@ -1384,13 +1391,18 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
   const int N = dims_.N;
   for (int k = 0; k <= N; ++k) {
     Stage& s = w.st[k];
-    // rows of [D C], columns in order
+    // rows of [D C], columns in order, packed one after the other
+    const auto entry = [&](int i, int j) {
+      return j < s.nu ? pattern.D[k](i, j) : pattern.C[k](i, j - s.nu);
+    };
     std::fill(s.pnnz.begin(), s.pnnz.end(), 0);
     for (int j = 0; j < s.nz; ++j)
-      for (int i = 0; i < s.ng; ++i) {
-        const double v = j < s.nu ? pattern.D[k](i, j) : pattern.C[k](i, j - s.nu);
-        if (v != 0.0) s.idx[static_cast<size_t>(i) * s.nz + s.pnnz[i]++] = j;
-      }
+      for (int i = 0; i < s.ng; ++i) s.pnnz[i] += entry(i, j) != 0.0;
+    for (int i = 0, at = 0; i < s.ng; at += s.pnnz[i++]) s.row_at[i] = at;
+    std::fill(s.pnnz.begin(), s.pnnz.end(), 0);
+    for (int j = 0; j < s.nz; ++j)
+      for (int i = 0; i < s.ng; ++i)
+        if (entry(i, j) != 0.0) s.idx[s.row_at[i] + s.pnnz[i]++] = j;
     // hessian lists, used when they are much shorter than the dense blocks
     nonzero_offsets(pattern.R[k], true, s.hr);
     nonzero_offsets(pattern.S[k], false, s.hs);
@@ -1411,7 +1423,10 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
 
 void OcpQpSolver::clear_structure() {
   Workspace& w = *ws_;
-  for (Stage& s : w.st) s.hess_sparse = false;
+  for (Stage& s : w.st) {
+    s.hess_sparse = false;
+    s.stride_rows();
+  }
   w.fixed = false;
   w.prepared = false;
 }
@@ -1435,7 +1450,7 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
   }
   // [D C]^T dlam by the rows' pattern columns
   for (int i = 0; i < s.ng; ++i) {
-    const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+    const int* id = &s.idx[s.row_at[i]];
     for (int a = 0; a < s.pnnz[i]; ++a) {
       const int j = id[a];
       if (j < s.nu)
@@ -1466,7 +1481,7 @@ long OcpQpSolver::outside_structure(const OcpQpData& data) const {
          outside_offsets(data.Q[k], true, s.hq);
     // [D C]: the row's pattern columns
     for (int i = 0; i < s.ng; ++i) {
-      const int* id = &s.idx[static_cast<size_t>(i) * s.nz];
+      const int* id = &s.idx[s.row_at[i]];
       for (int j = 0; j < s.nz; ++j) {
         const double v = j < s.nu ? data.D[k](i, j) : data.C[k](i, j - s.nu);
         if (v != 0.0 && !std::binary_search(id, id + s.pnnz[i], j)) ++n;

@@ -38,7 +38,11 @@
 // which depend only on that cable), which cut the Riccati products into
 // sub-block products; rows join a group while that is cheaper than a block
 // product of their own. callers should write exact zeros (setZero on the
-// block) where the structure is zero.
+// block) where the structure is zero. a caller whose structure is fixed
+// declares it once instead (set_structure): the scans are skipped, a sparse
+// stage hessian is handled entry by entry, and the blocks need only be
+// written where the structure is (for large stages most of the time of a
+// sweep is memory traffic).
 //
 // real-time mode: prepare() and feedback() split one interior-point Newton
 // step around the arrival of x0 (see below).
