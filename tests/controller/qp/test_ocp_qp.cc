@@ -454,18 +454,23 @@ Known make_known(const OcpQpDims& d, unsigned seed, bool psd, bool soft, bool ha
   return kn;
 }
 
-void expect_matches_known(const Known& kn, const OcpQpSolution& s, double tol) {
-  const auto& d = kn.d;
+// the primal and dual solutions agree to tol
+void expect_same_solution(const OcpQpDims& d, const OcpQpSolution& a, const OcpQpSolution& b,
+                          double tol) {
   for (int k = 0; k <= d.N; ++k) {
-    expect_near(s.x[k], kn.sol.x[k], tol, "x", k);
-    expect_near(s.u[k], kn.sol.u[k], tol, "u", k);
-    if (k < d.N) expect_near(s.pi[k], kn.sol.pi[k], tol, "pi", k);
-    expect_near(s.lam_lg[k], kn.sol.lam_lg[k], tol, "lam_lg", k);
-    expect_near(s.lam_ug[k], kn.sol.lam_ug[k], tol, "lam_ug", k);
-    expect_near(s.sl[k], kn.sol.sl[k], tol, "sl", k);
-    expect_near(s.su[k], kn.sol.su[k], tol, "su", k);
+    expect_near(a.x[k], b.x[k], tol, "x", k);
+    expect_near(a.u[k], b.u[k], tol, "u", k);
+    if (k < d.N) expect_near(a.pi[k], b.pi[k], tol, "pi", k);
+    expect_near(a.lam_lg[k], b.lam_lg[k], tol, "lam_lg", k);
+    expect_near(a.lam_ug[k], b.lam_ug[k], tol, "lam_ug", k);
+    expect_near(a.sl[k], b.sl[k], tol, "sl", k);
+    expect_near(a.su[k], b.su[k], tol, "su", k);
   }
-  expect_near(s.lam_x0, kn.sol.lam_x0, tol, "lam_x0", 0);
+  expect_near(a.lam_x0, b.lam_x0, tol, "lam_x0", 0);
+}
+
+void expect_matches_known(const Known& kn, const OcpQpSolution& s, double tol) {
+  expect_same_solution(kn.d, s, kn.sol, tol);
 }
 
 // the active set of the known solution, as rows for the dense KKT reference
@@ -539,21 +544,6 @@ TEST(OcpQp, StructuredSparseDynamicsMatchReferences) {
   }
 }
 
-// the primal and dual iterates of two solutions agree to tol
-void expect_same_iterate(const OcpQpDims& d, const OcpQpSolution& a, const OcpQpSolution& b,
-                         double tol) {
-  for (int k = 0; k <= d.N; ++k) {
-    expect_near(a.x[k], b.x[k], tol, "x", k);
-    expect_near(a.u[k], b.u[k], tol, "u", k);
-    if (k < d.N) expect_near(a.pi[k], b.pi[k], tol, "pi", k);
-    expect_near(a.lam_lg[k], b.lam_lg[k], tol, "lam_lg", k);
-    expect_near(a.lam_ug[k], b.lam_ug[k], tol, "lam_ug", k);
-    expect_near(a.tl[k], b.tl[k], tol, "tl", k);
-    expect_near(a.sl[k], b.sl[k], tol, "sl", k);
-  }
-  expect_near(a.lam_x0, b.lam_x0, tol, "lam_x0", 0);
-}
-
 // a declared structure replaces the scans: solve() and the real-time step
 // give what they give without it, with sparse and with dense hessians, so
 // does stage_gradient(), and outside_structure() counts the data's nonzeros
@@ -574,7 +564,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
       EXPECT_EQ(scan.stats().iterations, declared.stats().iterations);
       expect_matches_known(kn, b, 1e-6);
-      expect_same_iterate(d, a, b, 1e-6);
+      expect_same_solution(d, a, b, 1e-6);
       // a real-time step from the solution, fed back a moved x0
       Rng rng(seed);
       const VectorXd x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.05);
@@ -583,7 +573,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       EXPECT_EQ(scan.stats().step_length, declared.stats().step_length);
       ASSERT_EQ(scan.feedback(x0, a), OcpQpStatus::success);
       ASSERT_EQ(declared.feedback(x0, b), OcpQpStatus::success);
-      expect_same_iterate(d, a, b, 1e-6);
+      expect_same_solution(d, a, b, 1e-6);
       // the stage gradient at zero, by the structure and by the dense blocks
       for (const int k : {0, 2, d.N}) {
         const VectorXd dlam = rng.vec(d.ng[k]);
@@ -632,7 +622,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
         dropped.Q[2](r, c) = dropped.Q[2](c, r) = 0.0;
         ASSERT_EQ(scan.solve(dropped, a), OcpQpStatus::success);
         ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
-        expect_same_iterate(d, a, b, 1e-6);
+        expect_same_solution(d, a, b, 1e-6);
       }
       // back to the scans
       declared.clear_structure();
