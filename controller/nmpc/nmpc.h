@@ -119,7 +119,8 @@ class Nmpc {
   const SolveStats& stats() const;
   // nonzero entries of the current QP data outside the structure declared to
   // the QP solver at construction (0 unless a block writes an entry the
-  // structure probe did not see): a check for tests, it reads every block.
+  // structure probe did not see; -1 if no structure was declared): a check
+  // for tests, it reads every block.
   long structure_violations() const;
 
  private:

@@ -1473,7 +1473,7 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
 long OcpQpSolver::outside_structure(const OcpQpData& data) const {
   require(sizes_ok(dims_, data), "outside_structure: the data's blocks do not have the sizes of the dims");
   const Workspace& w = *ws_;
-  if (!w.fixed) return 0;
+  if (!w.fixed) return -1;
   long n = 0;
   for (int k = 0; k <= dims_.N; ++k) {
     const Stage& s = w.st[k];

@@ -263,7 +263,7 @@ class OcpQpSolver {
                       const Eigen::VectorXd* pi_prev, const Eigen::VectorXd* pi,
                       Eigen::VectorXd& gu, Eigen::VectorXd& gx) const;
   // number of entries of data that are nonzero outside the declared
-  // structure (0 without one): a check for tests, it reads every block.
+  // structure, -1 if none is declared: a check for tests, it reads every block.
   // throws std::invalid_argument on wrong sizes.
   long outside_structure(const OcpQpData& data) const;
 

@@ -558,7 +558,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       OcpQpSolver scan(d, tight()), declared(d, tight());
       declared.set_structure(kn.qp);
       EXPECT_EQ(declared.outside_structure(kn.qp), 0);
-      EXPECT_EQ(scan.outside_structure(kn.qp), 0);  // nothing declared
+      EXPECT_EQ(scan.outside_structure(kn.qp), -1);  // nothing declared
       OcpQpSolution a(d), b(d);
       ASSERT_EQ(scan.solve(kn.qp, a), OcpQpStatus::success);
       ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
@@ -626,7 +626,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       }
       // back to the scans
       declared.clear_structure();
-      EXPECT_EQ(declared.outside_structure(kn.qp), 0);
+      EXPECT_EQ(declared.outside_structure(kn.qp), -1);
       ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
       expect_matches_known(kn, b, 1e-6);
       // a pattern of the wrong sizes
