@@ -911,26 +911,24 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   Stage& s = st[k];
   const auto& sl = sol.sl[k];
   const auto& su = sol.su[k];
+  // one side of a row: W = lam / t; a soft side's slack eliminated
+  // (V = Z + W + nu / s); returns the side's weight on g
+  const auto weight = [](double lam, double t, bool soft, double Z, double nu, double sv, double& W,
+                         double& V) {
+    W = lam / t;
+    if (!soft) return W;
+    const double ns = nu / sv;
+    V = Z + W + ns;
+    return W * (Z + ns) / V;
+  };
   for (int i = 0; i < s.ng; ++i) {
     double w = 0;
-    if (s.ml[i] > 0) {
-      s.Wl[i] = sol.lam_lg[k][i] / sol.tl[k][i];
-      if (s.msl[i] > 0) {
-        s.Vl[i] = s.Zl[i] + s.Wl[i] + sol.lam_sl[k][i] / sl[i];
-        w += s.Wl[i] * (s.Zl[i] + sol.lam_sl[k][i] / sl[i]) / s.Vl[i];
-      } else {
-        w += s.Wl[i];
-      }
-    }
-    if (s.mu[i] > 0) {
-      s.Wu[i] = sol.lam_ug[k][i] / sol.tu[k][i];
-      if (s.msu[i] > 0) {
-        s.Vu[i] = s.Zu[i] + s.Wu[i] + sol.lam_su[k][i] / su[i];
-        w += s.Wu[i] * (s.Zu[i] + sol.lam_su[k][i] / su[i]) / s.Vu[i];
-      } else {
-        w += s.Wu[i];
-      }
-    }
+    if (s.ml[i] > 0)
+      w += weight(sol.lam_lg[k][i], sol.tl[k][i], s.msl[i] > 0, s.Zl[i], sol.lam_sl[k][i], sl[i],
+                  s.Wl[i], s.Vl[i]);
+    if (s.mu[i] > 0)
+      w += weight(sol.lam_ug[k][i], sol.tu[k][i], s.msu[i] > 0, s.Zu[i], sol.lam_su[k][i], su[i],
+                  s.Wu[i], s.Vu[i]);
     s.Wt[i] = w;
   }
   // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
@@ -1026,6 +1024,19 @@ void OcpQpSolver::Workspace::corrector_stage(int k, double smu) {
   s.rcsu.array() += s.msu.array() * (s.dnu.array() * s.dsu.array() - smu);
 }
 
+namespace {
+// one side of a row, right-hand side of the eliminated variables: a = rc / t
+// + W rt; a soft side's slack eliminated (c = rs + rcs / s + a, kept for the
+// forward sweep); returns the side's term of the newton gradient
+double side_rhs(double rc, double t, double W, double rt, bool soft, double rs, double rcs,
+                double sv, double V, double& c) {
+  const double a = rc / t + W * rt;
+  if (!soft) return a;
+  c = rs + rcs / sv + a;
+  return a - W * c / V;
+}
+}  // namespace
+
 void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol, bool corrector) {
   Stage& s = st[k];
   // eliminated rows -> newton gradient
@@ -1033,24 +1044,12 @@ void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol, boo
   const auto& su = sol.su[k];
   for (int i = 0; i < s.ng; ++i) {
     double bl = 0, bu = 0;
-    if (s.ml[i] > 0) {
-      const double a = s.rcl[i] / sol.tl[k][i] + s.Wl[i] * s.rtl[i];
-      if (s.msl[i] > 0) {
-        s.cl[i] = s.rsl[i] + s.rcsl[i] / sl[i] + a;
-        bl = a - s.Wl[i] * s.cl[i] / s.Vl[i];
-      } else {
-        bl = a;
-      }
-    }
-    if (s.mu[i] > 0) {
-      const double a = s.rcu[i] / sol.tu[k][i] + s.Wu[i] * s.rtu[i];
-      if (s.msu[i] > 0) {
-        s.cu[i] = s.rsu[i] + s.rcsu[i] / su[i] + a;
-        bu = a - s.Wu[i] * s.cu[i] / s.Vu[i];
-      } else {
-        bu = a;
-      }
-    }
+    if (s.ml[i] > 0)
+      bl = side_rhs(s.rcl[i], sol.tl[k][i], s.Wl[i], s.rtl[i], s.msl[i] > 0, s.rsl[i], s.rcsl[i],
+                    sl[i], s.Vl[i], s.cl[i]);
+    if (s.mu[i] > 0)
+      bu = side_rhs(s.rcu[i], sol.tu[k][i], s.Wu[i], s.rtu[i], s.msu[i] > 0, s.rsu[i], s.rcsu[i],
+                    su[i], s.Vu[i], s.cu[i]);
     s.e[i] = bl - bu;
   }
   s.gn = s.rz;
