@@ -370,7 +370,9 @@ struct OcpQpSolver::Workspace {
   void start_stage(int k, OcpQpSolution& sol, Start mode, double v0);
   void start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0);
   // residuals of stage k at the iterate; false if one is not finite
-  bool residual_stage(int k, const OcpQpSolution& sol);
+  // (z_current: the stage's z and g = CD z are those of the iterate, as
+  // start_stage leaves them)
+  bool residual_stage(int k, const OcpQpSolution& sol, bool z_current);
   // residuals of every stage; false if one is not finite
   bool residuals(const OcpQpSolution& sol);
   // the stats from the residuals of the stages; returns mu
@@ -836,12 +838,14 @@ void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start
   for (int k = 0; k <= N(); ++k) start_stage(k, sol, mode, v0);
 }
 
-bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol) {
+bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, bool z_current) {
   const int n_stages = N();
   Stage& s = st[k];
-  s.z.head(s.nu) = sol.u[k];
-  s.z.tail(s.nx) = sol.x[k];
-  cd_mul(s, s.z, s.g);
+  if (!z_current) {
+    s.z.head(s.nu) = sol.u[k];
+    s.z.tail(s.nx) = sol.x[k];
+    cd_mul(s, s.z, s.g);
+  }
   s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
   hess_mul(s, s.z, s.rz);
   cdt_add(s, s.dlam, s.rz);
@@ -884,7 +888,7 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol) {
 
 bool OcpQpSolver::Workspace::residuals(const OcpQpSolution& sol) {
   bool ok = true;
-  for (int k = 0; k <= N(); ++k) ok = residual_stage(k, sol) && ok;
+  for (int k = 0; k <= N(); ++k) ok = residual_stage(k, sol, false) && ok;
   return ok;
 }
 
@@ -1080,7 +1084,7 @@ OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_
       if (const OcpQpStatus s = load_stage(carry->o, carry->data, k); s != OcpQpStatus::success)
         return s;
       start_stage(k, sol, Start::carry, carry->o.rt_lift);
-      if (!residual_stage(k, sol)) return OcpQpStatus::nan_detected;
+      if (!residual_stage(k, sol, true)) return OcpQpStatus::nan_detected;
     }
     if (!factor_stage(k, sol, x0_gain)) return OcpQpStatus::factorization_failed;
     complementarity_stage(k, sol, 0.0);
@@ -1356,7 +1360,7 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   w.update(sol, alpha);
   // multiplier of x_0 = x0: the x-part of the stage-0 gradient at the new
   // point without it (as at the end of solve())
-  const bool finite_res = w.residual_stage(0, sol);
+  const bool finite_res = w.residual_stage(0, sol, false);
   sol.lam_x0 = w.st[0].rz.tail(w.st[0].nx);
   return finish(finite_res ? OcpQpStatus::success : OcpQpStatus::nan_detected);
 }
