@@ -108,8 +108,8 @@ void prefetch(const M& m) {
 // dst += P.middleCols(r0, len) * rhs for a symmetric P stored in its lower
 // triangle only: the rows above r0 from the transposed block left of the
 // diagonal, the diagonal block as a symmetric one, the rows below as stored
-template <class Dst, class Rhs>
-void sym_cols_add(Dst&& dst, const MatrixXd& P, int r0, int len, const Rhs& rhs) {
+template <class Dst, class Sym, class Rhs>
+void sym_cols_add(Dst&& dst, const Sym& P, int r0, int len, const Rhs& rhs) {
   const int n = static_cast<int>(P.rows()), r1 = r0 + len;
   if (r0 > 0) gemm_add(dst.topRows(r0), P.block(r0, 0, len, r0).transpose(), rhs);
   dst.middleRows(r0, len).noalias() +=
@@ -283,8 +283,7 @@ struct Stage {
   VectorXd rcl, rcu, rcsl, rcsu;  // complementarity rhs
   Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
-  MatrixXd P;                  // nx x nx, cost-to-go hessian (lower triangle; the upper is never touched)
-  VectorXd p;                  // nx, cost-to-go gradient
+  VectorXd p;                  // nx, cost-to-go gradient (its hessian P lives in Workspace::P)
   VectorXd h, l, pb;           // nz, nu, nx1
   VectorXd Prb;                // nx1, P_{k+1} rb (the corrector reuses the predictor's)
   VectorXd gn;                 // newton gradient, nz
@@ -323,7 +322,6 @@ struct Stage {
     rb.setZero(nx1);
     llt = Eigen::LLT<MatrixXd>(nu);
     Yt.setZero(nx, nu);
-    P.setZero(nx, nx);
     p.setZero(nx);
     h.setZero(nz);
     l.setZero(nu);
@@ -355,8 +353,17 @@ struct OcpQpSolver::Workspace {
   // [D C] of the dense rows. shared by the stages: the per-stage storage is
   // smaller and these stay in cache from stage to stage
   MatrixXd M, PBA, WCD;
+  // cost-to-go hessians (lower triangles; the upper parts are never
+  // touched): only P_{k+1} and P_k are needed at a time (by the
+  // factorisation of stage k), so two buffers of the largest size take
+  // turns. the dual step of the dynamics is taken from the stationarity
+  // instead of from P (see update), so no stage keeps its P: for long
+  // horizons the stages' storage then stays in the cache from sweep to sweep
+  MatrixXd Pbuf[2];
 
   int N() const { return static_cast<int>(st.size()) - 1; }
+  // P_k (nx[k] x nx[k])
+  Eigen::Block<MatrixXd> P(int k) { return Pbuf[k & 1].topLeftCorner(st[k].nx, st[k].nx); }
   // the data of stage k in place, its masks and sparsity (n_pairs counts its
   // pairs); success, nan_detected or invalid_input
   OcpQpStatus load_stage(const OcpQpOptions& o, const OcpQpData& data, int k);
@@ -402,14 +409,16 @@ struct OcpQpSolver::Workspace {
   void corrector_backward(const OcpQpSolution& sol, double smu);
   // the memory a vector sweep (forward or corrector backward) reads at stage k
   void prefetch_sweep(int k, const OcpQpSolution& sol) const;
-  // forward sweep from the step dx0 of x_0 (nullptr: zero); returns the
-  // largest step in [0, 1] that keeps the iterate interior. the step of the
-  // dynamics multipliers (one product with every P) only when duals (update
-  // needs it; the step bound does not)
-  double forward(const OcpQpSolution& sol, const VectorXd* dx0, bool duals);
+  // forward sweep from the step dx0 of x_0 (nullptr: zero): the primal
+  // step and the steps of the eliminated variables; returns the largest
+  // step in [0, 1] that keeps the iterate interior
+  double forward(const OcpQpSolution& sol, const VectorXd* dx0);
   // mean complementarity product after the step of the last forward sweep
   // scaled by alpha (from the sums of its products, a quadratic in alpha)
   double complementarity_after(double alpha) const;
+  // the iterate moved by alpha times the step of the last forward sweep, N
+  // to 0; the step of the dynamics multipliers is taken on the way from the
+  // stationarity of the next stage
   void update(OcpQpSolution& sol, double alpha);
 };
 
@@ -421,7 +430,7 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   ws_->st.resize(N + 1);
   ws_->dx0.setZero(dims_.nx[0]);
   size_t runs = 0;
-  int nz = 0, nx1 = 0, ng = 0;
+  int nz = 0, nx1 = 0, ng = 0, nx = 0;
   for (int k = 0; k <= N; ++k) {
     Stage& s = ws_->st[k];
     s.allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
@@ -429,12 +438,14 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
     nz = std::max(nz, s.nz);
     nx1 = std::max(nx1, s.nx1);
     ng = std::max(ng, s.ng);
+    nx = std::max(nx, s.nx);
   }
   ws_->row_runs.assign(runs, 0);
   ws_->row_nrun.assign(nx1, 0);
   ws_->M.setZero(nz, nz);
   ws_->PBA.setZero(nx1, nz);
   ws_->WCD.setZero(ng, nz);
+  for (MatrixXd& P : ws_->Pbuf) P.setZero(nx, nx);
 }
 
 OcpQpSolver::~OcpQpSolver() = default;
@@ -455,13 +466,12 @@ Eigen::Block<const MatrixXd> ba_block(const Stage& s, int r0, int len, int c0, i
   return c0 < s.nu ? s.B->block(r0, c0, len, w) : s.A->block(r0, c0 - s.nu, len, w);
 }
 
-// out = H z + [r; q]
-void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
+// out += H z
+void hess_mul_add(const Stage& s, const VectorXd& z, VectorXd& out) {
   auto ou = out.head(s.nu);
   auto ox = out.tail(s.nx);
   const auto zu = z.head(s.nu);
   const auto zx = z.tail(s.nx);
-  ox = *s.q;
   if (s.hess_sparse) {
     // symmetric lists: an off-diagonal entry acts on both sides
     const auto sym = [](const MatrixXd& m, const std::vector<int>& offs, const auto& v, auto& o) {
@@ -475,7 +485,6 @@ void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
     };
     sym(*s.Q, s.hq, zx, ox);
     if (s.nu > 0) {
-      ou = *s.r;
       sym(*s.R, s.hr, zu, ou);
       for (const int off : s.hs) {
         const int a = off % s.nu, b = off / s.nu;
@@ -489,12 +498,18 @@ void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   }
   ox.noalias() += s.Q->selfadjointView<Eigen::Lower>() * zx;
   if (s.nu > 0) {
-    ou = *s.r;
     ou.noalias() += s.R->selfadjointView<Eigen::Lower>() * zu;
     ou.noalias() += *s.S * zx;
     ox.noalias() += s.S->transpose() * zu;
   }
   out += s.reg * z;
+}
+
+// out = H z + [r; q]
+void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
+  out.head(s.nu) = *s.r;
+  out.tail(s.nx) = *s.q;
+  hess_mul_add(s, z, out);
 }
 
 // out = CD z (rows without an active side give 0 when the rows are sparse)
@@ -601,27 +616,27 @@ void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_n
 }
 
 // calls f(first row, rows, first column, width) for every block of BA,
-// columns clipped to [0, ncol)
+// columns clipped to [lo, hi)
 template <class F>
-void for_blocks(const Stage& s, int ncol, F&& f) {
+void for_blocks(const Stage& s, int lo, int hi, F&& f) {
   for (int g = 0; g < s.n_grp; ++g)
     for (int a = 0; a < s.grp_nrun[g]; ++a) {
-      const int c0 = s.run[s.grp_run[g] + 2 * a];
-      const int w = std::min(s.run[s.grp_run[g] + 2 * a + 1], ncol - c0);
+      const int* r = &s.run[s.grp_run[g] + 2 * a];
+      const int c0 = std::max(r[0], lo), w = std::min(r[0] + r[1], hi) - c0;
       if (w > 0) f(s.grp_row[g], s.grp_len[g], c0, w);
     }
 }
 
 // out += BA z
 void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
-  for_blocks(s, s.nz, [&](int r0, int len, int c0, int w) {
+  for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int w) {
     out.segment(r0, len).noalias() += ba_block(s, r0, len, c0, w) * z.segment(c0, w);
   });
 }
 
-// out.head(ncol) += (BA^T v).head(ncol), ncol = nz or nu
-void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int ncol) {
-  for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
+// out.segment(lo, hi - lo) += (BA^T v).segment(lo, hi - lo)
+void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int lo, int hi) {
+  for_blocks(s, lo, hi, [&](int r0, int len, int c0, int w) {
     out.segment(c0, w).noalias() += ba_block(s, r0, len, c0, w).transpose() * v.segment(r0, len);
   });
 }
@@ -851,7 +866,7 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, boo
   cdt_add(s, s.dlam, s.rz);
   s.res_e = 0;
   if (k < n_stages) {
-    bat_add(s, sol.pi[k], s.rz, s.nz);
+    bat_add(s, sol.pi[k], s.rz, 0, s.nz);
     s.rb.setZero();
     ba_mul_add(s, s.z, s.rb);
     s.rb += *s.b - sol.x[k + 1];
@@ -970,10 +985,10 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
     lower_add(M, wcd.transpose(), wcd);
   }
   if (k == n_stages) {
-    s.P.triangularView<Eigen::Lower>() = M;
+    P(k).triangularView<Eigen::Lower>() = M;
     return true;
   }
-  const Stage& n1 = st[k + 1];
+  const auto P1 = P(k + 1);
   const int nu = s.nu, nx = s.nx;
   // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, block by block
   // (at k = 0 only the input columns unless the x_0 gain is wanted; the
@@ -983,10 +998,10 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   const int mcol = k > 0 ? s.nz : nu;
   auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
   PBA.leftCols(ncol).setZero();
-  for_blocks(s, ncol, [&](int r0, int len, int c0, int w) {
-    sym_cols_add(PBA.middleCols(c0, w), n1.P, r0, len, ba_block(s, r0, len, c0, w));
+  for_blocks(s, 0, ncol, [&](int r0, int len, int c0, int w) {
+    sym_cols_add(PBA.middleCols(c0, w), P1, r0, len, ba_block(s, r0, len, c0, w));
   });
-  for_blocks(s, mcol, [&](int r0, int len, int c0, int w) {
+  for_blocks(s, 0, mcol, [&](int r0, int len, int c0, int w) {
     // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
     // square part on the diagonal by its lower triangle
     lower_add(M.block(c0, c0, w, w), PBA.block(r0, c0, len, w).transpose(),
@@ -1006,8 +1021,9 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
     }
   }
   if (k > 0) {
-    s.P.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
-    lower_add(s.P, s.Yt, s.Yt.transpose(), true);
+    auto Pk = P(k);
+    Pk.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
+    lower_add(Pk, s.Yt, s.Yt.transpose(), true);
   }
   return true;
 }
@@ -1064,10 +1080,10 @@ void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol, boo
     return;
   }
   const Stage& n1 = st[k + 1];
-  if (!corrector) s.Prb.noalias() = n1.P.selfadjointView<Eigen::Lower>() * s.rb;
+  if (!corrector) s.Prb.noalias() = P(k + 1).selfadjointView<Eigen::Lower>() * s.rb;
   s.pb = n1.p + s.Prb;
   s.h = s.gn;
-  bat_add(s, s.pb, s.h, k > 0 ? s.nz : s.nu);
+  bat_add(s, s.pb, s.h, 0, k > 0 ? s.nz : s.nu);
   s.l = s.h.head(s.nu);
   s.llt.matrixL().solveInPlace(s.l);
   if (k > 0) {
@@ -1129,7 +1145,7 @@ void OcpQpSolver::Workspace::prefetch_sweep(int k, const OcpQpSolution& sol) con
     prefetch(*v);
 }
 
-double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0, bool duals) {
+double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0) {
   const int n_stages = N();
   if (dx0)
     st[0].dz.tail(st[0].nx) = *dx0;
@@ -1156,10 +1172,6 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
       auto dx1 = n1.dz.tail(n1.nx);
       dx1 = s.rb;
       ba_mul_add(s, s.dz, dx1);
-      if (duals) {
-        s.dpi = n1.p;
-        s.dpi.noalias() += n1.P.selfadjointView<Eigen::Lower>() * dx1;
-      }
     }
     // recover the eliminated variables
     cd_mul(s, s.dz, s.dg);
@@ -1211,8 +1223,20 @@ double OcpQpSolver::Workspace::complementarity_after(double a) const {
 
 void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
   const int n_stages = N();
-  for (int k = 0; k <= n_stages; ++k) {
+  for (int k = n_stages; k >= 0; --k) {
     Stage& s = st[k];
+    // the step of pi_{k-1} from the x rows of the Newton system of stage k
+    // (the x-stationarity, linearised): rz + H dz + CD^T (dlam_u - dlam_l)
+    // + BA^T dpi_k - [0; dpi_{k-1}] = 0. the same step as P_k dx_k + p_k of
+    // the Riccati recursion, without keeping P_k
+    if (k > 0) {
+      s.gn = s.rz;
+      hess_mul_add(s, s.dz, s.gn);
+      s.e = s.dlamu - s.dlaml;
+      cdt_add(s, s.e, s.gn);
+      if (k < n_stages) bat_add(s, s.dpi, s.gn, s.nu, s.nz);
+      st[k - 1].dpi = s.gn.tail(s.nx);
+    }
     sol.u[k] += alpha * s.dz.head(s.nu);
     sol.x[k] += alpha * s.dz.tail(s.nx);
     if (k < n_stages) sol.pi[k] += alpha * s.dpi;
@@ -1282,7 +1306,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       break;
     }
     // (without pairs this is the step taken)
-    double bound = w.forward(sol, nullptr, w.n_pairs == 0);
+    double bound = w.forward(sol, nullptr);
     if (w.n_pairs > 0) {
       // centring parameter from the affine step, then the corrector
       const double mu_aff = w.complementarity_after(bound);
@@ -1291,7 +1315,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       // barrier weights (1e17) and breaks the Riccati factorisation
       const double smu = std::max(ratio * ratio * ratio * mu, 0.1 * o.tol_complementarity);
       w.corrector_backward(sol, smu);
-      bound = w.forward(sol, nullptr, true);
+      bound = w.forward(sol, nullptr);
     }
     double alpha = 1.0;
     if (w.n_pairs > 0) alpha = std::min(1.0, o.tau * bound);
@@ -1332,11 +1356,11 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   // affine step sets the centring and the second-order term; vector sweeps
   // only, the factorisation is shared
   if (w.n_pairs > 0) {
-    const double mu_aff = w.complementarity_after(w.forward(sol, nullptr, false));
+    const double mu_aff = w.complementarity_after(w.forward(sol, nullptr));
     const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
     w.corrector_backward(sol, std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
     // the step length this would give if x_0 stays at data.x0
-    stats_.step_length = std::min(1.0, o.tau * w.forward(sol, nullptr, false));
+    stats_.step_length = std::min(1.0, o.tau * w.forward(sol, nullptr));
   }
   w.prepared = true;
   return finish(OcpQpStatus::success);
@@ -1351,7 +1375,7 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   if (!x0.allFinite()) return finish(OcpQpStatus::nan_detected);
   // forward sweep from the step of x_0 (prepared start point -> measurement)
   w.dx0 = x0 - sol.x[0];
-  const double bound = w.forward(sol, &w.dx0, true);
+  const double bound = w.forward(sol, &w.dx0);
   const double alpha = w.n_pairs > 0 ? std::min(1.0, options_.tau * bound) : 1.0;
   stats_.iterations = 1;
   stats_.step_length = alpha;
@@ -1464,7 +1488,7 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
   }
   // [B A]^T pi by the row groups' blocks
   if (pi)
-    for_blocks(s, s.nz, [&](int r0, int len, int c0, int wd) {
+    for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int wd) {
       const auto v = pi->segment(r0, len);
       if (c0 < s.nu)
         gu.segment(c0, wd).noalias() += data.B[k].block(r0, c0, len, wd).transpose() * v;
