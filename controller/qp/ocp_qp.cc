@@ -30,12 +30,9 @@ double inf_norm(const V& v) {
   return v.size() == 0 ? 0.0 : v.template lpNorm<Eigen::Infinity>();
 }
 
-// max step in (0, 1] keeping v + a dv >= 0 over the entries with mask m
-double max_step(const VectorXd& v, const VectorXd& dv, const VectorXd& m, double amax) {
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (m[i] > 0 && dv[i] < 0) amax = std::min(amax, -v[i] / dv[i]);
-  return amax;
-}
+// max step in (0, amax] keeping v + a dv >= 0
+double max_step(double v, double dv, double amax) { return dv < 0 ? std::min(amax, -v / dv) : amax; }
+
 
 // matrix products cut into blocks of at most kBlk rows, columns and depth:
 // Eigen's product kernels then keep their packing buffers on the stack
@@ -95,10 +92,11 @@ void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false)
 // asks the cache for the bytes [p, p + bytes): the stages are separate
 // allocations, so a sweep over the horizon jumps to memory that hardware
 // prefetchers do not predict. a sweep prefetches the next stage while it
-// works on the current one
+// works on the current one (into the second-level cache: the first level
+// has too few slots for a stage's lines, and the loads then wait for them)
 void prefetch(const void* p, size_t bytes) {
   const char* c = static_cast<const char*>(p);
-  for (size_t o = 0; o < bytes; o += 64) __builtin_prefetch(c + o);
+  for (size_t o = 0; o < bytes; o += 64) __builtin_prefetch(c + o, 0, 2);
 }
 template <class M>
 void prefetch(const M& m) {
@@ -223,9 +221,44 @@ OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
 
 // ---------------------------------------------------------------- workspace
 
-// per-stage storage. z = [u; x] (nz = nu + nx). the interior-point pairs are
-// (tl, lam_lg), (tu, lam_ug) on active sides of every row and (sl, lam_sl),
-// (su, lam_su) on active sides of soft rows; masks are 1/0 doubles.
+// one finite side of a constraint row (a lower side: t = g - lg + s, an
+// upper side: t = ug + s - g): the interior-point pair (t, lam) and, on a
+// soft row, the slack pair (s, nu). the solver works on these copies of the
+// solution's values (start_stage gathers them, update writes them back):
+// one contiguous array per stage, no storage for the absent sides
+struct Side {
+  int row = 0;
+  bool soft = false;
+  double sg = 1;           // +1 lower side, -1 upper side
+  double b = 0;            // its bound (lg or ug)
+  double zp = 0, Zp = 0;   // penalties (soft sides)
+  double t = 1, lam = 0, s = 0, nu = 0;  // iterate
+  double rt = 0, rs = 0;   // residuals: sg (g - b) + s - t, zp + Zp s - lam - nu
+  double W = 0, V = 0;     // lam / t and the slack-eliminated diagonal
+  double c = 0;            // rhs term of the eliminated slack
+  double rc = 0, rcs = 0;  // complementarity rhs
+  double dt = 0, dlam = 0, ds = 0, dn = 0;  // step
+};
+
+// the solution's entries of side d of stage k
+struct SolSide {
+  double &t, &lam, &s, &nu;
+};
+static SolSide sol_side(OcpQpSolution& sol, int k, const Side& d) {
+  const int i = d.row;
+  if (d.sg > 0) return {sol.tl[k][i], sol.lam_lg[k][i], sol.sl[k][i], sol.lam_sl[k][i]};
+  return {sol.tu[k][i], sol.lam_ug[k][i], sol.su[k][i], sol.lam_su[k][i]};
+}
+// writes the iterate of side d into the solution
+static void store(OcpQpSolution& sol, int k, const Side& d) {
+  const SolSide o = sol_side(sol, k, d);
+  o.t = d.t;
+  o.lam = d.lam;
+  o.s = d.s;
+  o.nu = d.nu;
+}
+
+// per-stage storage. z = [u; x] (nz = nu + nx).
 struct Stage {
   int nx = 0, nu = 0, ng = 0, nz = 0, nx1 = 0;  // nx1: size of x_{k+1} (0 at N)
 
@@ -237,9 +270,8 @@ struct Stage {
   const MatrixXd *C = nullptr, *D = nullptr;
   const VectorXd *b = nullptr, *q = nullptr, *r = nullptr;
   double reg = 0;  // regularisation on the diagonal of H
-  VectorXd lgm, ugm;                  // bounds, 0 on inactive sides
-  VectorXd ml, mu, msl, msu;          // masks: lower/upper active, lower/upper soft
-  VectorXd zl, zu, Zl, Zu;            // penalties (0 on hard rows)
+  std::vector<Side> side;             // the finite sides (n_side of them), by row
+  int n_side = 0;
   std::vector<int> nnz, idx;          // sparsity of CD rows: row i's columns at idx[row_at[i]...]
   std::vector<double> val;            // the nonzeros of CD, same layout as idx
   std::vector<size_t> row_at;         // i nz (room for any row), packed for a declared structure
@@ -265,22 +297,19 @@ struct Stage {
 
   VectorXd z;  // [u; x] of the iterate (the iterate itself lives in the solution)
 
+  // per row: g = CD z, its step dg, the weight Wt of the eliminated sides on
+  // g, and e, a sum over the sides (lam_u - lam_l in the residual, the
+  // newton gradient's term in the backward sweep, the step of lam_u - lam_l
+  // in update)
+  VectorXd g, dg, Wt, e;
   // residuals
-  VectorXd g;                  // CD z
   VectorXd rz;                 // lagrangian gradient wrt z
   VectorXd rb;                 // dynamics residual BA z + b - x_{k+1}
-  VectorXd rtl, rtu;           // g - lg + sl - tl,  ug + su - g - tu
-  VectorXd rsl, rsu;           // zl + Zl sl - lam_l - nl, ...
-  VectorXd dlam;               // lam_u - lam_l
   // their inf-norms (stationarity, equality, inequality), the largest
   // violation of a row and the sum of the complementarity products
   double res_s = 0, res_e = 0, res_i = 0, viol = 0, comp = 0;
 
   // newton system
-  VectorXd Wl, Wu, Vl, Vu;     // lam/t and the slack-eliminated diagonal
-  VectorXd Wt;                 // combined weight on g
-  VectorXd cl, cu, e;          // rhs terms of the eliminated rows
-  VectorXd rcl, rcu, rcsl, rcsu;  // complementarity rhs
   Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
   VectorXd p;                  // nx, cost-to-go gradient (its hessian P lives in Workspace::P)
@@ -289,8 +318,7 @@ struct Stage {
   VectorXd gn;                 // newton gradient, nz
 
   // step
-  VectorXd dz, dpi, dg;
-  VectorXd dtl, dtu, dlaml, dlamu, dsl, dsu, dnl, dnu;
+  VectorXd dz, dpi;
 
   void stride_rows() {
     for (int i = 0; i < ng; ++i) row_at[i] = static_cast<size_t>(i) * nz;
@@ -298,11 +326,8 @@ struct Stage {
 
   void allocate(int nx_, int nu_, int ng_, int nx1_) {
     nx = nx_, nu = nu_, ng = ng_, nx1 = nx1_, nz = nu + nx;
-    for (VectorXd* v : {&lgm, &ugm, &ml, &mu, &msl, &msu, &zl, &zu, &Zl, &Zu,
-                        &g, &rtl, &rtu, &rsl, &rsu, &dlam, &Wl, &Wu, &Vl, &Vu, &Wt, &cl,
-                        &cu, &e, &rcl, &rcu, &rcsl, &rcsu, &dg, &dtl, &dtu, &dlaml, &dlamu, &dsl,
-                        &dsu, &dnl, &dnu})
-      v->setZero(ng);
+    for (VectorXd* v : {&g, &dg, &Wt, &e}) v->setZero(ng);
+    side.assign(2 * static_cast<size_t>(ng), Side{});
     nnz.assign(ng, 0);
     pnnz.assign(ng, 0);
     row_at.assign(ng, 0);
@@ -364,7 +389,7 @@ struct OcpQpSolver::Workspace {
   int N() const { return static_cast<int>(st.size()) - 1; }
   // P_k (nx[k] x nx[k])
   Eigen::Block<MatrixXd> P(int k) { return Pbuf[k & 1].topLeftCorner(st[k].nx, st[k].nx); }
-  // the data of stage k in place, its masks and sparsity (n_pairs counts its
+  // the data of stage k in place, its sides and sparsity (n_pairs counts its
   // pairs); success, nan_detected or invalid_input
   OcpQpStatus load_stage(const OcpQpOptions& o, const OcpQpData& data, int k);
   // every stage (n_pairs from 0)
@@ -387,15 +412,15 @@ struct OcpQpSolver::Workspace {
   // eliminates slacks and duals, Riccati factorisation of stage k (P_{k+1}
   // done). x0_gain: also the feedback gain of x_0 at stage 0 (needed when
   // x_0 changes after it). false if M_uu is not positive definite.
-  bool factor_stage(int k, const OcpQpSolution& sol, bool x0_gain);
+  bool factor_stage(int k, bool x0_gain);
   // complementarity right-hand sides lam t - smu (smu = 0: affine predictor)
-  void complementarity_stage(int k, const OcpQpSolution& sol, double smu);
+  void complementarity_stage(int k, double smu);
   // Mehrotra corrector: adds the second-order term of the affine step
   void corrector_stage(int k, double smu);
   // eliminated rows -> newton gradient, then the backward sweep at stage k
   // (independent of x_0). corrector: only the complementarity right-hand
   // side changed since the last sweep (P_{k+1} rb is kept)
-  void backward_stage(int k, const OcpQpSolution& sol, bool corrector);
+  void backward_stage(int k, bool corrector);
   // backward pass of a Newton system, N to 0: (real-time mode, when carry
   // is given: the data, the start point and the residuals of the stage
   // first,) factorisation, the predictor's right-hand side and the backward
@@ -406,13 +431,13 @@ struct OcpQpSolver::Workspace {
   };
   OcpQpStatus newton_backward(OcpQpSolution& sol, bool x0_gain, const Carry* carry);
   // backward pass of the corrector: right-hand side and backward sweep
-  void corrector_backward(const OcpQpSolution& sol, double smu);
+  void corrector_backward(double smu);
   // the memory a vector sweep (forward or corrector backward) reads at stage k
-  void prefetch_sweep(int k, const OcpQpSolution& sol) const;
+  void prefetch_sweep(int k) const;
   // forward sweep from the step dx0 of x_0 (nullptr: zero): the primal
   // step and the steps of the eliminated variables; returns the largest
   // step in [0, 1] that keeps the iterate interior
-  double forward(const OcpQpSolution& sol, const VectorXd* dx0);
+  double forward(const VectorXd* dx0);
   // mean complementarity product after the step of the last forward sweep
   // scaled by alpha (from the sums of its products, a quadratic in alpha)
   double complementarity_after(double alpha) const;
@@ -729,35 +754,39 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
     s.B = &data.B[k];
     s.b = &data.b[k];
   }
+  s.n_side = 0;
   for (int i = 0; i < s.ng; ++i) {
     const double lo = data.lg[k][i], up = data.ug[k][i];
     if (std::isnan(lo) || std::isnan(up)) return OcpQpStatus::nan_detected;
     if (lo == kInf || up == -kInf || lo > up) return OcpQpStatus::invalid_input;
     const bool hard = data.hard[k][i];
-    const double pen[4] = {data.zl[k][i], data.zu[k][i], data.Zl[k][i], data.Zu[k][i]};
+    const double pen[4] = {data.zl[k][i], data.Zl[k][i], data.zu[k][i], data.Zu[k][i]};
     if (!hard)
       for (double v : pen) {
         if (std::isnan(v)) return OcpQpStatus::nan_detected;
         if (!(v >= 0) || !finite(v)) return OcpQpStatus::invalid_input;
       }
-    s.ml[i] = finite(lo) ? 1.0 : 0.0;
-    s.mu[i] = finite(up) ? 1.0 : 0.0;
-    s.lgm[i] = finite(lo) ? lo : 0.0;
-    s.ugm[i] = finite(up) ? up : 0.0;
-    s.msl[i] = hard ? 0.0 : s.ml[i];
-    s.msu[i] = hard ? 0.0 : s.mu[i];
-    s.zl[i] = hard ? 0.0 : pen[0];
-    s.zu[i] = hard ? 0.0 : pen[1];
-    s.Zl[i] = hard ? 0.0 : pen[2];
-    s.Zu[i] = hard ? 0.0 : pen[3];
-    n_pairs += s.ml[i] + s.mu[i] + s.msl[i] + s.msu[i];
-    s.nnz[i] = 0;
+    // the finite sides, lower first
+    for (int a = 0; a < 2; ++a) {
+      const double bound = a == 0 ? lo : up;
+      if (!finite(bound)) continue;
+      Side& d = s.side[s.n_side++];
+      d = Side{};
+      d.row = i;
+      d.soft = !hard;
+      d.sg = a == 0 ? 1.0 : -1.0;
+      d.b = bound;
+      d.zp = hard ? 0.0 : pen[2 * a];
+      d.Zp = hard ? 0.0 : pen[2 * a + 1];
+      n_pairs += hard ? 1 : 2;
+    }
   }
+  // rows without a side have no entries (their pattern is left out)
+  const auto no_side = [&](int i) { return !finite(data.lg[k][i]) && !finite(data.ug[k][i]); };
   if (fixed) {
     // declared structure: the pattern's entries of the rows with an active side
     for (int i = 0; i < s.ng; ++i) {
-      if (s.ml[i] + s.mu[i] == 0) continue;
-      s.nnz[i] = s.pnnz[i];
+      s.nnz[i] = no_side(i) ? 0 : s.pnnz[i];
       const size_t at = s.row_at[i];
       for (int a = 0; a < s.nnz[i]; ++a) {
         const int j = s.idx[at + a];
@@ -767,15 +796,18 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   } else {
     // sparsity pattern of the rows with an active side, column by column
     // (the blocks are column-major): each row's nonzeros in column order
+    std::fill(s.nnz.begin(), s.nnz.end(), 0);
     for (int j = 0; j < s.nz && s.ng > 0; ++j) {
       const double* col = j < s.nu ? &(*s.D)(0, j) : &(*s.C)(0, j - s.nu);
       for (int i = 0; i < s.ng; ++i)
-        if (col[i] != 0.0 && s.ml[i] + s.mu[i] > 0) {
+        if (col[i] != 0.0) {
           const size_t at = s.row_at[i] + s.nnz[i]++;
           s.idx[at] = j;
           s.val[at] = col[i];
         }
     }
+    for (int i = 0; i < s.ng; ++i)
+      if (no_side(i)) s.nnz[i] = 0;
   }
   long dense_cost = 0;
   for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
@@ -808,44 +840,39 @@ void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, 
   s.z.head(s.nu) = sol.u[k];
   s.z.tail(s.nx) = sol.x[k];
   cd_mul(s, s.z, s.g);
-  for (int i = 0; i < s.ng; ++i) {
-    double& sl = sol.sl[k][i];
-    double& su = sol.su[k][i];
-    double& ll = sol.lam_lg[k][i];
-    double& lu = sol.lam_ug[k][i];
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    const SolSide o = sol_side(sol, k, d);
     if (warm) {
-      sl = s.msl[i] > 0 ? std::max(sl, v0) : 0.0;
-      su = s.msu[i] > 0 ? std::max(su, v0) : 0.0;
-      ll = s.ml[i] > 0 ? std::max(ll, v0) : 0.0;
-      lu = s.mu[i] > 0 ? std::max(lu, v0) : 0.0;
+      d.s = d.soft ? std::max(o.s, v0) : 0.0;
+      d.lam = std::max(o.lam, v0);
     } else {
-      sl = s.msl[i] * v0;
-      su = s.msu[i] * v0;
-      ll = s.ml[i] * v0;
-      lu = s.mu[i] * v0;
+      d.s = d.soft ? v0 : 0.0;
+      d.lam = v0;
     }
-    double& tl = sol.tl[k][i];
-    double& tu = sol.tu[k][i];
-    double& nl = sol.lam_sl[k][i];
-    double& nu = sol.lam_su[k][i];
+    const double t = d.sg * (s.g[d.row] - d.b) + d.s, nu = d.zp + d.Zp * d.s - d.lam;
     if (mode == Start::carry) {
       // consistent with the primal start, but no slack falls below a
       // tenth of its previous value (the rest of the change of the rows
       // stays a residual for the Newton step): an active set that changes
       // keeps the iterate away from the boundary
       constexpr double kKeep = 0.1;
-      tl = s.ml[i] > 0 ? std::max({s.g[i] - s.lgm[i] + sl, kKeep * tl, v0}) : 1.0;
-      tu = s.mu[i] > 0 ? std::max({s.ugm[i] + su - s.g[i], kKeep * tu, v0}) : 1.0;
-      nl = s.msl[i] > 0 ? std::max({s.zl[i] + s.Zl[i] * sl - ll, kKeep * nl, v0}) : 0.0;
-      nu = s.msu[i] > 0 ? std::max({s.zu[i] + s.Zu[i] * su - lu, kKeep * nu, v0}) : 0.0;
+      d.t = std::max({t, kKeep * o.t, v0});
+      d.nu = d.soft ? std::max({nu, kKeep * o.nu, v0}) : 0.0;
     } else {
       // consistent with the primal start where that is interior
-      tl = s.ml[i] > 0 ? std::max(s.g[i] - s.lgm[i] + sl, v0) : 1.0;
-      tu = s.mu[i] > 0 ? std::max(s.ugm[i] + su - s.g[i], v0) : 1.0;
-      nl = s.msl[i] > 0 ? std::max(s.zl[i] + s.Zl[i] * sl - ll, v0) : 0.0;
-      nu = s.msu[i] > 0 ? std::max(s.zu[i] + s.Zu[i] * su - lu, v0) : 0.0;
+      d.t = std::max(t, v0);
+      d.nu = d.soft ? std::max(nu, v0) : 0.0;
     }
   }
+  // the solution: the absent sides fixed (t = 1, the others 0), the sides'
+  // start values
+  for (VectorXd* v : {&sol.lam_lg[k], &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.lam_sl[k],
+                      &sol.lam_su[k]})
+    v->setZero();
+  sol.tl[k].setOnes();
+  sol.tu[k].setOnes();
+  for (int j = 0; j < s.n_side; ++j) store(sol, k, s.side[j]);
 }
 
 void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0) {
@@ -861,9 +888,11 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, boo
     s.z.tail(s.nx) = sol.x[k];
     cd_mul(s, s.z, s.g);
   }
-  s.dlam = sol.lam_ug[k] - sol.lam_lg[k];
+  // lam_u - lam_l per row
+  s.e.setZero();
+  for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg * s.side[j].lam;
   hess_mul(s, s.z, s.rz);
-  cdt_add(s, s.dlam, s.rz);
+  cdt_add(s, s.e, s.rz);
   s.res_e = 0;
   if (k < n_stages) {
     bat_add(s, sol.pi[k], s.rz, 0, s.nz);
@@ -878,25 +907,25 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, boo
   } else {
     s.res_s = inf_norm(s.rz.head(s.nu));
   }
-  const auto& sl = sol.sl[k];
-  const auto& su = sol.su[k];
-  const auto& ll = sol.lam_lg[k];
-  const auto& lu = sol.lam_ug[k];
-  s.rtl = s.ml.cwiseProduct(s.g - s.lgm + sl - sol.tl[k]);
-  s.rtu = s.mu.cwiseProduct(s.ugm + su - s.g - sol.tu[k]);
-  s.rsl = s.msl.cwiseProduct(s.zl + s.Zl.cwiseProduct(sl) - ll - sol.lam_sl[k]);
-  s.rsu = s.msu.cwiseProduct(s.zu + s.Zu.cwiseProduct(su) - lu - sol.lam_su[k]);
-  s.res_s = std::max({s.res_s, inf_norm(s.rsl), inf_norm(s.rsu)});
-  s.res_i = std::max(inf_norm(s.rtl), inf_norm(s.rtu));
-  s.comp = s.ml.dot(ll.cwiseProduct(sol.tl[k])) + s.mu.dot(lu.cwiseProduct(sol.tu[k])) +
-           s.msl.dot(sol.lam_sl[k].cwiseProduct(sl)) + s.msu.dot(sol.lam_su[k].cwiseProduct(su));
-  s.viol = 0;
-  for (int i = 0; i < s.ng; ++i) {
-    if (s.ml[i] > 0) s.viol = std::max(s.viol, s.lgm[i] - s.g[i]);
-    if (s.mu[i] > 0) s.viol = std::max(s.viol, s.g[i] - s.ugm[i]);
+  // the sides: residuals, complementarity, violation of the bounds
+  double rs = 0, ri = 0, comp = 0, viol = 0, probe = s.rz.sum();
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    const double dev = d.sg * (s.g[d.row] - d.b);
+    d.rt = dev + d.s - d.t;
+    d.rs = d.soft ? d.zp + d.Zp * d.s - d.lam - d.nu : 0.0;
+    rs = std::max(rs, std::abs(d.rs));
+    ri = std::max(ri, std::abs(d.rt));
+    comp += d.lam * d.t + d.nu * d.s;
+    viol = std::max(viol, -dev);
+    probe += d.rt + d.rs;
   }
+  s.res_s = std::max(s.res_s, rs);
+  s.res_i = ri;
+  s.comp = comp;
+  s.viol = viol;
   // a NaN anywhere in the residuals (the norms' max may skip one)
-  double probe = s.rz.sum() + s.rtl.sum() + s.rtu.sum() + s.rsl.sum() + s.rsu.sum() + s.comp;
+  probe += comp;
   if (k < n_stages) probe += s.rb.sum();
   return std::isfinite(probe);
 }
@@ -925,30 +954,22 @@ double OcpQpSolver::Workspace::residual_stats(OcpQpStats& stats) const {
   return mu;
 }
 
-bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool x0_gain) {
+bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   const int n_stages = N();
   Stage& s = st[k];
-  const auto& sl = sol.sl[k];
-  const auto& su = sol.su[k];
-  // one side of a row: W = lam / t; a soft side's slack eliminated
-  // (V = Z + W + nu / s); returns the side's weight on g
-  const auto weight = [](double lam, double t, bool soft, double Z, double nu, double sv, double& W,
-                         double& V) {
-    W = lam / t;
-    if (!soft) return W;
-    const double ns = nu / sv;
-    V = Z + W + ns;
-    return W * (Z + ns) / V;
-  };
-  for (int i = 0; i < s.ng; ++i) {
-    double w = 0;
-    if (s.ml[i] > 0)
-      w += weight(sol.lam_lg[k][i], sol.tl[k][i], s.msl[i] > 0, s.Zl[i], sol.lam_sl[k][i], sl[i],
-                  s.Wl[i], s.Vl[i]);
-    if (s.mu[i] > 0)
-      w += weight(sol.lam_ug[k][i], sol.tu[k][i], s.msu[i] > 0, s.Zu[i], sol.lam_su[k][i], su[i],
-                  s.Wu[i], s.Vu[i]);
-    s.Wt[i] = w;
+  // the weight of the sides on g: W = lam / t, a soft side's slack
+  // eliminated (V = Z + W + nu / s, weight W (Z + nu / s) / V)
+  s.Wt.setZero();
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    d.W = d.lam / d.t;
+    if (!d.soft) {
+      s.Wt[d.row] += d.W;
+      continue;
+    }
+    const double ns = d.nu / d.s;
+    d.V = d.Zp + d.W + ns;
+    s.Wt[d.row] += d.W * (d.Zp + ns) / d.V;
   }
   // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
   // one, the dense ones by one product
@@ -1028,49 +1049,38 @@ bool OcpQpSolver::Workspace::factor_stage(int k, const OcpQpSolution& sol, bool 
   return true;
 }
 
-void OcpQpSolver::Workspace::complementarity_stage(int k, const OcpQpSolution& sol, double smu) {
+void OcpQpSolver::Workspace::complementarity_stage(int k, double smu) {
   Stage& s = st[k];
-  s.rcl = (s.ml.array() * (sol.lam_lg[k].array() * sol.tl[k].array() - smu)).matrix();
-  s.rcu = (s.mu.array() * (sol.lam_ug[k].array() * sol.tu[k].array() - smu)).matrix();
-  s.rcsl = (s.msl.array() * (sol.lam_sl[k].array() * sol.sl[k].array() - smu)).matrix();
-  s.rcsu = (s.msu.array() * (sol.lam_su[k].array() * sol.su[k].array() - smu)).matrix();
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    d.rc = d.lam * d.t - smu;
+    d.rcs = d.soft ? d.nu * d.s - smu : 0.0;
+  }
 }
 
 void OcpQpSolver::Workspace::corrector_stage(int k, double smu) {
   Stage& s = st[k];
-  s.rcl.array() += s.ml.array() * (s.dlaml.array() * s.dtl.array() - smu);
-  s.rcu.array() += s.mu.array() * (s.dlamu.array() * s.dtu.array() - smu);
-  s.rcsl.array() += s.msl.array() * (s.dnl.array() * s.dsl.array() - smu);
-  s.rcsu.array() += s.msu.array() * (s.dnu.array() * s.dsu.array() - smu);
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    d.rc += d.dlam * d.dt - smu;
+    if (d.soft) d.rcs += d.dn * d.ds - smu;
+  }
 }
 
-namespace {
-// one side of a row, right-hand side of the eliminated variables: a = rc / t
-// + W rt; a soft side's slack eliminated (c = rs + rcs / s + a, kept for the
-// forward sweep); returns the side's term of the newton gradient
-double side_rhs(double rc, double t, double W, double rt, bool soft, double rs, double rcs,
-                double sv, double V, double& c) {
-  const double a = rc / t + W * rt;
-  if (!soft) return a;
-  c = rs + rcs / sv + a;
-  return a - W * c / V;
-}
-}  // namespace
-
-void OcpQpSolver::Workspace::backward_stage(int k, const OcpQpSolution& sol, bool corrector) {
+void OcpQpSolver::Workspace::backward_stage(int k, bool corrector) {
   Stage& s = st[k];
-  // eliminated rows -> newton gradient
-  const auto& sl = sol.sl[k];
-  const auto& su = sol.su[k];
-  for (int i = 0; i < s.ng; ++i) {
-    double bl = 0, bu = 0;
-    if (s.ml[i] > 0)
-      bl = side_rhs(s.rcl[i], sol.tl[k][i], s.Wl[i], s.rtl[i], s.msl[i] > 0, s.rsl[i], s.rcsl[i],
-                    sl[i], s.Vl[i], s.cl[i]);
-    if (s.mu[i] > 0)
-      bu = side_rhs(s.rcu[i], sol.tu[k][i], s.Wu[i], s.rtu[i], s.msu[i] > 0, s.rsu[i], s.rcsu[i],
-                    su[i], s.Vu[i], s.cu[i]);
-    s.e[i] = bl - bu;
+  // eliminated sides -> newton gradient: a = rc / t + W rt, a soft side's
+  // slack eliminated (c = rs + rcs / s + a, kept for the forward sweep)
+  s.e.setZero();
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    const double a = d.rc / d.t + d.W * d.rt;
+    if (!d.soft) {
+      s.e[d.row] += d.sg * a;
+      continue;
+    }
+    d.c = d.rs + d.rcs / d.s + a;
+    s.e[d.row] += d.sg * (a - d.W * d.c / d.V);
   }
   s.gn = s.rz;
   cdt_add(s, s.e, s.gn);
@@ -1102,23 +1112,23 @@ OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_
       start_stage(k, sol, Start::carry, carry->o.rt_lift);
       if (!residual_stage(k, sol, true)) return OcpQpStatus::nan_detected;
     }
-    if (!factor_stage(k, sol, x0_gain)) return OcpQpStatus::factorization_failed;
-    complementarity_stage(k, sol, 0.0);
-    backward_stage(k, sol, false);
+    if (!factor_stage(k, x0_gain)) return OcpQpStatus::factorization_failed;
+    complementarity_stage(k, 0.0);
+    backward_stage(k, false);
   }
   return OcpQpStatus::success;
 }
 
-void OcpQpSolver::Workspace::corrector_backward(const OcpQpSolution& sol, double smu) {
-  prefetch_sweep(N(), sol);
+void OcpQpSolver::Workspace::corrector_backward(double smu) {
+  prefetch_sweep(N());
   for (int k = N(); k >= 0; --k) {
-    if (k > 0) prefetch_sweep(k - 1, sol);
+    if (k > 0) prefetch_sweep(k - 1);
     corrector_stage(k, smu);
-    backward_stage(k, sol, true);
+    backward_stage(k, true);
   }
 }
 
-void OcpQpSolver::Workspace::prefetch_sweep(int k, const OcpQpSolution& sol) const {
+void OcpQpSolver::Workspace::prefetch_sweep(int k) const {
   const Stage& s = st[k];
   if (k < N()) {
     prefetch(s.Yt);
@@ -1137,15 +1147,10 @@ void OcpQpSolver::Workspace::prefetch_sweep(int k, const OcpQpSolution& sol) con
       prefetch(&s.val[at], n * sizeof(double));
       prefetch(&s.idx[at], n * sizeof(int));
     }
-  for (const VectorXd* v : {&s.ml, &s.mu, &s.msl, &s.msu, &s.cl, &s.cu, &s.Wl, &s.Wu, &s.Vl, &s.Vu,
-                            &s.rcl, &s.rcu, &s.rcsl, &s.rcsu, &s.rtl, &s.rtu, &s.dtl, &s.dtu,
-                            &s.dlaml, &s.dlamu, &s.dsl, &s.dsu, &s.dnl, &s.dnu, &sol.lam_lg[k],
-                            &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.tl[k], &sol.tu[k],
-                            &sol.lam_sl[k], &sol.lam_su[k]})
-    prefetch(*v);
+  prefetch(s.side.data(), sizeof(Side) * static_cast<size_t>(s.n_side));
 }
 
-double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd* dx0) {
+double OcpQpSolver::Workspace::forward(const VectorXd* dx0) {
   const int n_stages = N();
   if (dx0)
     st[0].dz.tail(st[0].nx) = *dx0;
@@ -1158,11 +1163,11 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
     c[1] += lam * dt + dlam * t;
     c[2] += dlam * dt;
   };
-  prefetch_sweep(0, sol);
+  prefetch_sweep(0);
   for (int k = 0; k <= n_stages; ++k) {
     Stage& s = st[k];
     if (k < n_stages) {
-      prefetch_sweep(k + 1, sol);
+      prefetch_sweep(k + 1);
       Stage& n1 = st[k + 1];
       auto du = s.dz.head(s.nu);
       du = s.l;
@@ -1173,44 +1178,22 @@ double OcpQpSolver::Workspace::forward(const OcpQpSolution& sol, const VectorXd*
       dx1 = s.rb;
       ba_mul_add(s, s.dz, dx1);
     }
-    // recover the eliminated variables
+    // recover the eliminated variables, and the step to the boundary
     cd_mul(s, s.dz, s.dg);
-    const auto& sl = sol.sl[k];
-    const auto& su = sol.su[k];
-    for (int i = 0; i < s.ng; ++i) {
-      const double dg = s.dg[i];
-      s.dsl[i] = s.dsu[i] = s.dnl[i] = s.dnu[i] = 0;
-      s.dtl[i] = s.dtu[i] = s.dlaml[i] = s.dlamu[i] = 0;
-      if (s.ml[i] > 0) {
-        if (s.msl[i] > 0) {
-          s.dsl[i] = (-s.cl[i] - s.Wl[i] * dg) / s.Vl[i];
-          s.dnl[i] = -(s.rcsl[i] + sol.lam_sl[k][i] * s.dsl[i]) / sl[i];
-          pair(sol.lam_sl[k][i], sl[i], s.dnl[i], s.dsl[i]);
-        }
-        s.dtl[i] = dg + s.dsl[i] + s.rtl[i];
-        s.dlaml[i] = -(s.rcl[i] + sol.lam_lg[k][i] * s.dtl[i]) / sol.tl[k][i];
-        pair(sol.lam_lg[k][i], sol.tl[k][i], s.dlaml[i], s.dtl[i]);
+    for (int j = 0; j < s.n_side; ++j) {
+      Side& d = s.side[j];
+      const double dg = d.sg * s.dg[d.row];
+      if (d.soft) {
+        d.ds = (-d.c - d.W * dg) / d.V;
+        d.dn = -(d.rcs + d.nu * d.ds) / d.s;
+        pair(d.nu, d.s, d.dn, d.ds);
+        a = max_step(d.s, d.ds, max_step(d.nu, d.dn, a));
       }
-      if (s.mu[i] > 0) {
-        if (s.msu[i] > 0) {
-          s.dsu[i] = (-s.cu[i] + s.Wu[i] * dg) / s.Vu[i];
-          s.dnu[i] = -(s.rcsu[i] + sol.lam_su[k][i] * s.dsu[i]) / su[i];
-          pair(sol.lam_su[k][i], su[i], s.dnu[i], s.dsu[i]);
-        }
-        s.dtu[i] = -dg + s.dsu[i] + s.rtu[i];
-        s.dlamu[i] = -(s.rcu[i] + sol.lam_ug[k][i] * s.dtu[i]) / sol.tu[k][i];
-        pair(sol.lam_ug[k][i], sol.tu[k][i], s.dlamu[i], s.dtu[i]);
-      }
+      d.dt = dg + d.ds + d.rt;
+      d.dlam = -(d.rc + d.lam * d.dt) / d.t;
+      pair(d.lam, d.t, d.dlam, d.dt);
+      a = max_step(d.t, d.dt, max_step(d.lam, d.dlam, a));
     }
-    // the step to the boundary
-    a = max_step(sol.tl[k], s.dtl, s.ml, a);
-    a = max_step(sol.tu[k], s.dtu, s.mu, a);
-    a = max_step(sol.lam_lg[k], s.dlaml, s.ml, a);
-    a = max_step(sol.lam_ug[k], s.dlamu, s.mu, a);
-    a = max_step(sol.sl[k], s.dsl, s.msl, a);
-    a = max_step(sol.su[k], s.dsu, s.msu, a);
-    a = max_step(sol.lam_sl[k], s.dnl, s.msl, a);
-    a = max_step(sol.lam_su[k], s.dnu, s.msu, a);
   }
   for (int i = 0; i < 3; ++i) comp_sum[i] = c[i];
   return a;
@@ -1232,7 +1215,8 @@ void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
     if (k > 0) {
       s.gn = s.rz;
       hess_mul_add(s, s.dz, s.gn);
-      s.e = s.dlamu - s.dlaml;
+      s.e.setZero();
+      for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg * s.side[j].dlam;
       cdt_add(s, s.e, s.gn);
       if (k < n_stages) bat_add(s, s.dpi, s.gn, s.nu, s.nz);
       st[k - 1].dpi = s.gn.tail(s.nx);
@@ -1240,14 +1224,14 @@ void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
     sol.u[k] += alpha * s.dz.head(s.nu);
     sol.x[k] += alpha * s.dz.tail(s.nx);
     if (k < n_stages) sol.pi[k] += alpha * s.dpi;
-    sol.lam_lg[k] += alpha * s.dlaml;
-    sol.lam_ug[k] += alpha * s.dlamu;
-    sol.sl[k] += alpha * s.dsl;
-    sol.su[k] += alpha * s.dsu;
-    sol.tl[k] += alpha * s.dtl;
-    sol.tu[k] += alpha * s.dtu;
-    sol.lam_sl[k] += alpha * s.dnl;
-    sol.lam_su[k] += alpha * s.dnu;
+    for (int j = 0; j < s.n_side; ++j) {
+      Side& d = s.side[j];
+      d.t += alpha * d.dt;
+      d.lam += alpha * d.dlam;
+      d.s += alpha * d.ds;
+      d.nu += alpha * d.dn;
+      store(sol, k, d);
+    }
   }
 }
 
@@ -1306,7 +1290,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       break;
     }
     // (without pairs this is the step taken)
-    double bound = w.forward(sol, nullptr);
+    double bound = w.forward(nullptr);
     if (w.n_pairs > 0) {
       // centring parameter from the affine step, then the corrector
       const double mu_aff = w.complementarity_after(bound);
@@ -1314,8 +1298,8 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
       // floor at a tenth of the tolerance: driving mu far below it blows up the
       // barrier weights (1e17) and breaks the Riccati factorisation
       const double smu = std::max(ratio * ratio * ratio * mu, 0.1 * o.tol_complementarity);
-      w.corrector_backward(sol, smu);
-      bound = w.forward(sol, nullptr);
+      w.corrector_backward(smu);
+      bound = w.forward(nullptr);
     }
     double alpha = 1.0;
     if (w.n_pairs > 0) alpha = std::min(1.0, o.tau * bound);
@@ -1356,11 +1340,11 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   // affine step sets the centring and the second-order term; vector sweeps
   // only, the factorisation is shared
   if (w.n_pairs > 0) {
-    const double mu_aff = w.complementarity_after(w.forward(sol, nullptr));
+    const double mu_aff = w.complementarity_after(w.forward(nullptr));
     const double ratio = mu > 0 ? std::clamp(mu_aff / mu, 0.0, 1.0) : 0.0;
-    w.corrector_backward(sol, std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
+    w.corrector_backward(std::max(ratio * ratio * ratio * mu, o.rt_mu_min));
     // the step length this would give if x_0 stays at data.x0
-    stats_.step_length = std::min(1.0, o.tau * w.forward(sol, nullptr));
+    stats_.step_length = std::min(1.0, o.tau * w.forward(nullptr));
   }
   w.prepared = true;
   return finish(OcpQpStatus::success);
@@ -1375,7 +1359,7 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   if (!x0.allFinite()) return finish(OcpQpStatus::nan_detected);
   // forward sweep from the step of x_0 (prepared start point -> measurement)
   w.dx0 = x0 - sol.x[0];
-  const double bound = w.forward(sol, &w.dx0);
+  const double bound = w.forward(&w.dx0);
   const double alpha = w.n_pairs > 0 ? std::min(1.0, options_.tau * bound) : 1.0;
   stats_.iterations = 1;
   stats_.step_length = alpha;
