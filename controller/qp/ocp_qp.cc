@@ -240,6 +240,12 @@ struct Side {
   double dt = 0, dlam = 0, ds = 0, dn = 0;  // step
 };
 
+// an entry (row i, column j) of a block; ordered column-major
+struct Entry {
+  int i, j;
+  bool operator<(const Entry& o) const { return j != o.j ? j < o.j : i < o.i; }
+};
+
 // the solution's entries of side d of stage k
 struct SolSide {
   double &t, &lam, &s, &nu;
@@ -288,11 +294,11 @@ struct Stage {
   int n_dense = 0;
   std::vector<int> dense_rows;
   // declared structure (OcpQpSolver::set_structure): the pattern's count per
-  // row of [D C] (its columns stay in idx), and the offsets (column-major,
-  // ascending) of the pattern's entries of R and Q (lower triangles) and S;
+  // row of [D C] (its columns stay in idx), and the pattern's entries
+  // (column-major order) of R and Q (lower triangles) and S;
   // hess_sparse: H z and the stage hessian from these lists
   std::vector<int> pnnz;
-  std::vector<int> hr, hs, hq;
+  std::vector<Entry> hr, hs, hq;
   bool hess_sparse = false;
 
   VectorXd z;  // [u; x] of the iterate (the iterate itself lives in the solution)
@@ -499,23 +505,20 @@ void hess_mul_add(const Stage& s, const VectorXd& z, VectorXd& out) {
   const auto zx = z.tail(s.nx);
   if (s.hess_sparse) {
     // symmetric lists: an off-diagonal entry acts on both sides
-    const auto sym = [](const MatrixXd& m, const std::vector<int>& offs, const auto& v, auto& o) {
-      const int n = static_cast<int>(m.rows());
-      for (const int off : offs) {
-        const int i = off % n, j = off / n;
-        const double a = m.data()[off];
-        o[i] += a * v[j];
-        if (i != j) o[j] += a * v[i];
+    const auto sym = [](const MatrixXd& m, const std::vector<Entry>& es, const auto& v, auto& o) {
+      for (const Entry& e : es) {
+        const double a = m(e.i, e.j);
+        o[e.i] += a * v[e.j];
+        if (e.i != e.j) o[e.j] += a * v[e.i];
       }
     };
     sym(*s.Q, s.hq, zx, ox);
     if (s.nu > 0) {
       sym(*s.R, s.hr, zu, ou);
-      for (const int off : s.hs) {
-        const int a = off % s.nu, b = off / s.nu;
-        const double v = s.S->data()[off];
-        ou[a] += v * zx[b];
-        ox[b] += v * zu[a];
+      for (const Entry& e : s.hs) {
+        const double v = (*s.S)(e.i, e.j);
+        ou[e.i] += v * zx[e.j];
+        ox[e.j] += v * zu[e.i];
       }
     }
     out += s.reg * z;
@@ -976,9 +979,9 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   auto M = this->M.topLeftCorner(s.nz, s.nz);
   if (s.hess_sparse) {
     M.triangularView<Eigen::Lower>().setZero();
-    for (const int off : s.hr) M(off % s.nu, off / s.nu) = s.R->data()[off];
-    for (const int off : s.hs) M(s.nu + off / s.nu, off % s.nu) = s.S->data()[off];
-    for (const int off : s.hq) M(s.nu + off % s.nx, s.nu + off / s.nx) = s.Q->data()[off];
+    for (const Entry& e : s.hr) M(e.i, e.j) = (*s.R)(e.i, e.j);
+    for (const Entry& e : s.hs) M(s.nu + e.j, e.i) = (*s.S)(e.i, e.j);
+    for (const Entry& e : s.hq) M(s.nu + e.i, s.nu + e.j) = (*s.Q)(e.i, e.j);
   } else {
     M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
     M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
@@ -1376,22 +1379,20 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
 // ---------------------------------------------------------------- declared structure
 
 namespace {
-// column-major offsets of the nonzeros of m (lower triangle only if lower)
-void nonzero_offsets(const MatrixXd& m, bool lower, std::vector<int>& out) {
+// the nonzeros of m in column-major order (lower triangle only if lower)
+void nonzero_entries(const MatrixXd& m, bool lower, std::vector<Entry>& out) {
   out.clear();
-  for (Eigen::Index j = 0; j < m.cols(); ++j)
-    for (Eigen::Index i = lower ? j : 0; i < m.rows(); ++i)
-      if (m(i, j) != 0.0) out.push_back(static_cast<int>(j * m.rows() + i));
+  for (int j = 0; j < m.cols(); ++j)
+    for (int i = lower ? j : 0; i < m.rows(); ++i)
+      if (m(i, j) != 0.0) out.push_back({i, j});
 }
 
-// nonzeros of m (lower triangle only if lower) whose offset is not in the sorted list
-long outside_offsets(const MatrixXd& m, bool lower, const std::vector<int>& offs) {
+// nonzeros of m (lower triangle only if lower) that are not in the sorted list
+long outside_entries(const MatrixXd& m, bool lower, const std::vector<Entry>& es) {
   long n = 0;
-  for (Eigen::Index j = 0; j < m.cols(); ++j)
-    for (Eigen::Index i = lower ? j : 0; i < m.rows(); ++i)
-      if (m(i, j) != 0.0 &&
-          !std::binary_search(offs.begin(), offs.end(), static_cast<int>(j * m.rows() + i)))
-        ++n;
+  for (int j = 0; j < m.cols(); ++j)
+    for (int i = lower ? j : 0; i < m.rows(); ++i)
+      if (m(i, j) != 0.0 && !std::binary_search(es.begin(), es.end(), Entry{i, j})) ++n;
   return n;
 }
 }  // namespace
@@ -1415,9 +1416,9 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
       for (int i = 0; i < s.ng; ++i)
         if (entry(i, j) != 0.0) s.idx[s.row_at[i] + s.pnnz[i]++] = j;
     // hessian lists, used when they are much shorter than the dense blocks
-    nonzero_offsets(pattern.R[k], true, s.hr);
-    nonzero_offsets(pattern.S[k], false, s.hs);
-    nonzero_offsets(pattern.Q[k], true, s.hq);
+    nonzero_entries(pattern.R[k], true, s.hr);
+    nonzero_entries(pattern.S[k], false, s.hs);
+    nonzero_entries(pattern.Q[k], true, s.hq);
     const size_t nh = s.hr.size() + s.hs.size() + s.hq.size();
     s.hess_sparse = 8 * nh < static_cast<size_t>(s.nz) * s.nz;
     // row groups of [B A]
@@ -1488,8 +1489,8 @@ long OcpQpSolver::outside_structure(const OcpQpData& data) const {
   long n = 0;
   for (int k = 0; k <= dims_.N; ++k) {
     const Stage& s = w.st[k];
-    n += outside_offsets(data.R[k], true, s.hr) + outside_offsets(data.S[k], false, s.hs) +
-         outside_offsets(data.Q[k], true, s.hq);
+    n += outside_entries(data.R[k], true, s.hr) + outside_entries(data.S[k], false, s.hs) +
+         outside_entries(data.Q[k], true, s.hq);
     // [D C]: the row's pattern columns
     for (int i = 0; i < s.ng; ++i) {
       const int* id = &s.idx[s.row_at[i]];
