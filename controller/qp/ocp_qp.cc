@@ -301,7 +301,7 @@ struct Stage {
   std::vector<Entry> hr, hs, hq;
   bool hess_sparse = false;
 
-  VectorXd z;  // [u; x] of the iterate (the iterate itself lives in the solution)
+  VectorXd z;  // [u; x] of the iterate (the primal iterate itself lives in the solution)
 
   // per row: g = CD z, its step dg, the weight Wt of the eliminated sides on
   // g, and e, a sum over the sides (lam_u - lam_l in the residual, the

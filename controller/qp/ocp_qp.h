@@ -30,7 +30,10 @@
 // method: primal-dual interior point with Mehrotra predictor-corrector; slacks
 // are eliminated diagonally, each Newton system is solved by a Riccati
 // recursion (cost linear in N, Cholesky of R + B^T P B), and the corrector
-// reuses the factorisation of the predictor.
+// reuses the factorisation of the predictor. the step of the dynamics
+// multipliers comes from the stationarity of the next stage (a backward pass
+// with the update), so only two cost-to-go hessians P are kept at a time;
+// the interior-point variables are kept per finite side of a row.
 // structure: exact zeros are detected at every solve (cheap scan) and exploited:
 // constraint rows of [D C] with few nonzeros are handled row by row (the
 // dense ones by one product), and [B A] is cut into groups of consecutive
