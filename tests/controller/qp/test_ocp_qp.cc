@@ -916,6 +916,38 @@ TEST(OcpQpRealTime, RepeatedStepsConvergeToTheKnownSolution) {
     }
 }
 
+// the lagrangian gradient is linear in the primal and dual variables, so a
+// Newton step of length alpha leaves (1 - alpha) of it: checks the step of
+// every multiplier, the dynamics' ones included (taken from the next stage's
+// stationarity). started from the solution of a neighbouring QP (active hard
+// and soft rows), one step at the prepared x0; the residual of the new point
+// is that of the next prepare()
+TEST(OcpQpRealTime, StepScalesTheStationarityResidual) {
+  unsigned seed = 701;
+  for (bool arrow : {false, true})
+    for (const Size& z : kSizes) {
+      if (z.ng == 0) continue;
+      const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+      const Known kn = make_known(d, seed++, false, true, true, arrow);
+      OcpQpOptions o;
+      o.tol_complementarity = 1e-3;
+      OcpQpSolver solver(d, o);
+      OcpQpSolution s(d);
+      OcpQpData pred = kn.qp;
+      Rng rng(seed);
+      pred.x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.1);
+      ASSERT_EQ(solver.solve(pred, s), OcpQpStatus::success);
+      ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+      const double r0 = solver.stats().res_stationarity;
+      ASSERT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::success);
+      const double alpha = solver.stats().step_length;
+      ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+      const double r1 = solver.stats().res_stationarity;
+      EXPECT_GT(r0, 1e-6) << "nx " << z.nx;  // the step has something to do
+      EXPECT_LE(r1, (1 - alpha) * r0 + 1e-9 * (1 + r0)) << "nx " << z.nx << " alpha " << alpha;
+    }
+}
+
 TEST(OcpQpRealTime, FeedbackNeedsAPreparedStep) {
   const auto d = OcpQpDims::uniform(4, 3, 2, 2, 1);
   const Known kn = make_known(d, 9, false, true, true);
