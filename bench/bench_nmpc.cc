@@ -11,7 +11,9 @@
 // (interior-point iterations) per step, the share of steps restarted with a
 // full QP, failures, and the median full step (wall and cpu) over the steps
 // that took one Newton system (the fast path, its cost per node interval is
-// what is linear in N) with their share.
+// what is linear in N) with their share. a second table splits those steps
+// into phases: linearisation, the Newton system's backward pass, the
+// preparation's vector sweeps and the feedback.
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
 //
@@ -90,6 +92,9 @@ struct Loop {
   Rk4 plant;
   Eigen::VectorXd x, xn;
   std::vector<double> step_ms, cpu_ms, fb_ms, prep_ms, one_ms, one_cpu_ms;
+  // phases of the one-Newton steps: linearisation, backward pass, the
+  // preparation's vector sweeps (the rest of prepare), feedback
+  std::vector<double> lin_ms, fac_ms, swp_ms, fbo_ms;
   double iters = 0;
   int failures = 0, restarts = 0;
 };
@@ -119,6 +124,7 @@ int main(int argc, char** argv) {
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
   std::vector<int> sizes;
+  std::string phases;  // the phase table, printed after the main one
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool has_value = a + 1 < argc;
@@ -193,6 +199,10 @@ int main(int argc, char** argv) {
           if (st.qp_iterations == 1 && !st.restarted) {
             l.one_ms.push_back(total);
             l.one_cpu_ms.push_back(cpu);
+            l.lin_ms.push_back(1e3 * st.linearize_time_s);
+            l.fac_ms.push_back(1e3 * st.factor_time_s);
+            l.swp_ms.push_back(1e3 * (st.prepare_time_s - st.linearize_time_s - st.factor_time_s));
+            l.fbo_ms.push_back(1e3 * st.feedback_time_s);
           }
           l.restarts += st.restarted;
           l.failures += st.status != SolveStatus::success;
@@ -200,7 +210,19 @@ int main(int argc, char** argv) {
             std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, horizons[h], rate, total,
                          l.prep_ms.back(), l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
         }
-    double step0 = 0, one0 = 0;
+    double step0 = 0, one0 = 0, ph0[4] = {0, 0, 0, 0};
+    char line[256];
+    for (size_t h = 0; h < loops.size(); ++h) {
+      const Loop& l = *loops[h];
+      if (l.one_ms.empty()) continue;
+      const double ph[4] = {quantile(l.lin_ms, 0.5), quantile(l.fac_ms, 0.5), quantile(l.swp_ms, 0.5),
+                            quantile(l.fbo_ms, 0.5)};
+      if (h == 0) std::copy(ph, ph + 4, ph0);
+      const auto r = [&](int i) { return ph0[i] > 0 ? ph[i] / ph0[i] : 0.0; };
+      std::snprintf(line, sizeof line, "%4d %4d | %8.3f %5.2f | %8.3f %5.2f | %8.3f %5.2f | %8.3f %5.2f\n", n,
+                    horizons[h], ph[0], r(0), ph[1], r(1), ph[2], r(2), ph[3], r(3));
+      phases += line;
+    }
     for (size_t h = 0; h < loops.size(); ++h) {
       const Loop& l = *loops[h];
       const double step = quantile(l.step_ms, 0.5);
@@ -216,6 +238,11 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
   }
+  std::printf("\nphases of the one-Newton steps (medians in ms, each with its ratio to the first "
+              "horizon's): linearisation, the backward pass of the Newton system (data, "
+              "factorisation, backward sweep), the preparation's vector sweeps, feedback\n");
+  std::printf("%4s %4s | %14s | %14s | %14s | %14s\n%s", "uavs", "N", "linearise", "factorise",
+              "sweeps", "feedback", phases.c_str());
   if (csv) std::fclose(csv);
   return 0;
 }

@@ -381,6 +381,7 @@ void Nmpc::Impl::prepare_step() {
   rt_newton = 0;
   for (;;) {
     rt_prepare_status = solver.prepare(data, sol);
+    stats.factor_time_s += solver.stats().factor_time_s;
     ++rt_newton;
     if (rt_prepare_status != qp::OcpQpStatus::success) break;
     if (solver.stats().step_length >= p.solver.restart_step) return;
@@ -395,6 +396,7 @@ void Nmpc::Impl::prepare_step() {
   if (rt_prepare_status != qp::OcpQpStatus::success) return;
   // the step from the solution: zero at x0 = 0, the feedback law otherwise
   rt_prepare_status = solver.prepare(data, sol);
+  stats.factor_time_s += solver.stats().factor_time_s;
 }
 
 // before constraints.state_first_node the state-only rows are left free
@@ -592,8 +594,10 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   }
   for (int k = 0; k < m.N; ++k) m.ur[k] = ref.u[k];
   m.heading = ref.heading;
+  m.stats.linearize_time_s = m.stats.factor_time_s = 0.0;
   if (m.initialized && !m.reinit_pending) {
     m.linearize();
+    m.stats.linearize_time_s = seconds_since(t0);
     if (m.p.solver.mode == SolverMode::rti && m.rt_warm) m.prepare_step();
   } else {
     m.linearized = false;

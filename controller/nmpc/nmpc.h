@@ -56,6 +56,12 @@ struct SolveStats {
   double cost = 0.0;           // objective (without slack penalties) at that point
   double max_violation = 0.0;  // largest path-constraint violation of the new iterate (row units)
   double prepare_time_s = 0.0;   // last prepare()
+  // parts of prepare_time_s: the linearisation (the QP data at the shifted
+  // iterate) and (rti) the backward passes of its Newton systems (data,
+  // factorisation, backward sweep; the rest of the preparation is vector
+  // sweeps and, on a restart, the QP solved from a cold start)
+  double linearize_time_s = 0.0;
+  double factor_time_s = 0.0;
   double feedback_time_s = 0.0;  // this feedback() (measurement to command)
   double qp_time_s = 0.0;        // QP solves (rti: the real-time step's feedback) within it
   double step_length = 1.0;      // rti: fraction of the interior-point Newton step taken

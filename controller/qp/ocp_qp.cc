@@ -1336,8 +1336,10 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   // backward sweep in one pass
   sol.x[0] = data.x0;
   const Workspace::Carry carry{o, data};
-  if (const OcpQpStatus s = w.newton_backward(sol, true, &carry); s != OcpQpStatus::success)
-    return finish(s);
+  const OcpQpStatus nb = w.newton_backward(sol, true, &carry);
+  stats_.factor_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (nb != OcpQpStatus::success) return finish(nb);
   const double mu = w.residual_stats(stats_);
   // Mehrotra's predictor-corrector with the predicted x_0 (dx_0 = 0): the
   // affine step sets the centring and the second-order term; vector sweeps

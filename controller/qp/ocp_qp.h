@@ -191,6 +191,10 @@ struct OcpQpStats {
   double max_violation = 0;      // max over rows of the constraint violation (soft slack or hard-row residual)
   double solve_time_s = 0;       // wall time of solve() or feedback() in seconds
   double prepare_time_s = 0;     // wall time of prepare() in seconds (real-time mode)
+  // real-time mode: the part of prepare_time_s spent in its backward pass
+  // (data, start point, residuals, factorisation, backward sweep); the rest
+  // is vector sweeps
+  double factor_time_s = 0;
   double step_length = 1;        // real-time mode: fraction of the Newton step (see prepare)
 };
 

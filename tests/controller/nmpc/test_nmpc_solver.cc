@@ -565,3 +565,31 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
       EXPECT_GT(quat_angle(x.segment<4>(kQ), Vec4(1, 0, 0, 0)), 0.1) << "n " << n;
     }
 }
+
+// the phases reported by prepare() are parts of it: the linearisation in
+// every mode, the backward passes of the Newton systems in rti only
+TEST(NmpcStats, PreparationPhasesArePartsOfIt) {
+  for (const SolverMode mode : {SolverMode::rti, SolverMode::sqp}) {
+    NmpcParams p = test::ring_params(4);
+    p.solver.mode = mode;
+    p.solver.max_iterations = 3;
+    Nmpc nmpc(p);
+    Reference ref(p);
+    ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
+    const VectorXd x = test::rest_state(4);
+    for (int step = 0; step < 5; ++step) {
+      nmpc.prepare(ref);
+      const SolveStats st = nmpc.stats();
+      if (step > 0) {  // the first prepare() has no iterate to linearise at
+        EXPECT_GT(st.linearize_time_s, 0.0) << to_string(mode) << " step " << step;
+        EXPECT_LE(st.linearize_time_s + st.factor_time_s, st.prepare_time_s) << "step " << step;
+        if (mode == SolverMode::rti)
+          EXPECT_GT(st.factor_time_s, 0.0) << "step " << step;
+        else
+          EXPECT_EQ(st.factor_time_s, 0.0) << "step " << step;
+      }
+      nmpc.feedback(x);
+      nmpc.shift();
+    }
+  }
+}
