@@ -881,6 +881,16 @@ TEST(OcpQpRealTime, OneStepSolvesUnconstrainedQpAtTheFedBackState) {
     }
 }
 
+// the QP of kn with x0 moved (so the active set changes), solved into s: the
+// start point of the real-time tests below
+OcpQpData solve_neighbour(const Known& kn, unsigned seed, OcpQpSolver& solver, OcpQpSolution& s) {
+  OcpQpData pred = kn.qp;
+  Rng rng(seed);
+  pred.x0 = kn.qp.x0 + rng.vec(static_cast<int>(kn.qp.x0.size()), 0.1);
+  EXPECT_EQ(solver.solve(pred, s), OcpQpStatus::success);
+  return pred;
+}
+
 // repeated real-time steps converge to the solution of QPs with active hard
 // and soft rows: started from the solution of a neighbouring QP (x0 moved,
 // so the active set changes), solved only to the barrier floor, each step
@@ -898,10 +908,7 @@ TEST(OcpQpRealTime, RepeatedStepsConvergeToTheKnownSolution) {
       o.rt_mu_min = o.tol_complementarity = 1e-3;
       OcpQpSolver solver(d, o);
       OcpQpSolution s(d);
-      OcpQpData pred = kn.qp;
-      Rng rng(seed);
-      pred.x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.1);
-      ASSERT_EQ(solver.solve(pred, s), OcpQpStatus::success);
+      OcpQpData pred = solve_neighbour(kn, seed, solver, s);
       for (int step = 0; step < 40; ++step) {
         if (step == 20) {
           o.rt_mu_min = 1e-13;
@@ -933,10 +940,7 @@ TEST(OcpQpRealTime, StepScalesTheStationarityResidual) {
       o.tol_complementarity = 1e-3;
       OcpQpSolver solver(d, o);
       OcpQpSolution s(d);
-      OcpQpData pred = kn.qp;
-      Rng rng(seed);
-      pred.x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.1);
-      ASSERT_EQ(solver.solve(pred, s), OcpQpStatus::success);
+      solve_neighbour(kn, seed, solver, s);
       ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
       const double r0 = solver.stats().res_stationarity;
       ASSERT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::success);
