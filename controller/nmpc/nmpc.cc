@@ -596,8 +596,9 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   m.heading = ref.heading;
   m.stats.linearize_time_s = m.stats.factor_time_s = 0.0;
   if (m.initialized && !m.reinit_pending) {
+    const auto t_lin = Clock::now();
     m.linearize();
-    m.stats.linearize_time_s = seconds_since(t0);
+    m.stats.linearize_time_s = seconds_since(t_lin);
     if (m.p.solver.mode == SolverMode::rti && m.rt_warm) m.prepare_step();
   } else {
     m.linearized = false;

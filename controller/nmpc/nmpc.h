@@ -58,8 +58,9 @@ struct SolveStats {
   double prepare_time_s = 0.0;   // last prepare()
   // parts of prepare_time_s: the linearisation (the QP data at the shifted
   // iterate) and (rti) the backward passes of its Newton systems (data,
-  // factorisation, backward sweep; the rest of the preparation is vector
-  // sweeps and, on a restart, the QP solved from a cold start)
+  // factorisation, backward sweep; the rest of the preparation is the
+  // reference's check and copy, vector sweeps and, on a restart, the QP
+  // solved from a cold start)
   double linearize_time_s = 0.0;
   double factor_time_s = 0.0;
   double feedback_time_s = 0.0;  // this feedback() (measurement to command)
