@@ -33,7 +33,6 @@ double inf_norm(const V& v) {
 // max step in (0, amax] keeping v + a dv >= 0
 double max_step(double v, double dv, double amax) { return dv < 0 ? std::min(amax, -v / dv) : amax; }
 
-
 // matrix products cut into blocks of at most kBlk rows, columns and depth:
 // Eigen's product kernels then keep their packing buffers on the stack
 // (below EIGEN_STACK_ALLOCATION_LIMIT) whatever the problem size, so solve()
@@ -265,6 +264,7 @@ static void store(OcpQpSolution& sol, int k, const Side& d) {
 }
 
 // per-stage storage. z = [u; x] (nz = nu + nx).
+
 struct Stage {
   int nx = 0, nu = 0, ng = 0, nz = 0, nx1 = 0;  // nx1: size of x_{k+1} (0 at N)
 
@@ -538,6 +538,13 @@ void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
   out.head(s.nu) = *s.r;
   out.tail(s.nx) = *s.q;
   hess_mul_add(s, z, out);
+}
+
+// s.e = the upper minus the lower side's value of f per row (lam: lam_u -
+// lam_l; dlam: its step)
+void side_difference(Stage& s, double Side::*f) {
+  s.e.setZero();
+  for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg * (s.side[j].*f);
 }
 
 // out = CD z (rows without an active side give 0 when the rows are sparse)
@@ -891,9 +898,7 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, boo
     s.z.tail(s.nx) = sol.x[k];
     cd_mul(s, s.z, s.g);
   }
-  // lam_u - lam_l per row
-  s.e.setZero();
-  for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg * s.side[j].lam;
+  side_difference(s, &Side::lam);
   hess_mul(s, s.z, s.rz);
   cdt_add(s, s.e, s.rz);
   s.res_e = 0;
@@ -1218,8 +1223,7 @@ void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
     if (k > 0) {
       s.gn = s.rz;
       hess_mul_add(s, s.dz, s.gn);
-      s.e.setZero();
-      for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg * s.side[j].dlam;
+      side_difference(s, &Side::dlam);
       cdt_add(s, s.e, s.gn);
       if (k < n_stages) bat_add(s, s.dpi, s.gn, s.nu, s.nz);
       st[k - 1].dpi = s.gn.tail(s.nx);
