@@ -85,7 +85,7 @@ const NmpcParams& validated(const NmpcParams& p) {
 
 }  // namespace
 
-struct Nmpc::Impl {
+struct Nmpc::Impl final : qp::OcpQpStageWriter {
   explicit Impl(const NmpcParams& params);
 
   // --- helpers (all allocation-free) ---
@@ -94,8 +94,10 @@ struct Nmpc::Impl {
   double node_blocks(int k, const VectorXd& x, const VectorXd& u, const VectorXd& x1,
                      const VectorXd& xref, const VectorXd& uref);
   void declare_structure();
+  void linearize_node(int k);
   void linearize();
-  void prepare_step();
+  void write_stage(int k) override;
+  void prepare_step(bool fused);
   void zero_primal();
   void release_state_rows(int k);
   double kkt_residual(int k);
@@ -158,6 +160,7 @@ struct Nmpc::Impl {
   qp::OcpQpStatus rt_prepare_status = qp::OcpQpStatus::success;
   // KKT residual and cost at the linearisation point (by linearize())
   double kkt_prepared = 0.0, cost_prepared = 0.0;
+  int lin_first = 0;  // prepare_step(true): the lowest node linearised so far
   SolveStats stats;
 };
 
@@ -343,23 +346,34 @@ void Nmpc::Impl::declare_structure() {
   }
 }
 
-// the QP data at the iterate, node by node; each node's KKT residual is
-// taken while its blocks are still in cache
+// the QP data of node k at the iterate, its cost and KKT residual added to
+// cost_prepared and kkt_prepared (the residual is taken while the node's
+// blocks are still in cache)
+void Nmpc::Impl::linearize_node(int k) {
+  const bool term = k == N;
+  const int kp = std::min(k + 1, N), ku = std::min(k, N - 1);
+  cost_prepared += node_blocks(k, xs[k], us[ku], xs[kp], xr[k], ur[ku]);
+  data.lg[k] = (term ? lower_t : lower_s) - g[k];
+  data.ug[k] = (term ? upper_t : upper_s) - g[k];
+  release_state_rows(k);
+  kkt_prepared = std::max(kkt_prepared, kkt_residual(k));
+}
+
+// the QP data at the iterate, node by node
 void Nmpc::Impl::linearize() {
-  double c = 0.0, kkt = 0.0;
-  for (int k = 0; k <= N; ++k) {
-    const bool term = k == N;
-    const int kp = std::min(k + 1, N), ku = std::min(k, N - 1);
-    c += node_blocks(k, xs[k], us[ku], xs[kp], xr[k], ur[ku]);
-    data.lg[k] = (term ? lower_t : lower_s) - g[k];
-    data.ug[k] = (term ? upper_t : upper_s) - g[k];
-    release_state_rows(k);
-    kkt = std::max(kkt, kkt_residual(k));
-  }
-  cost_prepared = c;
-  kkt_prepared = kkt;
+  cost_prepared = kkt_prepared = 0.0;
+  for (int k = 0; k <= N; ++k) linearize_node(k);
   linearized = true;
   rt_prepared = false;
+}
+
+// prepare_step(true): node k linearised right before the QP solver's backward
+// pass reads it (timed as linearisation)
+void Nmpc::Impl::write_stage(int k) {
+  const auto t0 = Clock::now();
+  linearize_node(k);
+  lin_first = k;
+  stats.linearize_time_s += seconds_since(t0);
 }
 
 // the QP's primal iterate at the linearisation point (zero steps)
@@ -372,16 +386,29 @@ void Nmpc::Impl::zero_primal() {
 // measurement, from the linearisation point (x_0 = 0 predicted). a short
 // predicted step (see SolverParams::restart_step) is followed by more steps
 // at the predicted state, up to solver.newton_steps Newton systems in all,
-// then replaced by the QP solved from a cold start.
-void Nmpc::Impl::prepare_step() {
+// then replaced by the QP solved from a cold start. fused: the QP data are
+// built on the way by the first Newton system's backward pass (the QP
+// solver's writer), from node N to 0, each node in cache when the solver
+// reads it; a failed pass leaves the nodes below it to be linearised after.
+void Nmpc::Impl::prepare_step(bool fused) {
   data.x0.setZero();
   zero_primal();
+  if (fused) {
+    cost_prepared = kkt_prepared = 0.0;
+    lin_first = N + 1;
+  }
   rt_prepared = true;
   rt_restarted = false;
   rt_newton = 0;
   for (;;) {
-    rt_prepare_status = solver.prepare(data, sol);
-    stats.factor_time_s += solver.stats().factor_time_s;
+    const double lin0 = stats.linearize_time_s;
+    rt_prepare_status = solver.prepare(data, sol, fused ? this : nullptr);
+    stats.factor_time_s += solver.stats().factor_time_s - (stats.linearize_time_s - lin0);
+    if (fused) {
+      for (int k = lin_first - 1; k >= 0; --k) write_stage(k);
+      linearized = true;
+      fused = false;
+    }
     ++rt_newton;
     if (rt_prepare_status != qp::OcpQpStatus::success) break;
     if (solver.stats().step_length >= p.solver.restart_step) return;
@@ -596,10 +623,13 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   m.heading = ref.heading;
   m.stats.linearize_time_s = m.stats.factor_time_s = 0.0;
   if (m.initialized && !m.reinit_pending) {
-    const auto t_lin = Clock::now();
-    m.linearize();
-    m.stats.linearize_time_s = seconds_since(t_lin);
-    if (m.p.solver.mode == SolverMode::rti && m.rt_warm) m.prepare_step();
+    if (m.p.solver.mode == SolverMode::rti && m.rt_warm) {
+      m.prepare_step(true);  // the linearisation fused into its backward pass
+    } else {
+      const auto t_lin = Clock::now();
+      m.linearize();
+      m.stats.linearize_time_s = seconds_since(t_lin);
+    }
   } else {
     m.linearized = false;
   }
@@ -634,7 +664,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
   const bool sqp = m.p.solver.mode == SolverMode::sqp;
   const bool rt = m.p.solver.mode == SolverMode::rti && m.rt_warm;
   if (!m.linearized) m.linearize();
-  if (rt && !m.rt_prepared) m.prepare_step();
+  if (rt && !m.rt_prepared) m.prepare_step(false);
 
   local_coordinates(m.xs[0], m.xmeas, m.dx0);
   double kkt = std::max(m.kkt_prepared, m.dx0.cwiseAbs().maxCoeff());

@@ -428,12 +428,13 @@ struct OcpQpSolver::Workspace {
   // side changed since the last sweep (P_{k+1} rb is kept)
   void backward_stage(int k, bool corrector);
   // backward pass of a Newton system, N to 0: (real-time mode, when carry
-  // is given: the data, the start point and the residuals of the stage
-  // first,) factorisation, the predictor's right-hand side and the backward
+  // is given: the caller's writer, then the data, the start point and the
+  // residuals of the stage first,) factorisation, the predictor's right-hand side and the backward
   // sweep. success, nan_detected, invalid_input (data) or factorization_failed
   struct Carry {
     const OcpQpOptions& o;
     const OcpQpData& data;
+    OcpQpStageWriter* writer;  // nullptr: the data are written already
   };
   OcpQpStatus newton_backward(OcpQpSolution& sol, bool x0_gain, const Carry* carry);
   // backward pass of the corrector: right-hand side and backward sweep
@@ -1115,6 +1116,7 @@ OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_
   if (carry) n_pairs = 0;
   for (int k = N(); k >= 0; --k) {
     if (carry) {
+      if (carry->writer) carry->writer->write_stage(k);
       if (const OcpQpStatus s = load_stage(carry->o, carry->data, k); s != OcpQpStatus::success)
         return s;
       start_stage(k, sol, Start::carry, carry->o.rt_lift);
@@ -1329,7 +1331,7 @@ OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
 
 // ---------------------------------------------------------------- real-time step
 
-OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
+OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol, OcpQpStageWriter* writer) {
   const auto t_start = std::chrono::steady_clock::now();
   const OcpQpOptions& o = options_;
   Workspace& w = *ws_;
@@ -1339,7 +1341,7 @@ OcpQpStatus OcpQpSolver::prepare(const OcpQpData& data, OcpQpSolution& sol) {
   // data, start point, residuals, factorisation and the predictor's
   // backward sweep in one pass
   sol.x[0] = data.x0;
-  const Workspace::Carry carry{o, data};
+  const Workspace::Carry carry{o, data, writer};
   const OcpQpStatus nb = w.newton_backward(sol, true, &carry);
   stats_.factor_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();

@@ -134,6 +134,18 @@ struct OcpQpSolution {
   std::vector<Eigen::VectorXd> lam_sl, lam_su;  // ng[k] >= 0: multipliers of sl >= 0, su >= 0
 };
 
+// a caller that builds the QP data stage by stage (e.g. the NMPC's
+// linearisation) and hands each stage to prepare() while it is still in the
+// cache: write_stage(k) writes every block and vector of stage k of the data
+// given to prepare(). allocation-free and non-throwing, as prepare() is.
+class OcpQpStageWriter {
+ public:
+  virtual void write_stage(int k) = 0;
+
+ protected:
+  ~OcpQpStageWriter() = default;
+};
+
 struct OcpQpOptions {
   int max_iterations = 50;
   // termination (infinity norms, absolute, in the caller's units)
@@ -235,9 +247,14 @@ class OcpQpSolver {
   // not that the QP is solved. feedback() without a prepare() since the last
   // solve or feedback returns invalid_input. prepare() goes over the stages
   // once, from N to 0: on invalid data (invalid_input, nan_detected) the
-  // slacks of the later stages in sol may already be set from the data. both
-  // never throw and allocate nothing.
-  OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol);
+  // slacks of the later stages in sol may already be set from the data. with
+  // a writer, writer->write_stage(k) is called on the way right before stage
+  // k of data is first read (k = N, ..., 0; data.x0 is read before, at the
+  // start): the caller's writes are still in the cache when the solver reads
+  // them, and a long horizon's data are not streamed from memory once more.
+  // on a failure the pass stops, so the stages below the failed one are not
+  // written. both never throw and allocate nothing.
+  OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol, OcpQpStageWriter* writer = nullptr);
   OcpQpStatus feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol);
 
   const OcpQpStats& stats() const { return stats_; }

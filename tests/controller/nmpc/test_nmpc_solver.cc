@@ -566,6 +566,37 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
     }
 }
 
+// rti: prepare() builds the QP data inside the backward pass of its Newton
+// system (node by node, from N to 0); a feedback() without prepare() builds
+// them first, then prepares. both take the same steps
+TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
+  NmpcParams p = test::ring_params(4);
+  Nmpc fused(p), apart(p);
+  Reference ref(p);
+  ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
+  fused.prepare(ref);
+  apart.prepare(ref);
+  VectorXd x = test::rest_state(4), xn(x.size());
+  const LoadCableModel model(p.model);
+  Rk4 plant(model, 4);
+  for (int step = 0; step < 30; ++step) {
+    if (step > 0) fused.prepare(ref);  // apart: its feedback linearises
+    const SolveStats a = fused.feedback(x), b = apart.feedback(x);
+    ASSERT_EQ(a.status, SolveStatus::success) << "step " << step;
+    EXPECT_EQ(a.qp_iterations, b.qp_iterations) << "step " << step;
+    EXPECT_EQ(a.kkt_residual, b.kkt_residual) << "step " << step;
+    EXPECT_NEAR(a.cost, b.cost, 1e-12 * b.cost) << "step " << step;  // summed in another order
+    for (int k = 0; k < fused.nodes(); ++k) {
+      EXPECT_TRUE(fused.state(k) == apart.state(k)) << "step " << step << " node " << k;
+      EXPECT_TRUE(fused.input(k) == apart.input(k)) << "step " << step << " node " << k;
+    }
+    plant.integrate(x, fused.input(0), fused.dt() / 2, xn);
+    x = xn;
+    fused.shift(fused.dt() / 2);
+    apart.shift(apart.dt() / 2);
+  }
+}
+
 // the phases reported by prepare() are parts of it: the linearisation in
 // every mode, the backward passes of the Newton systems in rti only
 TEST(NmpcStats, PreparationPhasesArePartsOfIt) {

@@ -952,6 +952,78 @@ TEST(OcpQpRealTime, StepScalesTheStationarityResidual) {
     }
 }
 
+// a writer that copies the stages of src into dst when asked (dst starts as
+// NaN everywhere but x0, so a stage read before it is written fails the
+// step) and records the order
+struct CopyWriter final : OcpQpStageWriter {
+  CopyWriter(const OcpQpData& s, OcpQpData& d) : src(s), dst(d) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (auto* blocks : {&dst.A, &dst.B, &dst.Q, &dst.S, &dst.R, &dst.C, &dst.D})
+      for (MatrixXd& m : *blocks) m.setConstant(nan);
+    for (auto* vecs : {&dst.b, &dst.q, &dst.r, &dst.lg, &dst.ug, &dst.zl, &dst.zu, &dst.Zl, &dst.Zu})
+      for (VectorXd& v : *vecs) v.setConstant(nan);
+    dst.x0 = src.x0;
+  }
+  void write_stage(int k) override {
+    order.push_back(k);
+    const size_t i = static_cast<size_t>(k);
+    if (i < src.A.size()) {
+      dst.A[i] = src.A[i];
+      dst.B[i] = src.B[i];
+      dst.b[i] = src.b[i];
+    }
+    for (auto blocks : {&OcpQpData::Q, &OcpQpData::S, &OcpQpData::R, &OcpQpData::C, &OcpQpData::D})
+      (dst.*blocks)[i] = (src.*blocks)[i];
+    for (auto vecs : {&OcpQpData::q, &OcpQpData::r, &OcpQpData::lg, &OcpQpData::ug, &OcpQpData::zl,
+                       &OcpQpData::zu, &OcpQpData::Zl, &OcpQpData::Zu})
+      (dst.*vecs)[i] = (src.*vecs)[i];
+    dst.hard[i] = src.hard[i];
+  }
+  const OcpQpData& src;
+  OcpQpData& dst;
+  std::vector<int> order;
+};
+
+// prepare() with a writer reads every stage only after the writer wrote it,
+// in the order N to 0, and takes the same step as with the data written
+// before; a failure stops the pass at the failed stage
+TEST(OcpQpRealTime, WriterBuildsTheDataStageByStage) {
+  unsigned seed = 801;
+  for (const Size& z : kSizes) {
+    if (z.ng == 0) continue;
+    const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+    const Known kn = make_known(d, seed++, false, true, true);
+    OcpQpSolver solver(d);
+    OcpQpSolution start(d);
+    solve_neighbour(kn, seed, solver, start);
+    OcpQpSolution s = start, w = start;
+    ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+    ASSERT_EQ(solver.feedback(kn.qp.x0, s), OcpQpStatus::success);
+    OcpQpData built(d);
+    CopyWriter writer(kn.qp, built);
+    ASSERT_EQ(solver.prepare(built, w, &writer), OcpQpStatus::success);
+    ASSERT_EQ(solver.feedback(kn.qp.x0, w), OcpQpStatus::success);
+    ASSERT_EQ(writer.order.size(), static_cast<size_t>(d.N + 1));
+    for (int k = 0; k <= d.N; ++k) {
+      EXPECT_EQ(writer.order[k], d.N - k);
+      EXPECT_TRUE(s.x[k] == w.x[k] && s.u[k] == w.u[k] && s.lam_lg[k] == w.lam_lg[k] &&
+                  s.lam_ug[k] == w.lam_ug[k] && s.tl[k] == w.tl[k] && s.su[k] == w.su[k])
+          << "nx " << z.nx << " stage " << k;
+      if (k < d.N) {
+        EXPECT_TRUE(s.pi[k] == w.pi[k]) << "nx " << z.nx << " stage " << k;
+      }
+    }
+    // a NaN in stage 2: the pass stops there, stages 1 and 0 stay unwritten
+    OcpQpData bad = kn.qp;
+    bad.Q[2](0, 0) = std::numeric_limits<double>::quiet_NaN();
+    CopyWriter stop(bad, built);
+    OcpQpSolution f = start;
+    EXPECT_EQ(solver.prepare(built, f, &stop), OcpQpStatus::nan_detected);
+    ASSERT_FALSE(stop.order.empty());
+    EXPECT_EQ(stop.order.back(), 2) << "nx " << z.nx;
+  }
+}
+
 TEST(OcpQpRealTime, FeedbackNeedsAPreparedStep) {
   const auto d = OcpQpDims::uniform(4, 3, 2, 2, 1);
   const Known kn = make_known(d, 9, false, true, true);
