@@ -224,20 +224,25 @@ OcpQpSolution::OcpQpSolution(const OcpQpDims& d) {
 // upper side: t = ug + s - g): the interior-point pair (t, lam) and, on a
 // soft row, the slack pair (s, nu). the solver works on these copies of the
 // solution's values (start_stage gathers them, update writes them back):
-// one contiguous array per stage, no storage for the absent sides
-struct Side {
+// one contiguous array per stage, no storage for the absent sides. two
+// cache lines each: the vector sweeps stream them, so the bound and the
+// penalties, needed only with the data, are read from the data (see
+// side_bound, side_penalty)
+struct alignas(64) Side {
   int row = 0;
   bool soft = false;
-  double sg = 1;           // +1 lower side, -1 upper side
-  double b = 0;            // its bound (lg or ug)
-  double zp = 0, Zp = 0;   // penalties (soft sides)
+  bool lower = true;  // lower side (else upper)
+  double sg() const { return lower ? 1.0 : -1.0; }
   double t = 1, lam = 0, s = 0, nu = 0;  // iterate
-  double rt = 0, rs = 0;   // residuals: sg (g - b) + s - t, zp + Zp s - lam - nu
+  // residuals: sg (g - b) + s - t, z + Z s - lam - nu (b its bound, z and
+  // Z its penalties)
+  double rt = 0, rs = 0;
   double W = 0, V = 0;     // lam / t and the slack-eliminated diagonal
   double c = 0;            // rhs term of the eliminated slack
   double rc = 0, rcs = 0;  // complementarity rhs
   double dt = 0, dlam = 0, ds = 0, dn = 0;  // step
 };
+static_assert(sizeof(Side) == 128, "a side fills two cache lines");
 
 // an entry (row i, column j) of a block; ordered column-major
 struct Entry {
@@ -251,7 +256,7 @@ struct SolSide {
 };
 static SolSide sol_side(OcpQpSolution& sol, int k, const Side& d) {
   const int i = d.row;
-  if (d.sg > 0) return {sol.tl[k][i], sol.lam_lg[k][i], sol.sl[k][i], sol.lam_sl[k][i]};
+  if (d.lower) return {sol.tl[k][i], sol.lam_lg[k][i], sol.sl[k][i], sol.lam_sl[k][i]};
   return {sol.tu[k][i], sol.lam_ug[k][i], sol.su[k][i], sol.lam_su[k][i]};
 }
 // writes the iterate of side d into the solution
@@ -275,6 +280,7 @@ struct Stage {
   const MatrixXd *A = nullptr, *B = nullptr, *Q = nullptr, *R = nullptr, *S = nullptr;
   const MatrixXd *C = nullptr, *D = nullptr;
   const VectorXd *b = nullptr, *q = nullptr, *r = nullptr;
+  const VectorXd *lg = nullptr, *ug = nullptr, *zl = nullptr, *zu = nullptr, *Zl = nullptr, *Zu = nullptr;
   double reg = 0;  // regularisation on the diagonal of H
   std::vector<Side> side;             // the finite sides (n_side of them), by row
   int n_side = 0;
@@ -545,7 +551,19 @@ void hess_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
 // lam_l; dlam: its step)
 void side_difference(Stage& s, double Side::*f) {
   s.e.setZero();
-  for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg * (s.side[j].*f);
+  for (int j = 0; j < s.n_side; ++j) s.e[s.side[j].row] -= s.side[j].sg() * (s.side[j].*f);
+}
+
+// the bound of side d (lg or ug of its row)
+double side_bound(const Stage& s, const Side& d) { return (d.lower ? *s.lg : *s.ug)[d.row]; }
+
+// the linear and the quadratic penalty of side d (0 on a hard row)
+struct Penalty {
+  double z = 0, Z = 0;
+};
+Penalty side_penalty(const Stage& s, const Side& d) {
+  if (!d.soft) return {};
+  return d.lower ? Penalty{(*s.zl)[d.row], (*s.Zl)[d.row]} : Penalty{(*s.zu)[d.row], (*s.Zu)[d.row]};
 }
 
 // out = CD z (rows without an active side give 0 when the rows are sparse)
@@ -760,6 +778,12 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   s.C = &data.C[k];
   s.D = &data.D[k];
   s.reg = o.regularization;
+  s.lg = &data.lg[k];
+  s.ug = &data.ug[k];
+  s.zl = &data.zl[k];
+  s.zu = &data.zu[k];
+  s.Zl = &data.Zl[k];
+  s.Zu = &data.Zu[k];
   if (k < n_stages) {
     s.A = &data.A[k];
     s.B = &data.B[k];
@@ -785,10 +809,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
       d = Side{};
       d.row = i;
       d.soft = !hard;
-      d.sg = a == 0 ? 1.0 : -1.0;
-      d.b = bound;
-      d.zp = hard ? 0.0 : pen[2 * a];
-      d.Zp = hard ? 0.0 : pen[2 * a + 1];
+      d.lower = a == 0;
       n_pairs += hard ? 1 : 2;
     }
   }
@@ -861,7 +882,8 @@ void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, 
       d.s = d.soft ? v0 : 0.0;
       d.lam = v0;
     }
-    const double t = d.sg * (s.g[d.row] - d.b) + d.s, nu = d.zp + d.Zp * d.s - d.lam;
+    const Penalty pen = side_penalty(s, d);
+    const double t = d.sg() * (s.g[d.row] - side_bound(s, d)) + d.s, nu = pen.z + pen.Z * d.s - d.lam;
     if (mode == Start::carry) {
       // consistent with the primal start, but no slack falls below a
       // tenth of its previous value (the rest of the change of the rows
@@ -920,9 +942,10 @@ bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, boo
   double rs = 0, ri = 0, comp = 0, viol = 0, probe = s.rz.sum();
   for (int j = 0; j < s.n_side; ++j) {
     Side& d = s.side[j];
-    const double dev = d.sg * (s.g[d.row] - d.b);
+    const double dev = d.sg() * (s.g[d.row] - side_bound(s, d));
+    const Penalty pen = side_penalty(s, d);
     d.rt = dev + d.s - d.t;
-    d.rs = d.soft ? d.zp + d.Zp * d.s - d.lam - d.nu : 0.0;
+    d.rs = d.soft ? pen.z + pen.Z * d.s - d.lam - d.nu : 0.0;
     rs = std::max(rs, std::abs(d.rs));
     ri = std::max(ri, std::abs(d.rt));
     comp += d.lam * d.t + d.nu * d.s;
@@ -976,9 +999,9 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
       s.Wt[d.row] += d.W;
       continue;
     }
-    const double ns = d.nu / d.s;
-    d.V = d.Zp + d.W + ns;
-    s.Wt[d.row] += d.W * (d.Zp + ns) / d.V;
+    const double ns = d.nu / d.s, Zp = side_penalty(s, d).Z;
+    d.V = Zp + d.W + ns;
+    s.Wt[d.row] += d.W * (Zp + ns) / d.V;
   }
   // stage hessian (lower triangle): H + CD^T Wt CD, sparse rows one by
   // one, the dense ones by one product
@@ -1085,11 +1108,11 @@ void OcpQpSolver::Workspace::backward_stage(int k, bool corrector) {
     Side& d = s.side[j];
     const double a = d.rc / d.t + d.W * d.rt;
     if (!d.soft) {
-      s.e[d.row] += d.sg * a;
+      s.e[d.row] += d.sg() * a;
       continue;
     }
     d.c = d.rs + d.rcs / d.s + a;
-    s.e[d.row] += d.sg * (a - d.W * d.c / d.V);
+    s.e[d.row] += d.sg() * (a - d.W * d.c / d.V);
   }
   s.gn = s.rz;
   cdt_add(s, s.e, s.gn);
@@ -1192,7 +1215,7 @@ double OcpQpSolver::Workspace::forward(const VectorXd* dx0) {
     cd_mul(s, s.dz, s.dg);
     for (int j = 0; j < s.n_side; ++j) {
       Side& d = s.side[j];
-      const double dg = d.sg * s.dg[d.row];
+      const double dg = d.sg() * s.dg[d.row];
       if (d.soft) {
         d.ds = (-d.c - d.W * dg) / d.V;
         d.dn = -(d.rcs + d.nu * d.ds) / d.s;
