@@ -284,7 +284,11 @@ struct Stage {
   double reg = 0;  // regularisation on the diagonal of H
   std::vector<Side> side;             // the finite sides (n_side of them), by row
   int n_side = 0;
-  std::vector<int> nnz, idx;          // sparsity of CD rows: row i's columns at idx[row_at[i]...]
+  std::vector<int> nnz, idx;          // sparsity of CD rows: row i's columns at cols[row_at[i]...]
+  // the columns read: idx, or with a declared structure the idx of an
+  // earlier stage with the same pattern (read by every sweep, so stages with
+  // one pattern share one copy in the cache)
+  const int* cols = nullptr;
   std::vector<double> val;            // the nonzeros of CD, same layout as idx
   std::vector<size_t> row_at;         // i nz (room for any row), packed for a declared structure
   bool sparse_rows = false;           // CD z and CD^T v row by row
@@ -345,6 +349,7 @@ struct Stage {
     row_at.assign(ng, 0);
     stride_rows();
     idx.assign(static_cast<size_t>(ng) * nz, 0);
+    cols = idx.data();
     val.assign(static_cast<size_t>(ng) * nz, 0.0);
     const size_t max_run = 2 * (static_cast<size_t>(nz) / 2 + 1);
     grp_row.assign(nx1, 0);
@@ -574,7 +579,7 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
     return;
   }
   for (int i = 0; i < s.ng; ++i) {
-    const int* id = &s.idx[s.row_at[i]];
+    const int* id = &s.cols[s.row_at[i]];
     const double* v = &s.val[s.row_at[i]];
     double acc = 0;
     for (int a = 0; a < s.nnz[i]; ++a) acc += v[a] * z[id[a]];
@@ -703,7 +708,7 @@ void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out) {
     return;
   }
   for (int i = 0; i < s.ng; ++i) {
-    const int* id = &s.idx[s.row_at[i]];
+    const int* id = &s.cols[s.row_at[i]];
     const double* cv = &s.val[s.row_at[i]];
     for (int a = 0; a < s.nnz[i]; ++a) out[id[a]] += cv[a] * v[i];
   }
@@ -821,7 +826,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
       s.nnz[i] = no_side(i) ? 0 : s.pnnz[i];
       const size_t at = s.row_at[i];
       for (int a = 0; a < s.nnz[i]; ++a) {
-        const int j = s.idx[at + a];
+        const int j = s.cols[at + a];
         s.val[at + a] = j < s.nu ? (*s.D)(i, j) : (*s.C)(i, j - s.nu);
       }
     }
@@ -1020,7 +1025,7 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   for (int i = 0; i < s.ng; ++i) {
     const int n = s.nnz[i];
     if (n == 0 || 3 * n >= s.nz || s.Wt[i] == 0.0) continue;
-    const int* id = &s.idx[s.row_at[i]];
+    const int* id = &s.cols[s.row_at[i]];
     const double* v = &s.val[s.row_at[i]];
     for (int a = 0; a < n; ++a) {
       const double wa = s.Wt[i] * v[a];
@@ -1178,7 +1183,7 @@ void OcpQpSolver::Workspace::prefetch_sweep(int k) const {
     for (int i = 0; i < s.ng; ++i) {
       const size_t at = s.row_at[i], n = s.nnz[i];
       prefetch(&s.val[at], n * sizeof(double));
-      prefetch(&s.idx[at], n * sizeof(int));
+      prefetch(&s.cols[at], n * sizeof(int));
     }
   prefetch(s.side.data(), sizeof(Side) * static_cast<size_t>(s.n_side));
 }
@@ -1446,6 +1451,15 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
     for (int j = 0; j < s.nz; ++j)
       for (int i = 0; i < s.ng; ++i)
         if (entry(i, j) != 0.0) s.idx[s.row_at[i] + s.pnnz[i]++] = j;
+    // the same pattern as the stage before: read its copy
+    s.cols = s.idx.data();
+    if (k > 0) {
+      const Stage& p = w.st[k - 1];
+      const size_t n = s.ng > 0 ? s.row_at[s.ng - 1] + s.pnnz[s.ng - 1] : 0;
+      if (p.ng == s.ng && p.nz == s.nz && p.pnnz == s.pnnz &&
+          std::equal(s.idx.begin(), s.idx.begin() + n, p.cols))
+        s.cols = p.cols;
+    }
     // hessian lists, used when they are much shorter than the dense blocks
     nonzero_entries(pattern.R[k], true, s.hr);
     nonzero_entries(pattern.S[k], false, s.hs);
@@ -1468,6 +1482,7 @@ void OcpQpSolver::clear_structure() {
   Workspace& w = *ws_;
   for (Stage& s : w.st) {
     s.hess_sparse = false;
+    s.cols = s.idx.data();
     s.stride_rows();
   }
   w.fixed = false;
@@ -1493,7 +1508,7 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
   }
   // [D C]^T dlam by the rows' pattern columns
   for (int i = 0; i < s.ng; ++i) {
-    const int* id = &s.idx[s.row_at[i]];
+    const int* id = &s.cols[s.row_at[i]];
     for (int a = 0; a < s.pnnz[i]; ++a) {
       const int j = id[a];
       if (j < s.nu)
@@ -1524,7 +1539,7 @@ long OcpQpSolver::outside_structure(const OcpQpData& data) const {
          outside_entries(data.Q[k], true, s.hq);
     // [D C]: the row's pattern columns
     for (int i = 0; i < s.ng; ++i) {
-      const int* id = &s.idx[s.row_at[i]];
+      const int* id = &s.cols[s.row_at[i]];
       for (int j = 0; j < s.nz; ++j) {
         const double v = j < s.nu ? data.D[k](i, j) : data.C[k](i, j - s.nu);
         if (v != 0.0 && !std::binary_search(id, id + s.pnnz[i], j)) ++n;

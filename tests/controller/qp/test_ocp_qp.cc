@@ -637,6 +637,38 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
     }
 }
 
+// stages with one pattern of [D C] share one copy of its columns; a stage
+// with another pattern in between starts a new copy. the declared solver
+// still solves the QP the scans solve
+TEST(OcpQp, DeclaredStructureSharedByStages) {
+  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
+  const Known kn = make_known(d, 470, false, true, false, true, true);
+  OcpQpData qp = kn.qp;
+  for (int k = 0; k < d.N; ++k) {
+    qp.C[k] = kn.qp.C[1];
+    qp.D[k] = kn.qp.D[1];
+  }
+  // stage 3: its first nonzero of C (column-major) dropped
+  Eigen::Index i = 0, j = 0;
+  while (qp.C[3](i, j) == 0.0)
+    if (++i == qp.C[3].rows()) i = 0, ++j;
+  qp.C[3](i, j) = 0.0;
+  OcpQpSolver scan(d, tight()), declared(d, tight());
+  declared.set_structure(qp);
+  EXPECT_EQ(declared.outside_structure(qp), 0);
+  OcpQpSolution a(d), b(d);
+  ASSERT_EQ(scan.solve(qp, a), OcpQpStatus::success);
+  ASSERT_EQ(declared.solve(qp, b), OcpQpStatus::success);
+  expect_same_solution(d, a, b, 1e-6);
+  Rng rng(471);
+  const VectorXd x0 = qp.x0 + rng.vec(d.nx[0], 0.05);
+  ASSERT_EQ(scan.prepare(qp, a), OcpQpStatus::success);
+  ASSERT_EQ(declared.prepare(qp, b), OcpQpStatus::success);
+  ASSERT_EQ(scan.feedback(x0, a), OcpQpStatus::success);
+  ASSERT_EQ(declared.feedback(x0, b), OcpQpStatus::success);
+  expect_same_solution(d, a, b, 1e-6);
+}
+
 TEST(OcpQp, SoftViolationReported) {
   const auto d = OcpQpDims::uniform(6, 4, 2, 3, 1);
   const Known kn = make_known(d, 17, false, true, false);
