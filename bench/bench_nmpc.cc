@@ -21,7 +21,9 @@
 // their steps interleaved in blocks of kBlock steps (each NMPC's memory stays
 // warm within a block as in a lone run), so a change of the machine's speed
 // hits every horizon alike; each row gives the ratio of its medians to the
-// first horizon's.
+// first horizon's, and the median over the blocks of the ratio of its
+// block's median step to the first horizon's block next to it (robust to
+// the machine's speed changing from block to block).
 //
 // --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
 // feedback_ms, iterations, restarted) for render/plots.py --bench.
@@ -92,6 +94,7 @@ struct Loop {
   Rk4 plant;
   Eigen::VectorXd x, xn;
   std::vector<double> step_ms, cpu_ms, fb_ms, prep_ms, one_ms, one_cpu_ms;
+  std::vector<double> block_ms;  // median step of every block
   // phases of the one-Newton steps: linearisation, backward pass, the
   // preparation's vector sweeps (the rest of prepare), feedback
   std::vector<double> lin_ms, fac_ms, swp_ms, fbo_ms;
@@ -159,12 +162,13 @@ int main(int argc, char** argv) {
 
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; one: steps with one Newton system, median "
-              "and share; ratio: medians of step and one-Newton step over the first horizon's)\n",
-              to_string(mode), rate, steps);
-  std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %8s %6s | %5s %5s\n",
+              "and share; ratio: medians of step and one-Newton step over the first horizon's; "
+              "paired: median over the blocks of %d steps of the ratio of the block medians)\n",
+              to_string(mode), rate, steps, kBlock);
+  std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %8s %6s | %5s %5s %6s\n",
               "uavs", "N", "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99",
               "fb med", "fb p99", "newton", "restart%", "failures", "one med", "one cpu", "share",
-              "ratio", "one");
+              "ratio", "one", "paired");
   for (const int n : sizes) {
     std::vector<std::unique_ptr<Loop>> loops;
     for (const int nodes : horizons) {
@@ -178,8 +182,9 @@ int main(int argc, char** argv) {
       l.nmpc.feedback(l.x);  // initialisation step, not timed
     }
     for (int k0 = 0; k0 < steps; k0 += kBlock)
-      for (size_t h = 0; h < loops.size(); ++h)
-        for (int k = k0; k < std::min(steps, k0 + kBlock); ++k) {
+      for (size_t h = 0; h < loops.size(); ++h) {
+        const int k1 = std::min(steps, k0 + kBlock);
+        for (int k = k0; k < k1; ++k) {
           Loop& l = *loops[h];
           l.plant.integrate(l.x, l.nmpc.input(0), 1.0 / rate, l.xn);
           l.x = l.xn;
@@ -210,6 +215,9 @@ int main(int argc, char** argv) {
             std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, horizons[h], rate, total,
                          l.prep_ms.back(), l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
         }
+        Loop& l = *loops[h];
+        l.block_ms.push_back(quantile({l.step_ms.end() - (k1 - k0), l.step_ms.end()}, 0.5));
+      }
     double step0 = 0, one0 = 0, ph0[4] = {0, 0, 0, 0};
     char line[256];
     for (size_t h = 0; h < loops.size(); ++h) {
@@ -228,13 +236,16 @@ int main(int argc, char** argv) {
       const double step = quantile(l.step_ms, 0.5);
       const double one = l.one_ms.empty() ? 0.0 : quantile(l.one_ms, 0.5);
       if (h == 0) step0 = step, one0 = one;
+      std::vector<double> pair(l.block_ms.size());
+      for (size_t b = 0; b < pair.size(); ++b) pair[b] = l.block_ms[b] / loops[0]->block_ms[b];
       std::printf("%4d %4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | "
-                  "%8.3f %8.3f %5.1f%% | %5.2f %5.2f\n",
+                  "%8.3f %8.3f %5.1f%% | %5.2f %5.2f %6.3f\n",
                   n, horizons[h], layout::ntx(n), step, quantile(l.step_ms, 0.99),
                   quantile(l.cpu_ms, 0.5), quantile(l.prep_ms, 0.5), quantile(l.prep_ms, 0.99),
                   quantile(l.fb_ms, 0.5), quantile(l.fb_ms, 0.99), l.iters / steps,
                   100.0 * l.restarts / steps, l.failures, one, l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
-                  100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0);
+                  100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0,
+                  quantile(pair, 0.5));
     }
     std::fflush(stdout);
   }
