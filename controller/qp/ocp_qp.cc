@@ -306,9 +306,12 @@ struct Stage {
   // declared structure (OcpQpSolver::set_structure): the pattern's count per
   // row of [D C] (its columns stay in idx), and the pattern's entries
   // (column-major order) of R and Q (lower triangles) and S;
-  // hess_sparse: H z and the stage hessian from these lists
+  // hess_sparse: H z and the stage hessian from these lists, by their
+  // values hv (those of hr, then hs, then hq), packed by load: the dense
+  // blocks hold few of them per cache line
   std::vector<int> pnnz;
   std::vector<Entry> hr, hs, hq;
+  std::vector<double> hv;
   bool hess_sparse = false;
 
   VectorXd z;  // [u; x] of the iterate (the primal iterate itself lives in the solution)
@@ -517,18 +520,19 @@ void hess_mul_add(const Stage& s, const VectorXd& z, VectorXd& out) {
   const auto zx = z.tail(s.nx);
   if (s.hess_sparse) {
     // symmetric lists: an off-diagonal entry acts on both sides
-    const auto sym = [](const MatrixXd& m, const std::vector<Entry>& es, const auto& v, auto& o) {
+    const auto sym = [](const double* hv, const std::vector<Entry>& es, const auto& v, auto& o) {
       for (const Entry& e : es) {
-        const double a = m(e.i, e.j);
+        const double a = *hv++;
         o[e.i] += a * v[e.j];
         if (e.i != e.j) o[e.j] += a * v[e.i];
       }
     };
-    sym(*s.Q, s.hq, zx, ox);
+    const double* hs_val = s.hv.data() + s.hr.size();
+    sym(hs_val + s.hs.size(), s.hq, zx, ox);
     if (s.nu > 0) {
-      sym(*s.R, s.hr, zu, ou);
+      sym(s.hv.data(), s.hr, zu, ou);
       for (const Entry& e : s.hs) {
-        const double v = (*s.S)(e.i, e.j);
+        const double v = *hs_val++;
         ou[e.i] += v * zx[e.j];
         ox[e.j] += v * zu[e.i];
       }
@@ -794,6 +798,13 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
     s.B = &data.B[k];
     s.b = &data.b[k];
   }
+  // the declared hessian entries, packed
+  if (s.hess_sparse) {
+    double* v = s.hv.data();
+    for (const Entry& e : s.hr) *v++ = (*s.R)(e.i, e.j);
+    for (const Entry& e : s.hs) *v++ = (*s.S)(e.i, e.j);
+    for (const Entry& e : s.hq) *v++ = (*s.Q)(e.i, e.j);
+  }
   s.n_side = 0;
   for (int i = 0; i < s.ng; ++i) {
     const double lo = data.lg[k][i], up = data.ug[k][i];
@@ -1013,9 +1024,10 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   auto M = this->M.topLeftCorner(s.nz, s.nz);
   if (s.hess_sparse) {
     M.triangularView<Eigen::Lower>().setZero();
-    for (const Entry& e : s.hr) M(e.i, e.j) = (*s.R)(e.i, e.j);
-    for (const Entry& e : s.hs) M(s.nu + e.j, e.i) = (*s.S)(e.i, e.j);
-    for (const Entry& e : s.hq) M(s.nu + e.i, s.nu + e.j) = (*s.Q)(e.i, e.j);
+    const double* v = s.hv.data();
+    for (const Entry& e : s.hr) M(e.i, e.j) = *v++;
+    for (const Entry& e : s.hs) M(s.nu + e.j, e.i) = *v++;
+    for (const Entry& e : s.hq) M(s.nu + e.i, s.nu + e.j) = *v++;
   } else {
     M.topLeftCorner(s.nu, s.nu).triangularView<Eigen::Lower>() = *s.R;
     M.bottomLeftCorner(s.nx, s.nu) = s.S->transpose();
@@ -1466,6 +1478,7 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
     nonzero_entries(pattern.Q[k], true, s.hq);
     const size_t nh = s.hr.size() + s.hs.size() + s.hq.size();
     s.hess_sparse = 8 * nh < static_cast<size_t>(s.nz) * s.nz;
+    s.hv.assign(nh, 0.0);
     // row groups of [B A]
     if (k < N) {
       s.A = &pattern.A[k];
