@@ -280,7 +280,8 @@ struct Stage {
   const MatrixXd *A = nullptr, *B = nullptr, *Q = nullptr, *R = nullptr, *S = nullptr;
   const MatrixXd *C = nullptr, *D = nullptr;
   const VectorXd *b = nullptr, *q = nullptr, *r = nullptr;
-  const VectorXd *lg = nullptr, *ug = nullptr, *zl = nullptr, *zu = nullptr, *Zl = nullptr, *Zu = nullptr;
+  const VectorXd *lg = nullptr, *ug = nullptr;  // bounds
+  const VectorXd *zl = nullptr, *zu = nullptr, *Zl = nullptr, *Zu = nullptr;  // penalties
   double reg = 0;  // regularisation on the diagonal of H
   std::vector<Side> side;             // the finite sides (n_side of them), by row
   int n_side = 0;
@@ -443,8 +444,9 @@ struct OcpQpSolver::Workspace {
   void backward_stage(int k, bool corrector);
   // backward pass of a Newton system, N to 0: (real-time mode, when carry
   // is given: the caller's writer, then the data, the start point and the
-  // residuals of the stage first,) factorisation, the predictor's right-hand side and the backward
-  // sweep. success, nan_detected, invalid_input (data) or factorization_failed
+  // residuals of the stage first,) factorisation, the predictor's
+  // right-hand side and the backward sweep. success, nan_detected,
+  // invalid_input (data) or factorization_failed
   struct Carry {
     const OcpQpOptions& o;
     const OcpQpData& data;
