@@ -300,6 +300,13 @@ struct Stage {
   std::vector<int> grp_row, grp_len, grp_run, grp_nrun;  // first row, rows, offset in run, count
   std::vector<int> run;      // (first column, width) pairs of all groups
   std::vector<int> run_tmp;  // runs of a union (scratch)
+  // the blocks (group rows x run columns) packed one after the other by
+  // load, each column-major: the sweeps read them, and in the dense storage
+  // of A and B they spread over more cache lines. blk_at: offset of each
+  // run's block (by the run's index in run)
+  std::vector<double> bav;
+  std::vector<size_t> blk_at;
+  size_t n_bav = 0;
   // constraint rows with many nonzeros: their curvature CD^T W CD is added
   // by one dense product (the others row by row)
   int n_dense = 0;
@@ -361,6 +368,8 @@ struct Stage {
     grp_run.assign(nx1, 0);
     grp_nrun.assign(nx1, 0);
     run.assign(nx1 * max_run, 0);
+    bav.assign(static_cast<size_t>(nx1) * nz, 0.0);
+    blk_at.assign(run.size() / 2, 0);
     run_tmp.assign(max_run, 0);
     dense_rows.assign(ng, 0);
     z.setZero(nz);
@@ -509,9 +518,9 @@ namespace {
 
 // ---------------------------------------------------------------- helpers
 
-// a block of [B A] within B or within A (the column runs never straddle them)
-Eigen::Block<const MatrixXd> ba_block(const Stage& s, int r0, int len, int c0, int w) {
-  return c0 < s.nu ? s.B->block(r0, c0, len, w) : s.A->block(r0, c0 - s.nu, len, w);
+// a block of [B A] (len rows, w columns) in the packed blocks, from offset at
+Eigen::Map<const MatrixXd> ba_block(const Stage& s, int len, int w, size_t at) {
+  return Eigen::Map<const MatrixXd>(s.bav.data() + at, len, w);
 }
 
 // out += H z
@@ -680,29 +689,45 @@ void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_n
   }
 }
 
-// calls f(first row, rows, first column, width) for every block of BA,
-// columns clipped to [lo, hi)
+// calls f(first row, rows, first column, width, offset of the first column
+// in the packed blocks) for every block of BA, columns clipped to [lo, hi)
 template <class F>
 void for_blocks(const Stage& s, int lo, int hi, F&& f) {
   for (int g = 0; g < s.n_grp; ++g)
     for (int a = 0; a < s.grp_nrun[g]; ++a) {
-      const int* r = &s.run[s.grp_run[g] + 2 * a];
+      const int i = s.grp_run[g] + 2 * a, len = s.grp_len[g];
+      const int* r = &s.run[i];
       const int c0 = std::max(r[0], lo), w = std::min(r[0] + r[1], hi) - c0;
-      if (w > 0) f(s.grp_row[g], s.grp_len[g], c0, w);
+      if (w > 0) f(s.grp_row[g], len, c0, w, s.blk_at[i / 2] + static_cast<size_t>(c0 - r[0]) * len);
     }
+}
+
+// the blocks of BA packed (see Stage::bav), from the data
+void pack_blocks(Stage& s) {
+  size_t at = 0;
+  for (int g = 0; g < s.n_grp; ++g)
+    for (int a = 0; a < s.grp_nrun[g]; ++a) {
+      const int i = s.grp_run[g] + 2 * a, r0 = s.grp_row[g], len = s.grp_len[g];
+      s.blk_at[i / 2] = at;
+      for (int c = s.run[i]; c < s.run[i] + s.run[i + 1]; ++c, at += len) {
+        const double* col = c < s.nu ? &(*s.B)(r0, c) : &(*s.A)(r0, c - s.nu);
+        std::copy(col, col + len, &s.bav[at]);
+      }
+    }
+  s.n_bav = at;
 }
 
 // out += BA z
 void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
-  for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int w) {
-    out.segment(r0, len).noalias() += ba_block(s, r0, len, c0, w) * z.segment(c0, w);
+  for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int w, size_t at) {
+    out.segment(r0, len).noalias() += ba_block(s, len, w, at) * z.segment(c0, w);
   });
 }
 
 // out.segment(lo, hi - lo) += (BA^T v).segment(lo, hi - lo)
 void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int lo, int hi) {
-  for_blocks(s, lo, hi, [&](int r0, int len, int c0, int w) {
-    out.segment(c0, w).noalias() += ba_block(s, r0, len, c0, w).transpose() * v.segment(r0, len);
+  for_blocks(s, lo, hi, [&](int r0, int len, int c0, int w, size_t at) {
+    out.segment(c0, w).noalias() += ba_block(s, len, w, at).transpose() * v.segment(r0, len);
   });
 }
 
@@ -863,7 +888,10 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
   // row-wise accumulation pays off when the rows are sparse
   s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
-  if (k < n_stages && !fixed) detect_groups(s, row_runs, row_nrun);
+  if (k < n_stages) {
+    if (!fixed) detect_groups(s, row_runs, row_nrun);
+    pack_blocks(s);
+  }
   // rows dense enough for one product (a third of the columns or more)
   s.n_dense = 0;
   for (int i = 0; i < s.ng; ++i)
@@ -1070,18 +1098,17 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   const int mcol = k > 0 ? s.nz : nu;
   auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
   PBA.leftCols(ncol).setZero();
-  for_blocks(s, 0, ncol, [&](int r0, int len, int c0, int w) {
-    sym_cols_add(PBA.middleCols(c0, w), P1, r0, len, ba_block(s, r0, len, c0, w));
+  for_blocks(s, 0, ncol, [&](int r0, int len, int c0, int w, size_t at) {
+    sym_cols_add(PBA.middleCols(c0, w), P1, r0, len, ba_block(s, len, w, at));
   });
-  for_blocks(s, 0, mcol, [&](int r0, int len, int c0, int w) {
+  for_blocks(s, 0, mcol, [&](int r0, int len, int c0, int w, size_t at) {
     // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
     // square part on the diagonal by its lower triangle
-    lower_add(M.block(c0, c0, w, w), PBA.block(r0, c0, len, w).transpose(),
-              ba_block(s, r0, len, c0, w));
+    lower_add(M.block(c0, c0, w, w), PBA.block(r0, c0, len, w).transpose(), ba_block(s, len, w, at));
     const int below = ncol - c0 - w;
     if (below > 0)
       gemm_add(M.block(c0 + w, c0, below, w), PBA.block(r0, c0 + w, len, below).transpose(),
-               ba_block(s, r0, len, c0, w));
+               ba_block(s, len, w, at));
   });
   s.llt.compute(M.topLeftCorner(nu, nu));
   if (s.llt.info() != Eigen::Success) return false;
@@ -1185,13 +1212,7 @@ void OcpQpSolver::Workspace::prefetch_sweep(int k) const {
   if (k < N()) {
     prefetch(s.Yt);
     prefetch(s.llt.matrixLLT());
-    for (int g = 0; g < s.n_grp; ++g)
-      for (int a = 0; a < s.grp_nrun[g]; ++a) {
-        const int c0 = s.run[s.grp_run[g] + 2 * a], w = s.run[s.grp_run[g] + 2 * a + 1];
-        for (int c = c0; c < c0 + w; ++c)
-          prefetch(c < s.nu ? &(*s.B)(s.grp_row[g], c) : &(*s.A)(s.grp_row[g], c - s.nu),
-                   sizeof(double) * s.grp_len[g]);
-      }
+    prefetch(s.bav.data(), sizeof(double) * s.n_bav);
   }
   if (s.sparse_rows)
     for (int i = 0; i < s.ng; ++i) {
@@ -1534,7 +1555,7 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
   }
   // [B A]^T pi by the row groups' blocks
   if (pi)
-    for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int wd) {
+    for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int wd, size_t) {
       const auto v = pi->segment(r0, len);
       if (c0 < s.nu)
         gu.segment(c0, wd).noalias() += data.B[k].block(r0, c0, len, wd).transpose() * v;
