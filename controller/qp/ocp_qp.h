@@ -52,11 +52,11 @@
 //
 // memory: OcpQpData, OcpQpSolution and OcpQpSolver allocate everything in their
 // constructors from the dims. the solver reads the matrices and vectors of the
-// data in place (it packs only the sparse rows of [D C] and a declared
-// structure's hessian entries, when it loads a stage): they must stay alive
-// and unchanged during solve() and from prepare() to its feedback(). solve()
-// allocates nothing, never throws and reports through OcpQpStatus /
-// OcpQpStats. callers write the data in place,
+// data in place (it packs only the blocks of [B A]'s row groups, the sparse
+// rows of [D C] and a declared structure's hessian entries, when it loads a
+// stage): they must stay alive and unchanged during solve() and from
+// prepare() to its feedback(). solve() allocates nothing, never throws and
+// reports through OcpQpStatus / OcpQpStats. callers write the data in place,
 // e.g. data.A[k].noalias() = ..., data.Q[k].setZero(); they must not resize a
 // block (solve() returns invalid_input if a block has the wrong size).
 #pragma once
