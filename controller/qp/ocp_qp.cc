@@ -273,8 +273,10 @@ static void store(OcpQpSolution& sol, int k, const Side& d) {
 struct Stage {
   int nx = 0, nu = 0, ng = 0, nz = 0, nx1 = 0;  // nx1: size of x_{k+1} (0 at N)
 
-  // the stage's blocks of the OcpQpData, read in place (set by load; the
-  // data must not change until the solve or the feedback is done). in z
+  // the stage's blocks of the OcpQpData (set by load; the data must not
+  // change until the solve or the feedback is done). the blocks of [B A],
+  // the sparse rows of [D C] and a declared hessian's entries are read from
+  // the packed copies load makes (bav, val, hv), the rest in place. in z
   // coordinates the hessian is H = [R S; S^T Q] + reg I, the dynamics
   // [B A] and the constraint rows [D C]
   const MatrixXd *A = nullptr, *B = nullptr, *Q = nullptr, *R = nullptr, *S = nullptr;
