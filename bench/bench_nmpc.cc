@@ -13,7 +13,11 @@
 // that took one Newton system (the fast path, its cost per node interval is
 // what is linear in N) with their share. a second table splits those steps
 // into phases: linearisation, the Newton system's backward pass, the
-// preparation's vector sweeps and the feedback.
+// preparation's vector sweeps and the feedback. a third, with several
+// horizons, gives the cost per node interval of those steps and the marginal
+// cost of a node interval from one horizon to the next: linear cost means a
+// constant marginal cost (the intercept, the median less marginal times N,
+// is why a ratio of two horizons' medians differs from the ratio of N).
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
 //
@@ -127,7 +131,7 @@ int main(int argc, char** argv) {
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
   std::vector<int> sizes;
-  std::string phases;  // the phase table, printed after the main one
+  std::string phases, marginal;  // the phase and the marginal-cost tables, printed after the main one
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool has_value = a + 1 < argc;
@@ -231,6 +235,29 @@ int main(int argc, char** argv) {
                     horizons[h], ph[0], r(0), ph[1], r(1), ph[2], r(2), ph[3], r(3));
       phases += line;
     }
+    // cost per node interval, and the marginal cost from the previous horizon
+    // (of the medians, and the median over the blocks of their difference)
+    double marg0 = 0;
+    for (size_t h = 0; h < loops.size(); ++h) {
+      const Loop& l = *loops[h];
+      if (l.one_ms.empty()) continue;
+      const double one = quantile(l.one_ms, 0.5);
+      std::snprintf(line, sizeof line, "%4d %4d | %8.4f", n, horizons[h], one / horizons[h]);
+      marginal += line;
+      const int dn = h > 0 ? horizons[h] - horizons[h - 1] : 0;
+      if (dn == 0 || loops[h - 1]->one_ms.empty()) {
+        marginal += " |        -        -        - |     -\n";
+        continue;
+      }
+      const Loop& prev = *loops[h - 1];
+      const double marg = (one - quantile(prev.one_ms, 0.5)) / dn;
+      std::vector<double> dblock(l.block_ms.size());
+      for (size_t b = 0; b < dblock.size(); ++b) dblock[b] = (l.block_ms[b] - prev.block_ms[b]) / dn;
+      if (marg0 == 0) marg0 = marg;
+      std::snprintf(line, sizeof line, " | %8.4f %8.4f %8.3f | %5.2f\n", marg, quantile(dblock, 0.5),
+                    one - marg * horizons[h], marg / marg0);
+      marginal += line;
+    }
     for (size_t h = 0; h < loops.size(); ++h) {
       const Loop& l = *loops[h];
       const double step = quantile(l.step_ms, 0.5);
@@ -254,6 +281,13 @@ int main(int argc, char** argv) {
               "factorisation, backward sweep), the preparation's vector sweeps, feedback\n");
   std::printf("%4s %4s | %14s | %14s | %14s | %14s\n%s", "uavs", "N", "linearise", "factorise",
               "sweeps", "feedback", phases.c_str());
+  if (horizons.size() > 1) {
+    std::printf("\ncost per node interval of the one-Newton steps (ms): median / N; marginal: from the "
+                "previous horizon, of the medians and the median over the blocks (all steps), "
+                "intercept (median - marginal N), and the marginal over the first marginal\n");
+    std::printf("%4s %4s | %8s | %8s %8s %8s | %5s\n%s", "uavs", "N", "per node", "marginal",
+                "paired", "intcpt", "ratio", marginal.c_str());
+  }
   if (csv) std::fclose(csv);
   return 0;
 }
