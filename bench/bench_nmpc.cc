@@ -237,7 +237,7 @@ int main(int argc, char** argv) {
     }
     // cost per node interval, and the marginal cost from the previous horizon
     // (of the medians, and the median over the blocks of their difference)
-    double marg0 = 0;
+    double marg0 = std::nan("");  // the first marginal cost
     for (size_t h = 0; h < loops.size(); ++h) {
       const Loop& l = *loops[h];
       if (l.one_ms.empty()) continue;
@@ -253,7 +253,7 @@ int main(int argc, char** argv) {
       const double marg = (one - quantile(prev.one_ms, 0.5)) / dn;
       std::vector<double> dblock(l.block_ms.size());
       for (size_t b = 0; b < dblock.size(); ++b) dblock[b] = (l.block_ms[b] - prev.block_ms[b]) / dn;
-      if (marg0 == 0) marg0 = marg;
+      if (std::isnan(marg0)) marg0 = marg;
       std::snprintf(line, sizeof line, " | %8.4f %8.4f %8.3f | %5.2f\n", marg, quantile(dblock, 0.5),
                     one - marg * horizons[h], marg / marg0);
       marginal += line;
