@@ -41,6 +41,10 @@ int cmd_run(const std::vector<std::string>& args) {
                s.name.c_str(), sim::status_name(r.status), r.reason.empty() ? "" : " (",
                r.reason.empty() ? "" : (r.reason + ")").c_str(), r.simulated_time, r.wall_time, r.warnings.total(),
                opt.out_dir.c_str());
+  // a run whose NMPC did not always succeed says so
+  if (r.nmpc_failures > 0)
+    std::fprintf(stderr, "%s: the NMPC did not succeed in %ld of %ld solves (nmpc.status_counts in summary.json)\n",
+                 s.name.c_str(), r.nmpc_failures, r.nmpc_solves);
   if (r.status == sim::RunStatus::interrupted) return 130;
   int rc = r.status == sim::RunStatus::ok ? 0 : 1;
   if (s.video.enabled && render_video(opt.out_dir, s.video, "") != 0) rc = 1;

@@ -36,6 +36,9 @@ class RunMetrics {
   void write(Json& j) const;
   // the smallest margin of the last step (for the log)
   double last_margin() const { return last_margin_; }
+  // NMPC solves so far, and those whose status was not success
+  long solves() const { return static_cast<long>(solve_ms_.size()); }
+  long failed_solves() const { return solves() - status_counts_[static_cast<int>(nmpc::SolveStatus::success)]; }
 
  private:
   const scenario::Scenario& s_;

@@ -311,6 +311,8 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   res.simulated_time = d->time;
   res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   res.warnings = phys.warnings();
+  res.nmpc_solves = metrics.solves();
+  res.nmpc_failures = metrics.failed_solves();
 
   Json j;
   j.begin().str("status", status_name(res.status)).str("reason", res.reason).num("duration", s.duration);

@@ -27,6 +27,8 @@ struct RunResult {
   double wall_time = 0;        // s
   WarningCounts warnings;
   std::string reason;          // what ended the run early, if anything
+  // NMPC solves, and those whose status was not success (a fallback flew them)
+  long nmpc_solves = 0, nmpc_failures = 0;
 };
 
 // runs the scenario; throws std::runtime_error only if the output cannot be written

@@ -37,8 +37,27 @@ TEST(Runner, WritesEveryOutputAndIsDeterministic) {
   // 0.5 s at 100 rows per second, plus the header and the row at t = 0
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 52);
   EXPECT_NE(slurp(base / "a" / "summary.json").find("\"status\": \"ok\""), std::string::npos);
+  // one solve per control period, at t = 0 and at the end too, all of them successful
+  EXPECT_EQ(ra.nmpc_solves, 51);
+  EXPECT_EQ(ra.nmpc_failures, 0);
   // the resolved scenario loads back
   EXPECT_NO_THROW(scenario::load_file((base / "a" / "scenario.yaml").string()));
+}
+
+// an NMPC that never succeeds (one interior-point iteration cannot solve
+// the first QP) still flies on its fallbacks, and the result counts every
+// failed solve
+TEST(Runner, CountsTheSolvesTheNmpcDidNotSucceedIn) {
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+                                     {"duration=0.2", "nmpc.solver.qp_max_iterations=1", "video.enabled=false"});
+  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_runner_failures";
+  std::filesystem::remove_all(dir);
+  sim::RunOptions o;
+  o.out_dir = dir.string();
+  const auto r = sim::run_scenario(s, o);
+  EXPECT_EQ(r.nmpc_solves, 21);
+  EXPECT_EQ(r.nmpc_failures, 21);
+  EXPECT_NE(slurp(dir / "summary.json").find("\"qp_failure\": 21"), std::string::npos);
 }
 
 // with an NMPC delay the UAVs hover until the first plan takes effect:
