@@ -5,13 +5,13 @@ set_tests_properties(app_check_valid PROPERTIES PASS_REGULAR_EXPRESSION "valid")
 add_test(NAME app_check_unknown_key COMMAND cablesim check ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_key.yaml)
 set_tests_properties(app_check_unknown_key PROPERTIES WILL_FAIL TRUE)
 add_test(NAME app_check_unknown_key_message COMMAND sh -c
-  "$<TARGET_FILE:cablesim> check ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_key.yaml 2>&1; test $? -eq 3")
+  "$<TARGET_FILE:cablesim> check ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_key.yaml 2>&1; echo exit=$?")
 set_tests_properties(app_check_unknown_key_message PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_unknown_key.yaml:4:23: cable.lenght: unknown key")
+  PASS_REGULAR_EXPRESSION "bad_unknown_key.yaml:4:23: cable.lenght: unknown key.*exit=3")
 
-add_test(NAME app_run_missing_file COMMAND sh -c "$<TARGET_FILE:cablesim> run no_such_file.yaml 2>&1; test $? -eq 3")
-set_tests_properties(app_run_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_file.yaml.*cannot open file")
+add_test(NAME app_run_missing_file COMMAND sh -c "$<TARGET_FILE:cablesim> run no_such_file.yaml 2>&1; echo exit=$?")
+set_tests_properties(app_run_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_file.yaml.*cannot open file.*exit=3")
 
 add_test(NAME app_bad_set COMMAND sh -c
-  "$<TARGET_FILE:cablesim> check ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --set load.mass=-2 2>&1; test $? -eq 3")
-set_tests_properties(app_bad_set PROPERTIES PASS_REGULAR_EXPRESSION "--set load.mass=-2.*load.mass: value -2 out of range")
+  "$<TARGET_FILE:cablesim> check ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --set load.mass=-2 2>&1; echo exit=$?")
+set_tests_properties(app_bad_set PROPERTIES PASS_REGULAR_EXPRESSION "--set load.mass=-2.*load.mass: value -2 out of range.*exit=3")

@@ -21,13 +21,13 @@ set_tests_properties(campaign_cli_shards_merge PROPERTIES PASS_REGULAR_EXPRESSIO
 
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml "scenario: ${CMAKE_CURRENT_SOURCE_DIR}/hover_base.yaml\nruns: 4\nparameters:\n  load.mass: {uniform: [1, 2], relativ: true}\n")
 add_test(NAME campaign_cli_bad_file COMMAND sh -c
-  "$<TARGET_FILE:cablesim> campaign ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml 2>&1; test $? -eq 3")
+  "$<TARGET_FILE:cablesim> campaign ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml 2>&1; echo exit=$?")
 set_tests_properties(campaign_cli_bad_file PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_campaign.yaml:4:32: parameters.load.mass.relativ: unknown key")
+  PASS_REGULAR_EXPRESSION "bad_campaign.yaml:4:32: parameters.load.mass.relativ: unknown key.*exit=3")
 add_test(NAME campaign_cli_bad_usage COMMAND sh -c
-  "$<TARGET_FILE:cablesim> campaign ${_small} --shard 3/2 2>&1; test $? -eq 2")
-set_tests_properties(campaign_cli_bad_usage PROPERTIES PASS_REGULAR_EXPRESSION "--shard needs K/N")
+  "$<TARGET_FILE:cablesim> campaign ${_small} --shard 3/2 2>&1; echo exit=$?")
+set_tests_properties(campaign_cli_bad_usage PROPERTIES PASS_REGULAR_EXPRESSION "--shard needs K/N.*exit=2")
 add_test(NAME campaign_cli_falsify_needs_uniform COMMAND sh -c
-  "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify 2>&1; test $? -eq 3")
+  "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify 2>&1; echo exit=$?")
 set_tests_properties(campaign_cli_falsify_needs_uniform PROPERTIES
-  PASS_REGULAR_EXPRESSION "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only")
+  PASS_REGULAR_EXPRESSION "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only.*exit=3")
