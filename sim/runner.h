@@ -27,7 +27,7 @@ struct RunResult {
   double wall_time = 0;        // s
   WarningCounts warnings;
   std::string reason;          // what ended the run early, if anything
-  // NMPC solves, and those whose status was not success (a fallback flew them)
+  // NMPC solves, and those whose status was not success (by status: summary.json)
   long nmpc_solves = 0, nmpc_failures = 0;
 };
 

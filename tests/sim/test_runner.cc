@@ -55,6 +55,7 @@ TEST(Runner, CountsTheSolvesTheNmpcDidNotSucceedIn) {
   sim::RunOptions o;
   o.out_dir = dir.string();
   const auto r = sim::run_scenario(s, o);
+  EXPECT_EQ(r.status, sim::RunStatus::ok);
   EXPECT_EQ(r.nmpc_solves, 21);
   EXPECT_EQ(r.nmpc_failures, 21);
   EXPECT_NE(slurp(dir / "summary.json").find("\"qp_failure\": 21"), std::string::npos);
