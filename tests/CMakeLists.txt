@@ -15,6 +15,16 @@ function(cablesim_count_allocations name)
   target_link_options(${name} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 endfunction()
 
+# cablesim_cli_test(name EXIT code REGEX regex COMMAND "shell command"): the
+# command's output (stdout and stderr) must match regex and its exit status be
+# code (ctest ignores the exit status of a test with PASS_REGULAR_EXPRESSION,
+# so the status is printed after the output and matched too)
+function(cablesim_cli_test name)
+  cmake_parse_arguments(T "" "EXIT;REGEX;COMMAND" "" ${ARGN})
+  add_test(NAME ${name} COMMAND sh -c "${T_COMMAND} 2>&1; echo exit=$?")
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_REGEX}.*exit=${T_EXIT}")
+endfunction()
+
 foreach(dir scenarios models controller bridge disturbances sim render campaign app)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

@@ -13,21 +13,19 @@ set_tests_properties(campaign_cli_interrupt_resume PROPERTIES PASS_REGULAR_EXPRE
 
 set(_small ${CMAKE_CURRENT_SOURCE_DIR}/small.yaml)
 set(_out ${CMAKE_CURRENT_BINARY_DIR}/cli_shards)
-add_test(NAME campaign_cli_shards_merge COMMAND sh -c
-  "rm -rf ${_out} && $<TARGET_FILE:cablesim> campaign ${_small} --out ${_out}/1 --shard 1/2 2>/dev/null && \
+cablesim_cli_test(campaign_cli_shards_merge EXIT 0
+  COMMAND "rm -rf ${_out} && $<TARGET_FILE:cablesim> campaign ${_small} --out ${_out}/1 --shard 1/2 2>/dev/null && \
    $<TARGET_FILE:cablesim> campaign ${_small} --out ${_out}/2 --shard 2/2 2>/dev/null && \
-   $<TARGET_FILE:cablesim> campaign merge ${_small} --out ${_out}/all ${_out}/1 ${_out}/2 2>&1")
-set_tests_properties(campaign_cli_shards_merge PROPERTIES PASS_REGULAR_EXPRESSION "8 of 8 runs merged")
+   $<TARGET_FILE:cablesim> campaign merge ${_small} --out ${_out}/all ${_out}/1 ${_out}/2"
+  REGEX "8 of 8 runs merged")
 
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml "scenario: ${CMAKE_CURRENT_SOURCE_DIR}/hover_base.yaml\nruns: 4\nparameters:\n  load.mass: {uniform: [1, 2], relativ: true}\n")
-add_test(NAME campaign_cli_bad_file COMMAND sh -c
-  "$<TARGET_FILE:cablesim> campaign ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml 2>&1; echo exit=$?")
-set_tests_properties(campaign_cli_bad_file PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_campaign.yaml:4:32: parameters.load.mass.relativ: unknown key.*exit=3")
-add_test(NAME campaign_cli_bad_usage COMMAND sh -c
-  "$<TARGET_FILE:cablesim> campaign ${_small} --shard 3/2 2>&1; echo exit=$?")
-set_tests_properties(campaign_cli_bad_usage PROPERTIES PASS_REGULAR_EXPRESSION "--shard needs K/N.*exit=2")
-add_test(NAME campaign_cli_falsify_needs_uniform COMMAND sh -c
-  "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify 2>&1; echo exit=$?")
-set_tests_properties(campaign_cli_falsify_needs_uniform PROPERTIES
-  PASS_REGULAR_EXPRESSION "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only.*exit=3")
+cablesim_cli_test(campaign_cli_bad_file EXIT 3
+  COMMAND "$<TARGET_FILE:cablesim> campaign ${CMAKE_CURRENT_BINARY_DIR}/bad_campaign.yaml"
+  REGEX "bad_campaign.yaml:4:32: parameters.load.mass.relativ: unknown key")
+cablesim_cli_test(campaign_cli_bad_usage EXIT 2
+  COMMAND "$<TARGET_FILE:cablesim> campaign ${_small} --shard 3/2"
+  REGEX "--shard needs K/N")
+cablesim_cli_test(campaign_cli_falsify_needs_uniform EXIT 3
+  COMMAND "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify"
+  REGEX "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only")
