@@ -19,7 +19,8 @@
 // constant marginal cost (the intercept, the median less marginal times N,
 // is why a ratio of two horizons' medians differs from the ratio of N).
 //
-//   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--csv FILE] [sizes ...]
+//   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--evict MB]
+//              [--csv FILE] [sizes ...]
 //
 // several horizons (--nodes 20,40) fly side by side: one NMPC per horizon,
 // their steps interleaved in blocks of kBlock steps (each NMPC's memory stays
@@ -28,6 +29,12 @@
 // first horizon's, and the median over the blocks of the ratio of its
 // block's median step to the first horizon's block next to it (robust to
 // the machine's speed changing from block to block).
+//
+// --evict MB: before each timed step (untimed) a buffer of MB megabytes is
+// written and read, as other tasks of a flight computer would between two
+// control steps: the step starts with none of its data in the caches (with
+// MB above the last-level cache). the default, 0, times steps back to back,
+// so a horizon whose data fit the caches finds them there from the step before.
 //
 // --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
 // feedback_ms, iterations, restarted) for render/plots.py --bench.
@@ -57,10 +64,21 @@ double quantile(std::vector<double> v, double q) {
   return v[i];
 }
 
+// writes and reads every cache line of buf; returns a value the caller keeps
+// so the loop is not optimised away
+double evict(std::vector<double>& buf) {
+  double sum = 0.0;
+  for (size_t i = 0; i < buf.size(); i += 8) {
+    buf[i] += 1.0;
+    sum += buf[i];
+  }
+  return sum;
+}
+
 int usage(const char* msg) {
   std::fprintf(stderr,
                "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] "
-               "[--mode rti|rti_qp|sqp] [--csv FILE] [sizes 2..10 ...]\n",
+               "[--mode rti|rti_qp|sqp] [--evict MB] [--csv FILE] [sizes 2..10 ...]\n",
                msg);
   return 2;
 }
@@ -126,7 +144,7 @@ bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int steps = 2000, rate = 100;
+  int steps = 2000, rate = 100, evict_mb = 0;
   std::vector<int> horizons = {20};
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
@@ -135,13 +153,15 @@ int main(int argc, char** argv) {
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool has_value = a + 1 < argc;
-    if (arg == "--steps" || arg == "--nodes" || arg == "--rate" || arg == "--mode" || arg == "--csv") {
+    if (arg == "--steps" || arg == "--nodes" || arg == "--rate" || arg == "--mode" || arg == "--evict" ||
+        arg == "--csv") {
       if (!has_value) return usage((arg + " needs a value").c_str());
       const char* v = argv[++a];
       if (arg == "--steps" && !parse_int(v, 1, 1000000, steps)) return usage("--steps: 1..1000000");
       if (arg == "--nodes" && !parse_list(v, 2, 1000, horizons))
         return usage("--nodes: 2..1000, several comma-separated");
       if (arg == "--rate" && !parse_int(v, 1, 10000, rate)) return usage("--rate: 1..10000 Hz");
+      if (arg == "--evict" && !parse_int(v, 0, 4096, evict_mb)) return usage("--evict: 0..4096 MB");
       if (arg == "--csv") csv_path = v;
       if (arg == "--mode") {
         const std::string m = v;
@@ -164,6 +184,11 @@ int main(int argc, char** argv) {
     std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n");
   }
 
+  // the buffer that evicts the step's data from the caches (--evict)
+  std::vector<double> evict_buf(static_cast<size_t>(evict_mb) << 17, 0.0);
+  volatile double evict_sink = 0.0;
+  if (evict_mb > 0)
+    std::printf("caches evicted before every timed step: %d MB written and read (untimed)\n", evict_mb);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; one: steps with one Newton system, median "
               "and share; ratio: medians of step and one-Newton step over the first horizon's; "
@@ -192,6 +217,7 @@ int main(int argc, char** argv) {
           Loop& l = *loops[h];
           l.plant.integrate(l.x, l.nmpc.input(0), 1.0 / rate, l.xn);
           l.x = l.xn;
+          if (evict_mb > 0) evict_sink = evict_sink + evict(evict_buf);
           const auto t0 = std::chrono::steady_clock::now();
           const double c0 = thread_cpu_ms();
           l.nmpc.shift(1.0 / rate);
