@@ -428,6 +428,7 @@ void read_nmpc(MapReader& r, Scenario& s) {
     o.barrier_min = so.number("barrier_min", o.barrier_min, 1e-12, 1e3);
     o.restart_step = so.number("restart_step", o.restart_step, 0, 1);
     o.newton_steps = so.integer("newton_steps", o.newton_steps, 1, 100);
+    o.restart_floor = so.number("restart_floor", o.restart_floor, 0, 100);
     so.finish();
   }
   {
@@ -1172,7 +1173,8 @@ std::string to_yaml(const Scenario& s) {
     << YAML::Key << "qp_tol" << YAML::Value << o.qp_tol << YAML::Key << "qp_warm_start" << YAML::Value
     << o.qp_warm_start << YAML::Key << "fallback_steps" << YAML::Value << o.fallback_steps << YAML::Key
     << "barrier_min" << YAML::Value << o.barrier_min << YAML::Key << "restart_step" << YAML::Value
-    << o.restart_step << YAML::Key << "newton_steps" << YAML::Value << o.newton_steps << YAML::EndMap;
+    << o.restart_step << YAML::Key << "newton_steps" << YAML::Value << o.newton_steps << YAML::Key
+    << "restart_floor" << YAML::Value << o.restart_floor << YAML::EndMap;
   const auto& ia = s.nmpc.integral;
   e << YAML::Key << "integral" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "gain" << YAML::Value
     << ia.gain << YAML::Key << "radius" << YAML::Value << ia.radius << YAML::Key << "limit" << YAML::Value

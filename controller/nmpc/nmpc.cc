@@ -71,6 +71,10 @@ qp::OcpQpOptions qp_options(const SolverParams& s) {
   o.tol_stationarity = o.tol_equality = o.tol_inequality = o.tol_complementarity = s.qp_tol;
   o.regularization = s.qp_regularization;
   o.warm_start = s.qp_warm_start;
+  if (s.mode == SolverMode::rti && s.restart_floor > 0) {
+    o.warm_start = true;
+    o.warm_start_min = s.restart_floor;
+  }
   // rti: the QPs of (re)starts stop at the barrier floor of the real-time
   // steps that follow them, a well-centred start for those
   if (s.mode == SolverMode::rti) o.tol_complementarity = std::max(s.qp_tol, s.barrier_min);
@@ -386,7 +390,7 @@ void Nmpc::Impl::zero_primal() {
 // measurement, from the linearisation point (x_0 = 0 predicted). a short
 // predicted step (see SolverParams::restart_step) is followed by more steps
 // at the predicted state, up to solver.newton_steps Newton systems in all,
-// then replaced by the QP solved from a cold start. fused: the QP data are
+// then replaced by the QP solved (from the start of solver.restart_floor). fused: the QP data are
 // built on the way by the first Newton system's backward pass (the QP
 // solver's writer), from node N to 0, each node in cache when the solver
 // reads it; a failed pass leaves the nodes below it to be linearised after.
@@ -704,7 +708,8 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
     if (qs == qp::OcpQpStatus::success) {
       qs = m.solver.feedback(m.dx0, m.sol);
       st.step_length = m.solver.stats().step_length;
-      // the measurement changes the active set: the QP from a cold start
+      // the measurement changes the active set: the QP solved (from the
+      // start of solver.restart_floor)
       if (qs == qp::OcpQpStatus::success && st.step_length < m.p.solver.restart_step) {
         st.restarted = true;
         st.qp_iterations += m.solver.stats().iterations;
@@ -724,7 +729,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
     }
     // one QP at the current linearisation
     m.data.x0 = m.dx0;
-    if (m.p.solver.qp_warm_start) {
+    if (m.solver.options().warm_start) {  // qp_warm_start, or rti's restart_floor
       m.zero_primal();
       m.sol.x[0] = m.dx0;
     }

@@ -60,14 +60,14 @@ struct SolveStats {
   // iterate) and (rti) the backward passes of its Newton systems (data,
   // factorisation, backward sweep; the rest of the preparation is the
   // reference's check and copy, vector sweeps and, on a restart, the QP
-  // solved from a cold start)
+  // solved, see SolverParams::restart_floor)
   double linearize_time_s = 0.0;
   double factor_time_s = 0.0;
   double feedback_time_s = 0.0;  // this feedback() (measurement to command)
   double qp_time_s = 0.0;        // QP solves (rti: the real-time step's feedback) within it
   double step_length = 1.0;      // rti: fraction of the interior-point Newton step taken
-  // rti: the step was prepared from a QP solved from a cold start (its
-  // iterations are counted in qp_iterations), see SolverParams::restart_step
+  // rti: the step was prepared from a QP solved (its iterations are counted
+  // in qp_iterations), see SolverParams::restart_step and restart_floor
   bool restarted = false;
 };
 

@@ -101,6 +101,7 @@ void SolverParams::validate() const {
   require(finite(barrier_min) && barrier_min > 0, "solver.barrier_min", "must be > 0");
   require(restart_step >= 0 && restart_step <= 1, "solver.restart_step", "must be in [0, 1]");
   require(newton_steps >= 1, "solver.newton_steps", "must be >= 1");
+  require(finite(restart_floor) && restart_floor >= 0, "solver.restart_floor", "must be >= 0");
 }
 
 void NmpcParams::validate() const {

@@ -173,17 +173,19 @@ TEST(ScenarioErrors, BadOverride) {
 
 TEST(Scenario, NmpcSolverModesAndRealTimeSettings) {
   const Scenario s = load_string(with("nmpc:\n  solver: {mode: rti_qp, barrier_min: 1e-6, restart_step: 0.5, "
-                                      "newton_steps: 2}\n"),
+                                      "newton_steps: 2, restart_floor: 0.5}\n"),
                                  "s.yaml");
   const auto& o = s.nmpc.params.solver;
   EXPECT_EQ(o.mode, cablesim::nmpc::SolverMode::rti_qp);
   EXPECT_DOUBLE_EQ(o.barrier_min, 1e-6);
   EXPECT_DOUBLE_EQ(o.restart_step, 0.5);
   EXPECT_EQ(o.newton_steps, 2);
+  EXPECT_DOUBLE_EQ(o.restart_floor, 0.5);
   // the resolved scenario keeps them
   EXPECT_EQ(to_yaml(load_string(to_yaml(s), "resolved.yaml")), to_yaml(s));
   EXPECT_EQ(error_of(with("nmpc: {solver: {mode: qp}}\n")).key, "nmpc.solver.mode");
   EXPECT_EQ(error_of(with("nmpc: {solver: {barrier_min: 0}}\n")).key, "nmpc.solver.barrier_min");
   EXPECT_EQ(error_of(with("nmpc: {solver: {restart_step: 1.5}}\n")).key, "nmpc.solver.restart_step");
   EXPECT_EQ(error_of(with("nmpc: {solver: {newton_steps: 0}}\n")).key, "nmpc.solver.newton_steps");
+  EXPECT_EQ(error_of(with("nmpc: {solver: {restart_floor: -1}}\n")).key, "nmpc.solver.restart_floor");
 }

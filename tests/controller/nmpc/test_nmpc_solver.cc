@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "controller/nmpc/constraints.h"
@@ -489,6 +490,9 @@ TEST(NmpcParams, ValidationNamesTheField) {
   q = p;
   q.constraints.distance.slack.quadratic = 0.0;
   EXPECT_NE(message(q).find("constraints.distance.slack.quadratic"), std::string::npos);
+  q = p;
+  q.solver.restart_floor = -0.1;
+  EXPECT_NE(message(q).find("solver.restart_floor"), std::string::npos);
   EXPECT_THROW(Nmpc{q}, std::invalid_argument);
 }
 
@@ -595,6 +599,54 @@ TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
     fused.shift(fused.dt() / 2);
     apart.shift(apart.dt() / 2);
   }
+}
+
+// rti: the QPs that replace a short step start from the multipliers of the
+// iterate, each raised to solver.restart_floor (0: a cold start). on the
+// bench's flight (the paper's manoeuvre on the nominal model, 4 UAVs) the
+// re-centred warm start needs fewer interior-point iterations per restart
+// and flies the same
+TEST(NmpcRealTime, RestartsFromTheLiftedMultipliersTakeFewerIterations) {
+  struct Flight {
+    int restarts = 0, restart_iterations = 0;
+    VectorXd x;
+  };
+  const auto fly = [](double floor) {
+    NmpcParams p = test::ring_params(4);
+    p.solver.restart_floor = floor;
+    Nmpc nmpc(p);
+    Reference ref(p);
+    ref.set_constant(Vec3(10, 3, 5), kQref.normalized(), p.model.load_mass * 9.81 / 4);
+    const LoadCableModel model(p.model);
+    Rk4 plant(model, 4);
+    Flight f;
+    f.x = test::rest_state(4);
+    VectorXd xn(f.x.size());
+    for (int step = 0; step < 300; ++step) {
+      nmpc.prepare(ref);
+      const SolveStats st = nmpc.feedback(f.x);
+      EXPECT_EQ(st.status, SolveStatus::success) << "floor " << floor << " step " << step;
+      if (st.restarted) {
+        ++f.restarts;
+        f.restart_iterations += st.qp_iterations;
+      }
+      plant.integrate(f.x, nmpc.input(0), 0.01, xn);
+      f.x = xn;
+      nmpc.shift(0.01);
+    }
+    return f;
+  };
+  const Flight cold = fly(0.0), warm = fly(0.1);
+  ASSERT_GT(cold.restarts, 10);
+  ASSERT_GT(warm.restarts, 10);
+  const double per_cold = double(cold.restart_iterations) / cold.restarts;
+  const double per_warm = double(warm.restart_iterations) / warm.restarts;
+  std::printf("restarts: cold %d, %.1f iterations each; warm %d, %.1f each\n", cold.restarts, per_cold,
+              warm.restarts, per_warm);
+  EXPECT_LT(per_warm, 0.95 * per_cold);
+  // the same flight: the load within 1 cm and 1 degree of each other after 3 s
+  EXPECT_LT((warm.x.segment<3>(kP) - cold.x.segment<3>(kP)).norm(), 0.01);
+  EXPECT_LT(quat_angle(warm.x.segment<4>(kQ), cold.x.segment<4>(kQ)), 1.0 * M_PI / 180);
 }
 
 // the phases reported by prepare() are parts of it: the linearisation in
