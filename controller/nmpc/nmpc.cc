@@ -102,6 +102,12 @@ struct Nmpc::Impl final : qp::OcpQpStageWriter {
   void linearize();
   void write_stage(int k) override;
   void prepare_step(bool fused);
+  // rti: the QP of a restart at the current data (data.x0 set by the caller)
+  // from the start of solver.restart_floor; a warm start that fails is
+  // solved once more from zeroed multipliers and slacks (each then at the
+  // floor, as from a cold start). the iterations and time of a failed first
+  // try are added to the given counters
+  qp::OcpQpStatus solve_restart(int& iterations, double& time_s);
   void zero_primal();
   void release_state_rows(int k);
   double kkt_residual(int k);
@@ -421,13 +427,28 @@ void Nmpc::Impl::prepare_step(bool fused) {
     if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
   }
   rt_restarted = true;
-  zero_primal();
-  rt_prepare_status = solver.solve(data, sol);
+  double failed_time_s = 0.0;  // counted in the preparation's time already
+  rt_prepare_status = solve_restart(rt_newton, failed_time_s);
   rt_newton += solver.stats().iterations;
   if (rt_prepare_status != qp::OcpQpStatus::success) return;
   // the step from the solution: zero at x0 = 0, the feedback law otherwise
   rt_prepare_status = solver.prepare(data, sol);
   stats.factor_time_s += solver.stats().factor_time_s;
+}
+
+qp::OcpQpStatus Nmpc::Impl::solve_restart(int& iterations, double& time_s) {
+  zero_primal();
+  const qp::OcpQpStatus s = solver.solve(data, sol);
+  if (s == qp::OcpQpStatus::success || !solver.options().warm_start) return s;
+  iterations += solver.stats().iterations;
+  time_s += solver.stats().solve_time_s;
+  for (int k = 0; k <= N; ++k) {
+    if (k < N) sol.pi[k].setZero();
+    for (VectorXd* v : {&sol.lam_lg[k], &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.lam_sl[k], &sol.lam_su[k]})
+      v->setZero();
+  }
+  zero_primal();
+  return solver.solve(data, sol);
 }
 
 // before constraints.state_first_node the state-only rows are left free
@@ -714,9 +735,8 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
         st.restarted = true;
         st.qp_iterations += m.solver.stats().iterations;
         st.qp_time_s += m.solver.stats().solve_time_s;
-        m.zero_primal();
         m.data.x0 = m.dx0;
-        qs = m.solver.solve(m.data, m.sol);
+        qs = m.solve_restart(st.qp_iterations, st.qp_time_s);
       }
     }
     if (!qp_done(qs)) return done(st);

@@ -114,15 +114,15 @@ struct SolverParams {
   // the QP is solved instead (see restart_floor).
   int newton_steps = 3;
   // rti: the start of every QP the real-time iteration solves (the first
-  // step and the restarts): > 0: from the current multipliers and constraint
-  // slacks, each raised to at least this value, and the primal at the
-  // linearisation point (a warm start, re-centred: a restart from the
-  // multipliers of the step it replaces took 13 % fewer Newton systems in
-  // paper_4uav and paper_10uav than one from a cold start, with the same
-  // results); 0: from a cold start (every multiplier and slack at 1). units
-  // of the multipliers of the scaled constraint rows. replaces qp_warm_start
-  // in rti mode when > 0.
-  double restart_floor = 0.1;
+  // step and the restarts). 0: from a cold start (every multiplier and slack
+  // at 1). > 0: from the current multipliers and constraint slacks, each
+  // raised to at least this value, with the primal at the linearisation
+  // point (a warm start, re-centred); a restart that fails from it is solved
+  // once more from zeroed multipliers. units of the multipliers of the
+  // scaled constraint rows; replaces qp_warm_start in rti mode when > 0.
+  // with 0.1 the shipped scenarios took 7 to 29 % fewer Newton systems, but
+  // the results differ slightly (docs/scenario.md), so it is not the default.
+  double restart_floor = 0.0;
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.
   int fallback_steps = 3;

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -59,6 +60,36 @@ TEST(Runner, CountsTheSolvesTheNmpcDidNotSucceedIn) {
   EXPECT_EQ(r.nmpc_solves, 21);
   EXPECT_EQ(r.nmpc_failures, 21);
   EXPECT_NE(slurp(dir / "summary.json").find("\"qp_failure\": 21"), std::string::npos);
+}
+
+// with solver.restart_floor the restarts start warm; in this flight (the
+// NMPC believes the wrong load inertia) the warm restart at 0.68 s does not
+// converge in qp_max_iterations, and the same QP solved once more from
+// zeroed multipliers does: no solve fails (a step of more than
+// qp_max_iterations Newton systems is the trace of that second try)
+TEST(Runner, AWarmRestartThatFailsIsSolvedAgainFromZeroedMultipliers) {
+  const auto s = scenario::load_file(
+      std::string(CABLESIM_SOURCE_DIR) + "/scenarios/stress/load_inertia_error.yaml",
+      {"duration=1.5", "nmpc.solver.restart_floor=0.1", "video.enabled=false"});
+  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_runner_warm_restart";
+  std::filesystem::remove_all(dir);
+  sim::RunOptions o;
+  o.out_dir = dir.string();
+  const auto r = sim::run_scenario(s, o);
+  ASSERT_EQ(r.status, sim::RunStatus::ok);
+  EXPECT_EQ(r.nmpc_failures, 0);
+  // the largest qp_iterations of nmpc.csv (its sixth column)
+  std::istringstream csv(slurp(dir / "nmpc.csv"));
+  std::string line;
+  std::getline(csv, line);
+  long most = 0;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    std::string cell;
+    for (int c = 0; c < 6; ++c) std::getline(row, cell, ',');
+    most = std::max(most, std::stol(cell));
+  }
+  EXPECT_GT(most, s.nmpc.params.solver.qp_max_iterations);
 }
 
 // with an NMPC delay the UAVs hover until the first plan takes effect:
