@@ -20,7 +20,7 @@
 // is why a ratio of two horizons' medians differs from the ratio of N).
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--evict MB]
-//              [--csv FILE] [sizes ...]
+//              [--restart-floor F] [--csv FILE] [sizes ...]
 //
 // several horizons (--nodes 20,40) fly side by side: one NMPC per horizon,
 // their steps interleaved in blocks of kBlock steps (each NMPC's memory stays
@@ -35,6 +35,9 @@
 // control steps: the step starts with none of its data in the caches (with
 // MB above the last-level cache). the default, 0, times steps back to back,
 // so a horizon whose data fit the caches finds them there from the step before.
+//
+// --restart-floor F sets solver.restart_floor (default 0: restarts from a
+// cold start).
 //
 // --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
 // feedback_ms, iterations, restarted) for render/plots.py --bench.
@@ -78,7 +81,7 @@ double evict(std::vector<double>& buf) {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] "
-               "[--mode rti|rti_qp|sqp] [--evict MB] [--csv FILE] [sizes 2..10 ...]\n",
+               "[--mode rti|rti_qp|sqp] [--evict MB] [--restart-floor F] [--csv FILE] [sizes 2..10 ...]\n",
                msg);
   return 2;
 }
@@ -92,6 +95,14 @@ double thread_cpu_ms() {
 }
 
 // strictly parsed integer in [lo, hi]
+bool parse_double(const char* s, double lo, double hi, double& out) {
+  char* end = nullptr;
+  const double v = std::strtod(s, &end);
+  if (end == s || *end != '\0' || !(v >= lo && v <= hi)) return false;
+  out = v;
+  return true;
+}
+
 bool parse_int(const char* s, int lo, int hi, int& out) {
   char* end = nullptr;
   const long v = std::strtol(s, &end, 10);
@@ -145,6 +156,7 @@ bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
 
 int main(int argc, char** argv) {
   int steps = 2000, rate = 100, evict_mb = 0;
+  double restart_floor = 0.0;
   std::vector<int> horizons = {20};
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
@@ -154,7 +166,7 @@ int main(int argc, char** argv) {
     const std::string arg = argv[a];
     const bool has_value = a + 1 < argc;
     if (arg == "--steps" || arg == "--nodes" || arg == "--rate" || arg == "--mode" || arg == "--evict" ||
-        arg == "--csv") {
+        arg == "--restart-floor" || arg == "--csv") {
       if (!has_value) return usage((arg + " needs a value").c_str());
       const char* v = argv[++a];
       if (arg == "--steps" && !parse_int(v, 1, 1000000, steps)) return usage("--steps: 1..1000000");
@@ -162,6 +174,8 @@ int main(int argc, char** argv) {
         return usage("--nodes: 2..1000, several comma-separated");
       if (arg == "--rate" && !parse_int(v, 1, 10000, rate)) return usage("--rate: 1..10000 Hz");
       if (arg == "--evict" && !parse_int(v, 0, 4096, evict_mb)) return usage("--evict: 0..4096 MB");
+      if (arg == "--restart-floor" && !parse_double(v, 0, 100, restart_floor))
+        return usage("--restart-floor: 0..100");
       if (arg == "--csv") csv_path = v;
       if (arg == "--mode") {
         const std::string m = v;
@@ -189,6 +203,7 @@ int main(int argc, char** argv) {
   volatile double evict_sink = 0.0;
   if (evict_mb > 0)
     std::printf("caches evicted before every timed step: %d MB written and read (untimed)\n", evict_mb);
+  if (restart_floor > 0) std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; one: steps with one Newton system, median "
               "and share; ratio: medians of step and one-Newton step over the first horizon's; "
@@ -205,6 +220,7 @@ int main(int argc, char** argv) {
       p.horizon = 2.0;
       p.nodes = nodes;
       p.solver.mode = mode;
+      p.solver.restart_floor = restart_floor;
       loops.push_back(std::make_unique<Loop>(p, n));
       Loop& l = *loops.back();
       l.nmpc.prepare(l.ref);
