@@ -15,6 +15,19 @@ namespace {
 
 using cablesim::testing::slurp;
 
+// a run of s into a fresh directory (name, under the temporary directory)
+struct Ran {
+  sim::RunResult result;
+  std::filesystem::path dir;
+};
+Ran run_in(const scenario::Scenario& s, const char* name) {
+  const auto dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  sim::RunOptions o;
+  o.out_dir = dir.string();
+  return {sim::run_scenario(s, o), dir};
+}
+
 }  // namespace
 
 TEST(Runner, WritesEveryOutputAndIsDeterministic) {
@@ -51,11 +64,7 @@ TEST(Runner, WritesEveryOutputAndIsDeterministic) {
 TEST(Runner, CountsTheSolvesTheNmpcDidNotSucceedIn) {
   const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
                                      {"duration=0.2", "nmpc.solver.qp_max_iterations=1", "video.enabled=false"});
-  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_runner_failures";
-  std::filesystem::remove_all(dir);
-  sim::RunOptions o;
-  o.out_dir = dir.string();
-  const auto r = sim::run_scenario(s, o);
+  const auto [r, dir] = run_in(s, "cablesim_test_runner_failures");
   EXPECT_EQ(r.status, sim::RunStatus::ok);
   EXPECT_EQ(r.nmpc_solves, 21);
   EXPECT_EQ(r.nmpc_failures, 21);
@@ -71,11 +80,7 @@ TEST(Runner, AWarmRestartThatFailsIsSolvedAgainFromZeroedMultipliers) {
   const auto s = scenario::load_file(
       std::string(CABLESIM_SOURCE_DIR) + "/scenarios/stress/load_inertia_error.yaml",
       {"duration=1.5", "nmpc.solver.restart_floor=0.1", "video.enabled=false"});
-  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_runner_warm_restart";
-  std::filesystem::remove_all(dir);
-  sim::RunOptions o;
-  o.out_dir = dir.string();
-  const auto r = sim::run_scenario(s, o);
+  const auto [r, dir] = run_in(s, "cablesim_test_runner_warm_restart");
   ASSERT_EQ(r.status, sim::RunStatus::ok);
   EXPECT_EQ(r.nmpc_failures, 0);
   // the largest qp_iterations of nmpc.csv (its sixth column)
@@ -100,11 +105,8 @@ TEST(Runner, TeamHoversUntilTheFirstPlanTakesEffect) {
       std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
       {"duration=0.3", "nmpc.delay=0.03", "cable.model=elastic", "cable.stiffness=20000",
        "video.enabled=false"});
-  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_runner_delay";
-  std::filesystem::remove_all(dir);
-  sim::RunOptions o;
-  o.out_dir = dir.string();
-  ASSERT_EQ(sim::run_scenario(s, o).status, sim::RunStatus::ok);
+  const auto [r, dir] = run_in(s, "cablesim_test_runner_delay");
+  ASSERT_EQ(r.status, sim::RunStatus::ok);
   const std::string summary = slurp(dir / "summary.json");
   EXPECT_NE(summary.find("\"slack_events\": 0,"), std::string::npos) << summary;
 }
