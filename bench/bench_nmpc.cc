@@ -203,7 +203,8 @@ int main(int argc, char** argv) {
   volatile double evict_sink = 0.0;
   if (evict_mb > 0)
     std::printf("caches evicted before every timed step: %d MB written and read (untimed)\n", evict_mb);
-  if (restart_floor > 0) std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
+  if (restart_floor > 0)
+    std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; one: steps with one Newton system, median "
               "and share; ratio: medians of step and one-Newton step over the first horizon's; "

@@ -396,10 +396,11 @@ void Nmpc::Impl::zero_primal() {
 // measurement, from the linearisation point (x_0 = 0 predicted). a short
 // predicted step (see SolverParams::restart_step) is followed by more steps
 // at the predicted state, up to solver.newton_steps Newton systems in all,
-// then replaced by the QP solved (from the start of solver.restart_floor). fused: the QP data are
-// built on the way by the first Newton system's backward pass (the QP
-// solver's writer), from node N to 0, each node in cache when the solver
-// reads it; a failed pass leaves the nodes below it to be linearised after.
+// then replaced by the QP solved (from the start of solver.restart_floor).
+// fused: the QP data are built on the way by the first Newton system's
+// backward pass (the QP solver's writer), from node N to 0, each node in
+// cache when the solver reads it; a failed pass leaves the nodes below it to
+// be linearised after.
 void Nmpc::Impl::prepare_step(bool fused) {
   data.x0.setZero();
   zero_primal();
@@ -444,7 +445,8 @@ qp::OcpQpStatus Nmpc::Impl::solve_restart(int& iterations, double& time_s) {
   time_s += solver.stats().solve_time_s;
   for (int k = 0; k <= N; ++k) {
     if (k < N) sol.pi[k].setZero();
-    for (VectorXd* v : {&sol.lam_lg[k], &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.lam_sl[k], &sol.lam_su[k]})
+    for (VectorXd* v :
+         {&sol.lam_lg[k], &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.lam_sl[k], &sol.lam_su[k]})
       v->setZero();
   }
   zero_primal();
