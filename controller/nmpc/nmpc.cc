@@ -105,9 +105,14 @@ struct Nmpc::Impl final : qp::OcpQpStageWriter {
   // rti: the QP of a restart at the current data (data.x0 set by the caller)
   // from the start of solver.restart_floor; a warm start that fails is
   // solved once more from zeroed multipliers and slacks (each then at the
-  // floor, as from a cold start). the iterations and time of a failed first
-  // try are added to the given counters
-  qp::OcpQpStatus solve_restart(int& iterations, double& time_s);
+  // floor, as from a cold start). the solver's stats are those of the last
+  // solve; a failed first try is counted in the result
+  struct RestartSolve {
+    qp::OcpQpStatus status;
+    int failed_iterations = 0;   // of a failed first try
+    double failed_time_s = 0.0;  // its wall time
+  };
+  RestartSolve solve_restart();
   void zero_primal();
   void release_state_rows(int k);
   double kkt_residual(int k);
@@ -428,21 +433,21 @@ void Nmpc::Impl::prepare_step(bool fused) {
     if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
   }
   rt_restarted = true;
-  double failed_time_s = 0.0;  // counted in the preparation's time already
-  rt_prepare_status = solve_restart(rt_newton, failed_time_s);
-  rt_newton += solver.stats().iterations;
+  const RestartSolve r = solve_restart();  // its time is part of the preparation's
+  rt_prepare_status = r.status;
+  rt_newton += r.failed_iterations + solver.stats().iterations;
   if (rt_prepare_status != qp::OcpQpStatus::success) return;
   // the step from the solution: zero at x0 = 0, the feedback law otherwise
   rt_prepare_status = solver.prepare(data, sol);
   stats.factor_time_s += solver.stats().factor_time_s;
 }
 
-qp::OcpQpStatus Nmpc::Impl::solve_restart(int& iterations, double& time_s) {
+Nmpc::Impl::RestartSolve Nmpc::Impl::solve_restart() {
   zero_primal();
-  const qp::OcpQpStatus s = solver.solve(data, sol);
-  if (s == qp::OcpQpStatus::success || !solver.options().warm_start) return s;
-  iterations += solver.stats().iterations;
-  time_s += solver.stats().solve_time_s;
+  RestartSolve r{solver.solve(data, sol)};
+  if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
+  r.failed_iterations = solver.stats().iterations;
+  r.failed_time_s = solver.stats().solve_time_s;
   for (int k = 0; k <= N; ++k) {
     if (k < N) sol.pi[k].setZero();
     for (VectorXd* v :
@@ -450,7 +455,8 @@ qp::OcpQpStatus Nmpc::Impl::solve_restart(int& iterations, double& time_s) {
       v->setZero();
   }
   zero_primal();
-  return solver.solve(data, sol);
+  r.status = solver.solve(data, sol);
+  return r;
 }
 
 // before constraints.state_first_node the state-only rows are left free
@@ -738,7 +744,10 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
         st.qp_iterations += m.solver.stats().iterations;
         st.qp_time_s += m.solver.stats().solve_time_s;
         m.data.x0 = m.dx0;
-        qs = m.solve_restart(st.qp_iterations, st.qp_time_s);
+        const Impl::RestartSolve r = m.solve_restart();
+        qs = r.status;
+        st.qp_iterations += r.failed_iterations;
+        st.qp_time_s += r.failed_time_s;
       }
     }
     if (!qp_done(qs)) return done(st);
