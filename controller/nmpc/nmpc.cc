@@ -104,9 +104,8 @@ struct Nmpc::Impl final : qp::OcpQpStageWriter {
   void prepare_step(bool fused);
   // rti: the QP of a restart at the current data (data.x0 set by the caller)
   // from the start of solver.restart_floor; a warm start that fails is
-  // solved once more from zeroed multipliers and slacks (each then at the
-  // floor, as from a cold start). the solver's stats are those of the last
-  // solve; a failed first try is counted in the result
+  // solved once more from a cold start. the solver's stats are those of the
+  // last solve; a failed first try is counted in the result
   struct RestartSolve {
     qp::OcpQpStatus status;
     int failed_iterations = 0;   // of a failed first try
@@ -448,14 +447,7 @@ Nmpc::Impl::RestartSolve Nmpc::Impl::solve_restart() {
   if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
   r.failed_iterations = solver.stats().iterations;
   r.failed_time_s = solver.stats().solve_time_s;
-  for (int k = 0; k <= N; ++k) {
-    if (k < N) sol.pi[k].setZero();
-    for (VectorXd* v :
-         {&sol.lam_lg[k], &sol.lam_ug[k], &sol.sl[k], &sol.su[k], &sol.lam_sl[k], &sol.lam_su[k]})
-      v->setZero();
-  }
-  zero_primal();
-  r.status = solver.solve(data, sol);
+  r.status = solver.solve_cold(data, sol);
   return r;
 }
 

@@ -118,7 +118,7 @@ struct SolverParams {
   // at 1). > 0: from the current multipliers and constraint slacks, each
   // raised to at least this value, with the primal at the linearisation
   // point (a warm start, re-centred); a restart that fails from it is solved
-  // once more from zeroed multipliers. units of the multipliers of the
+  // once more from a cold start. units of the multipliers of the
   // scaled constraint rows; replaces qp_warm_start in rti mode when > 0.
   // with 0.1 the shipped scenarios took 7 to 29 % fewer Newton systems, but
   // the results differ slightly (docs/scenario.md), so it is not the default.

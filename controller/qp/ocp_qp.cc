@@ -1329,13 +1329,21 @@ OcpQpStatus OcpQpSolver::begin(const OcpQpData& data, const OcpQpSolution& sol, 
 }
 
 OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
+  return solve_from(data, sol, options_.warm_start);
+}
+
+OcpQpStatus OcpQpSolver::solve_cold(const OcpQpData& data, OcpQpSolution& sol) {
+  return solve_from(data, sol, false);
+}
+
+OcpQpStatus OcpQpSolver::solve_from(const OcpQpData& data, OcpQpSolution& sol, bool warm) {
   const auto t_start = std::chrono::steady_clock::now();
   const OcpQpOptions& o = options_;
   Workspace& w = *ws_;
   auto finish = [&](OcpQpStatus s) { return stamp(stats_, &OcpQpStats::solve_time_s, t_start, s); };
 
   if (const OcpQpStatus s = begin(data, sol, true); s != OcpQpStatus::success) return finish(s);
-  if (o.warm_start)
+  if (warm)
     w.start(data.x0, sol, Workspace::Start::warm, o.warm_start_min);
   else
     w.start(data.x0, sol, Workspace::Start::cold, o.init_value);

@@ -226,6 +226,9 @@ class OcpQpSolver {
   // options().warm_start the contents of sol are the initial guess. never
   // throws, allocates nothing; the last iterate is written to sol whatever the status.
   OcpQpStatus solve(const OcpQpData& data, OcpQpSolution& sol);
+  // solve() from a cold start whatever options().warm_start says (e.g. once
+  // more after a warm start that failed); sol is only written.
+  OcpQpStatus solve_cold(const OcpQpData& data, OcpQpSolution& sol);
 
   // real-time mode: one primal-dual Newton step of the interior-point method
   // per call pair, split so that everything but the effect of x_0 is done
@@ -297,6 +300,8 @@ class OcpQpSolver {
   // common entry of solve() and prepare(): stats reset, sizes checked, the
   // data loaded (load = false: prepare() loads it stage by stage)
   OcpQpStatus begin(const OcpQpData& data, const OcpQpSolution& sol, bool load);
+  // solve() and solve_cold(): the interior-point iterations from a warm or a cold start
+  OcpQpStatus solve_from(const OcpQpData& data, OcpQpSolution& sol, bool warm);
 
   struct Workspace;
   OcpQpDims dims_;

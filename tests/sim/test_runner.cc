@@ -73,10 +73,10 @@ TEST(Runner, CountsTheSolvesTheNmpcDidNotSucceedIn) {
 
 // with solver.restart_floor the restarts start warm; in this flight (the
 // NMPC believes the wrong load inertia) the warm restart at 0.68 s does not
-// converge in qp_max_iterations, and the same QP solved once more from
-// zeroed multipliers does: no solve fails (a step of more than
-// qp_max_iterations Newton systems is the trace of that second try)
-TEST(Runner, AWarmRestartThatFailsIsSolvedAgainFromZeroedMultipliers) {
+// converge in qp_max_iterations, and the same QP solved once more from a
+// cold start does: no solve fails (a step of more than qp_max_iterations
+// Newton systems is the trace of that second try)
+TEST(Runner, AWarmRestartThatFailsIsSolvedAgainFromAColdStart) {
   const auto s = scenario::load_file(
       std::string(CABLESIM_SOURCE_DIR) + "/scenarios/stress/load_inertia_error.yaml",
       {"duration=1.5", "nmpc.solver.restart_floor=0.1", "video.enabled=false"});

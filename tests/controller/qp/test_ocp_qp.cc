@@ -732,6 +732,32 @@ TEST(OcpQp, WarmStartReducesIterations) {
   }
 }
 
+// solve_cold() starts cold whatever the options say: on a warm-start solver
+// whose solution holds the previous QP's iterate it takes the very steps of
+// a cold-start solver
+TEST(OcpQp, SolveColdIgnoresTheWarmStartOption) {
+  const auto d = OcpQpDims::uniform(20, 13, 6, 10, 3);
+  Known kn = make_known(d, 41, false, true, true);
+  OcpQpOptions o;
+  OcpQpSolver cold(d, o);
+  o.warm_start = true;
+  OcpQpSolver warm(d, o);
+  OcpQpSolution s_warm(d), s_cold(d);
+  ASSERT_EQ(warm.solve(kn.qp, s_warm), OcpQpStatus::success);
+  Rng rng(3);
+  kn.qp.x0 += rng.vec(d.nx[0], 1e-3);
+  ASSERT_EQ(cold.solve(kn.qp, s_cold), OcpQpStatus::success);
+  ASSERT_EQ(warm.solve_cold(kn.qp, s_warm), OcpQpStatus::success);
+  EXPECT_EQ(warm.stats().iterations, cold.stats().iterations);
+  for (int k = 0; k <= d.N; ++k) {
+    EXPECT_TRUE(s_warm.x[k] == s_cold.x[k]) << "x " << k;
+    EXPECT_TRUE(s_warm.lam_lg[k] == s_cold.lam_lg[k]) << "lam_lg " << k;
+  }
+  // and solve() of the same solver still starts warm (fewer iterations)
+  ASSERT_EQ(warm.solve(kn.qp, s_warm), OcpQpStatus::success);
+  EXPECT_LT(warm.stats().iterations, cold.stats().iterations);
+}
+
 TEST(OcpQp, NanDataDetected) {
   const auto d = OcpQpDims::uniform(5, 4, 2, 3, 1);
   for (int which = 0; which < 5; ++which) {
