@@ -34,6 +34,7 @@ int cmd_run(const std::vector<std::string>& args) {
   opt.out_dir = a.out.empty() ? "out/" + s.name : a.out;
   opt.progress = true;
   opt.stop = &g_stop;
+  opt.huge_pages = true;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const auto r = sim::run_scenario(s, opt);

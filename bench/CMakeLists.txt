@@ -13,4 +13,4 @@ target_compile_definitions(bench_render PRIVATE CABLESIM_SOURCE_DIR="${CABLESIM_
 
 # NMPC real-time iteration, 2..10 UAVs (plain executable: medians and p99)
 add_executable(bench_nmpc bench_nmpc.cc)
-target_link_libraries(bench_nmpc PRIVATE cablesim_nmpc)
+target_link_libraries(bench_nmpc PRIVATE cablesim_nmpc cablesim_platform)

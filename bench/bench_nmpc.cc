@@ -20,7 +20,7 @@
 // is why a ratio of two horizons' medians differs from the ratio of N).
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--evict MB]
-//              [--restart-floor F] [--csv FILE] [sizes ...]
+//              [--restart-floor F] [--small-pages] [--csv FILE] [sizes ...]
 //
 // several horizons (--nodes 20,40) fly side by side: one NMPC per horizon,
 // their steps interleaved in blocks of kBlock steps (each NMPC's memory stays
@@ -39,6 +39,11 @@
 // --restart-floor F sets solver.restart_floor (default 0: restarts from a
 // cold start).
 //
+// the NMPCs' memory is put in 2 MiB pages once they are built, as
+// `cablesim run` does (platform::use_huge_pages; the line "memory" gives the
+// result). --small-pages leaves it in the kernel's default pages: a sweep
+// over a long horizon then misses the TLB at many stages.
+//
 // --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
 // feedback_ms, iterations, restarted) for render/plots.py --bench.
 #include <algorithm>
@@ -54,6 +59,7 @@
 
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "platform/huge_pages.h"
 #include "tests/controller/nmpc/nmpc_test_utils.h"
 
 using namespace cablesim;
@@ -81,7 +87,8 @@ double evict(std::vector<double>& buf) {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] "
-               "[--mode rti|rti_qp|sqp] [--evict MB] [--restart-floor F] [--csv FILE] [sizes 2..10 ...]\n",
+               "[--mode rti|rti_qp|sqp] [--evict MB] [--restart-floor F] [--small-pages] [--csv FILE] "
+               "[sizes 2..10 ...]\n",
                msg);
   return 2;
 }
@@ -157,11 +164,13 @@ bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
 int main(int argc, char** argv) {
   int steps = 2000, rate = 100, evict_mb = 0;
   double restart_floor = 0.0;
+  bool huge_pages = true;
   std::vector<int> horizons = {20};
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
   std::vector<int> sizes;
-  std::string phases, marginal;  // the phase and the marginal-cost tables, printed after the main one
+  // the phase, marginal-cost and memory tables, printed after the main one
+  std::string phases, marginal, memory;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const bool has_value = a + 1 < argc;
@@ -184,6 +193,10 @@ int main(int argc, char** argv) {
         else if (m == "sqp") mode = SolverMode::sqp;
         else return usage("--mode: rti, rti_qp or sqp");
       }
+      continue;
+    }
+    if (arg == "--small-pages") {
+      huge_pages = false;
       continue;
     }
     int n = 0;
@@ -226,6 +239,13 @@ int main(int argc, char** argv) {
       Loop& l = *loops.back();
       l.nmpc.prepare(l.ref);
       l.nmpc.feedback(l.x);  // initialisation step, not timed
+    }
+    if (huge_pages) {
+      const platform::HugePageReport hp = platform::use_huge_pages();
+      char line[160];
+      std::snprintf(line, sizeof line, "%4d | %12s %8.1f %8.1f\n", n, to_string(hp.status),
+                    hp.huge_bytes / 1048576.0, hp.anonymous_bytes / 1048576.0);
+      memory += line;
     }
     for (int k0 = 0; k0 < steps; k0 += kBlock)
       for (size_t h = 0; h < loops.size(); ++h) {
@@ -331,6 +351,13 @@ int main(int argc, char** argv) {
     std::printf("%4s %4s | %8s | %8s %8s %8s | %5s\n%s", "uavs", "N", "per node", "marginal",
                 "paired", "intcpt", "ratio", marginal.c_str());
   }
+  if (huge_pages)
+    std::printf("\nmemory once the NMPCs of a size are built (platform::use_huge_pages; "
+                "--small-pages: not done): status, MB of the process's anonymous memory in 2 MiB "
+                "pages, and in all\n%4s | %12s %8s %8s\n%s",
+                "uavs", "huge pages", "in 2 MiB", "all", memory.c_str());
+  else
+    std::printf("\nmemory in the kernel's default pages (--small-pages)\n");
   if (csv) std::fclose(csv);
   return 0;
 }

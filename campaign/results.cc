@@ -134,7 +134,7 @@ std::string printable(std::string s) {
 
 // the text of a record without its machine-dependent metrics
 std::string comparable(RunRecord r) {
-  std::erase_if(r.metrics, [](const auto& kv) { return is_timing_metric(kv.first); });
+  std::erase_if(r.metrics, [](const auto& kv) { return is_machine_metric(kv.first); });
   return record_json(r);
 }
 
@@ -226,8 +226,9 @@ std::vector<RunRecord> read_records(const std::string& out_dir, const std::strin
   return out;
 }
 
-bool is_timing_metric(const std::string& name) {
-  return name == "wall_time" || name == "real_time_factor" || name.rfind("nmpc.time_ms.", 0) == 0;
+bool is_machine_metric(const std::string& name) {
+  return name == "wall_time" || name == "real_time_factor" || name.rfind("nmpc.time_ms.", 0) == 0 ||
+         name.rfind("memory.", 0) == 0;
 }
 
 Interval wilson95(int k, int n) {

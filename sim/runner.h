@@ -14,6 +14,10 @@ struct RunOptions {
   std::string out_dir;                          // created if missing
   bool progress = false;                        // progress bar on stderr
   const std::atomic<bool>* stop = nullptr;      // set asynchronously to interrupt
+  // once the run's memory is allocated, put the process's memory in 2 MiB
+  // pages (platform::use_huge_pages; summary.json "memory"). the results do
+  // not depend on it; a library caller leaves the process's memory alone
+  bool huge_pages = false;
 };
 
 // ok: ran to the end; crashed: the load or a UAV hit the floor or UAVs collided;

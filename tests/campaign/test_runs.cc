@@ -78,7 +78,7 @@ std::string deterministic_csv(const fs::path& dir) {
     }
     cells.push_back(cell);
     if (keep.empty()) {
-      for (const auto& c : cells) keep.push_back(!is_timing_metric(c));
+      for (const auto& c : cells) keep.push_back(!is_machine_metric(c));
     }
     for (size_t k = 0; k < cells.size(); ++k) {
       if (keep.at(k)) out += cells[k] + ",";
@@ -212,7 +212,7 @@ TEST(CampaignRuns, ARunReplaysAloneFromItsIndex) {
   std::map<std::string, double> replayed;
   flatten_numbers(read_json_file((d / "again" / "summary.json").string()), "", replayed);
   for (const auto& [k, v] : recs[0].metrics) {
-    if (is_timing_metric(k) || std::isnan(v)) continue;
+    if (is_machine_metric(k) || std::isnan(v)) continue;
     EXPECT_EQ(replayed.at(k), v) << k;
   }
   EXPECT_EQ(text(d / "again" / "scenario.yaml"), text(fs::path(run_dir((d / "out").string(), 3)) / "scenario.yaml"));

@@ -38,6 +38,8 @@ TEST(Runner, WritesEveryOutputAndIsDeterministic) {
   sim::RunOptions a, b;
   a.out_dir = (base / "a").string();
   b.out_dir = (base / "b").string();
+  // b's memory in huge pages (as cablesim run): the same results
+  b.huge_pages = true;
   const auto ra = sim::run_scenario(s, a);
   const auto rb = sim::run_scenario(s, b);
   EXPECT_EQ(ra.status, sim::RunStatus::ok);
@@ -50,7 +52,10 @@ TEST(Runner, WritesEveryOutputAndIsDeterministic) {
   EXPECT_EQ(slurp(base / "a" / "qpos.csv"), slurp(base / "b" / "qpos.csv"));
   // 0.5 s at 100 rows per second, plus the header and the row at t = 0
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 52);
-  EXPECT_NE(slurp(base / "a" / "summary.json").find("\"status\": \"ok\""), std::string::npos);
+  const std::string summary_a = slurp(base / "a" / "summary.json"), summary_b = slurp(base / "b" / "summary.json");
+  EXPECT_NE(summary_a.find("\"status\": \"ok\""), std::string::npos);
+  EXPECT_NE(summary_a.find("\"huge_pages\": \"off\""), std::string::npos);
+  EXPECT_EQ(summary_b.find("\"huge_pages\": \"off\""), std::string::npos);
   // one solve per control period, at t = 0 and at the end too, all of them successful
   EXPECT_EQ(ra.nmpc_solves, 51);
   EXPECT_EQ(ra.nmpc_failures, 0);

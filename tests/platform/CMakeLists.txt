@@ -1,0 +1,1 @@
+cablesim_test(test_huge_pages SOURCES test_huge_pages.cc LIBS cablesim_platform)
