@@ -34,7 +34,9 @@ TEST(HugePages, CollapseAResidentBufferKeepingItsContents) {
     return;
   }
   if (r.status == HugePageStatus::advised_only) GTEST_SKIP() << "kernel without MADV_COLLAPSE";
-  EXPECT_EQ(r.status, HugePageStatus::done) << to_string(r.status) << ", " << r.failed_ranges << " ranges failed";
+  // partial: a range elsewhere in the process without a free huge page
+  EXPECT_TRUE(r.status == HugePageStatus::done || r.status == HugePageStatus::partial)
+      << to_string(r.status) << ", " << r.failed_ranges << " ranges failed";
   // the buffer's aligned part: at least 15 of its 16 huge pages
   const std::size_t after = huge_bytes_in(buf.data(), bytes);
   EXPECT_GE(after, std::size_t{30} << 20) << "before: " << before;
