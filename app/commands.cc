@@ -7,7 +7,7 @@ namespace cablesim::app {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
-      {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video] [--plot]", cmd_run},
+      {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video] [--plot] [--small-pages]", cmd_run},
       {"check", "FILE [--set key.path=value ...]", cmd_check},
       {"render", "RUN_DIR [--width W] [--height H] [--fps F] [--camera follow|fixed|top|side] [--out FILE]", cmd_render},
       {"plot", "RUN_DIR... [--solve-time FILE.png] | --bench BENCH.csv OUT.png", cmd_plot},

@@ -220,9 +220,8 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
 
   // the loop's memory is all allocated: the NMPC's sweeps over the horizon
   // then miss the TLB less
-  const platform::HugePageReport pages = opt.huge_pages ? platform::use_huge_pages() : platform::HugePageReport{};
-
   RunResult res;
+  if (opt.huge_pages) res.pages = platform::use_huge_pages();
   const long steps = std::lround(s.duration / s.physics.timestep);
   const long log_every = std::max(1L, std::lround(1.0 / (s.log.rate * s.physics.timestep)));
   const bool bar = opt.progress && isatty(STDERR_FILENO);
@@ -327,8 +326,9 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   j.begin("warnings").num("total", res.warnings.total()).num("text", res.warnings.text);
   for (int w = 0; w < mjNWARNING; ++w) j.num(warning_name(w), res.warnings.by_type[w]);
   j.end();
-  j.begin("memory").str("huge_pages", opt.huge_pages ? platform::to_string(pages.status) : "off");
-  j.num("huge_page_mb", pages.huge_bytes / 1048576.0).num("anonymous_mb", pages.anonymous_bytes / 1048576.0).end();
+  j.begin("memory").str("huge_pages", opt.huge_pages ? platform::to_string(res.pages.status) : "off");
+  j.num("huge_page_mb", res.pages.huge_bytes / 1048576.0);
+  j.num("anonymous_mb", res.pages.anonymous_bytes / 1048576.0).end();
   metrics.write(j);
   if (s.disturbances.any() || s.nmpc.model.any()) {
     j.begin("disturbances");

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <string>
 
+#include "platform/huge_pages.h"
 #include "scenarios/scenario.h"
 #include "sim/physics.h"
 
@@ -33,6 +34,8 @@ struct RunResult {
   std::string reason;          // what ended the run early, if anything
   // NMPC solves, and those whose status was not success (by status: summary.json)
   long nmpc_solves = 0, nmpc_failures = 0;
+  // what RunOptions::huge_pages gave (a default report when it is off)
+  platform::HugePageReport pages;
 };
 
 // runs the scenario; throws std::runtime_error only if the output cannot be written

@@ -20,4 +20,9 @@ cablesim_cli_test(app_bad_set EXIT 3
 # a run that ends ok although its NMPC never succeeded says so
 cablesim_cli_test(app_run_reports_nmpc_failures EXIT 0
   COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --set duration=0.2 --set nmpc.solver.qp_max_iterations=1 --no-video --out ${CMAKE_CURRENT_BINARY_DIR}/nmpc_failures"
-  REGEX "paper_4uav: ok.*the NMPC did not succeed in 21 of 21 solves")
+  REGEX "paper_4uav: ok.*memory: [0-9]+ of [0-9]+ MB in 2 MiB pages \\((done|partial|advised_only|unsupported)\\).*the NMPC did not succeed in 21 of 21 solves")
+
+# --small-pages leaves the run's memory in the kernel's default pages
+cablesim_cli_test(app_run_small_pages EXIT 0
+  COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --set duration=0.05 --no-video --small-pages --out ${CMAKE_CURRENT_BINARY_DIR}/small_pages"
+  REGEX "paper_4uav: ok.*paper_4uav: memory in the kernel's default pages")
