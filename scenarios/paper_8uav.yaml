@@ -31,8 +31,8 @@ nmpc:
   # aggressive start) keeps its margins: tension min 5 -> 7 N (truth dipped to
   # 0 N at 0.9 s), thrust max 40 -> 39 N (truth peaked at 40.2 N), distance
   # 1 -> 1.03 m (truth dipped to 0.94 m at 0.55 s); s_z and sigma as in the
-  # paper. the state-only rows (s_z, distance) are enforced from node 2 on
-  # (NmpcParams default constraints.state_first_node = 2).
+  # paper. the state-only rows (s_z, distance) are enforced from 0.2 s (node 2) on
+  # (NmpcParams default constraints.state_free_time = 0.2 s).
   constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
                 min_distance: 1.03, cable_jerk_max: 50}
 # the safety limits the simulated truth is judged by: the paper's values

@@ -87,6 +87,11 @@ const NmpcParams& validated(const NmpcParams& p) {
   return p;
 }
 
+// the nodes k = 0..N with k dt < t (a node on t itself, to rounding, is not)
+int free_nodes(double t, double dt, int N) {
+  return static_cast<int>(std::min<double>(N + 1, std::ceil(t / dt - 1e-9)));
+}
+
 }  // namespace
 
 struct Nmpc::Impl final : qp::OcpQpStageWriter {
@@ -128,6 +133,7 @@ struct Nmpc::Impl final : qp::OcpQpStageWriter {
   NmpcParams p;
   int n, N;
   double dt;
+  int state_free_nodes;  // nodes 0.. below it leave the state-only rows free
   LoadCableModel model;
   Rk4 rk4;
   TangentLinearization lin;
@@ -183,6 +189,7 @@ Nmpc::Impl::Impl(const NmpcParams& params)
       n(params.model.num_cables()),
       N(params.nodes),
       dt(params.horizon / params.nodes),
+      state_free_nodes(free_nodes(params.constraints.state_free_time, dt, params.nodes)),
       model(params.model),
       rk4(model, params.solver.rk4_substeps),
       lin(n),
@@ -451,9 +458,9 @@ Nmpc::Impl::RestartSolve Nmpc::Impl::solve_restart() {
   return r;
 }
 
-// before constraints.state_first_node the state-only rows are left free
+// before constraints.state_free_time the state-only rows are left free
 void Nmpc::Impl::release_state_rows(int k) {
-  if (k >= p.constraints.state_first_node) return;
+  if (k >= state_free_nodes) return;
   const int b = con.state_rows_begin(k == N), m = con.state_rows();
   data.lg[k].segment(b, m).setConstant(-std::numeric_limits<double>::infinity());
   data.ug[k].segment(b, m).setConstant(std::numeric_limits<double>::infinity());
@@ -510,7 +517,7 @@ double Nmpc::Impl::path_violation() {
     const VectorXd& lo = term ? lower_t : lower_s;
     const VectorXd& hi = term ? upper_t : upper_s;
     const int b = con.state_rows_begin(term);
-    const int e = k < p.constraints.state_first_node ? b + con.state_rows() : b;
+    const int e = k < state_free_nodes ? b + con.state_rows() : b;
     for (int i = 0; i < g[k].size(); ++i) {
       if (i >= b && i < e) continue;
       v = std::max({v, lo[i] - g[k][i], g[k][i] - hi[i]});
@@ -613,6 +620,7 @@ const NmpcParams& Nmpc::params() const { return impl_->p; }
 int Nmpc::num_cables() const { return impl_->n; }
 int Nmpc::nodes() const { return impl_->N; }
 double Nmpc::dt() const { return impl_->dt; }
+int Nmpc::state_free_nodes() const { return impl_->state_free_nodes; }
 
 SolveStatus Nmpc::reset(const Eigen::Ref<const VectorXd>& x) {
   Impl& m = *impl_;

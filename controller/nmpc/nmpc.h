@@ -94,6 +94,9 @@ class Nmpc {
   int num_cables() const;
   int nodes() const;
   double dt() const;  // h / N (s)
+  // the nodes 0 .. state_free_nodes() - 1 leave the state-only rows free:
+  // those with k dt < constraints.state_free_time
+  int state_free_nodes() const;
 
   // initialise the iterate at the load held at rest at the pose of x
   // (returns nan_detected for a non-finite or degenerate x).

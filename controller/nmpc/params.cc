@@ -71,7 +71,7 @@ void ConstraintParams::validate() const {
           "must be > tension.min");
   require(finite(cable_jerk.max) && cable_jerk.max > 0, "constraints.cable_jerk.max",
           "must be > 0");
-  require(state_first_node >= 0, "constraints.state_first_node", "must be >= 0");
+  require(finite(state_free_time) && state_free_time >= 0, "constraints.state_free_time", "must be >= 0 (s)");
   thrust.slack.validate("thrust");
   distance.slack.validate("distance");
   cable_z.slack.validate("cable_z");

@@ -65,13 +65,16 @@ struct ConstraintParams {
   // every component of the cable angular jerk c_i in [-max, max] (rad/s^3)
   struct CableJerk { bool enabled = true; double max = 50.0; SlackPenalty slack; } cable_jerk;
 
-  // first node at which the state-only rows (cable_z, distance) are enforced.
-  // node 0 is the measurement (its rows cannot change the QP's solution); at
-  // node 1 a measured violation can be removed only by the jerk of a single
-  // interval, a dead-beat correction whose gain (~ 6 / (l dt^3)) destabilises
-  // the loop through the inner loops' attitude lag once such a constraint is
-  // active at rest. from node 2 on the correction is spread over >= 2 dt.
-  int state_first_node = 2;
+  // time from which the state-only rows (cable_z, distance) are enforced (s):
+  // they are left free on the nodes k with k dt < state_free_time. node 0 is
+  // the measurement (its rows cannot change the QP's solution); a measured
+  // violation removed within a time T by the cable jerk alone is a dead-beat
+  // correction of gain ~ 6 / (l T^3), which destabilises the loop through the
+  // inner loops' attitude lag once such a constraint is active at rest; 0.2 s
+  // spreads it enough. a time, not a count of nodes: a finer grid over the
+  // same horizon then plans the same problem (2 nodes at dt = 0.1 s, 4 at
+  // 0.05 s)
+  double state_free_time = 0.2;
 
   void validate() const;
 };

@@ -498,11 +498,11 @@ TEST(NmpcParams, ValidationNamesTheField) {
 
 // a measured UAV-cable distance below its bound (UAV 0 moved 0.5 m towards
 // cable 1: 0.91 m from its line) is not forced back within the first interval
-// when the state-only rows start at node 2 (state_first_node).
-TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
-  const auto solve = [](int first_node, double* distance_at_1) {
+// when the state-only rows start at 0.2 s, node 2 (state_free_time).
+TEST(NmpcConstraints, StateRowsStartAtStateFreeTime) {
+  const auto solve = [](double free_time, double* distance_at_1) {
     NmpcParams p = small_problem();
-    p.constraints.state_first_node = first_node;
+    p.constraints.state_free_time = free_time;
     Nmpc nmpc(p);
     Reference ref(p);
     ref.set_constant(Vec3::Zero(), Vec4(1, 0, 0, 0), 9.81);
@@ -518,13 +518,13 @@ TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
     *distance_at_1 = (rd.cross(s1) - 4.0 * s0.cross(s1)).norm();
   };
   double d1_strict = 0, d1_spread = 0;
-  solve(1, &d1_strict);
-  solve(2, &d1_spread);
+  solve(0.1, &d1_strict);
+  solve(0.2, &d1_spread);
   // enforced at node 1: the first interval pushes the distance further up
   EXPECT_GT(d1_strict, d1_spread + 1e-4);
   // the measurement itself is never counted as a violation of the plan
   NmpcParams p = small_problem();
-  p.constraints.state_first_node = p.nodes + 1;
+  p.constraints.state_free_time = p.horizon + 1.0;
   Nmpc free_rows(p);
   Reference ref(p);
   ref.set_constant(Vec3::Zero(), Vec4(1, 0, 0, 0), 9.81);
@@ -534,6 +534,25 @@ TEST(NmpcConstraints, StateRowsStartAtStateFirstNode) {
   const SolveStats st = free_rows.feedback(x);
   EXPECT_EQ(st.status, SolveStatus::success);
   EXPECT_LT(st.max_violation, 1e-3);
+}
+
+// the state-only rows are free for the same time whatever the grid: 2 nodes
+// at dt = 0.1 s, 4 at 0.05 s, none at 0, all of them beyond the horizon
+TEST(NmpcConstraints, StateFreeTimeIsATimeNotACountOfNodes) {
+  NmpcParams p = small_problem();  // h = 1 s
+  const auto free_nodes = [&](int nodes, double t) {
+    p.nodes = nodes;
+    p.constraints.state_free_time = t;
+    return Nmpc(p).state_free_nodes();
+  };
+  EXPECT_EQ(free_nodes(10, 0.2), 2);
+  EXPECT_EQ(free_nodes(20, 0.2), 4);
+  EXPECT_EQ(free_nodes(40, 0.2), 8);
+  EXPECT_EQ(free_nodes(10, 0.25), 3);
+  EXPECT_EQ(free_nodes(10, 0.0), 0);
+  EXPECT_EQ(free_nodes(10, 5.0), 11);
+  p.constraints.state_free_time = -0.1;
+  EXPECT_THROW(Nmpc{p}, std::invalid_argument);
 }
 
 // the QP blocks are written entry by entry and never cleared: they must stay
