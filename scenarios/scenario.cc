@@ -355,8 +355,9 @@ void read_model_overrides(MapReader& r, Scenario& s) {
   r.finish();
 }
 
-// the constraint keys shared by nmpc.constraints and limits
-void read_constraints(MapReader& c, nmpc::ConstraintParams& k, bool with_jerk) {
+// the constraint keys shared by nmpc.constraints and limits (planning: also
+// those only the NMPC plans with, cable_jerk_max and state_free_time)
+void read_constraints(MapReader& c, nmpc::ConstraintParams& k, bool planning) {
   k.tension.enabled = constraint_on(c, "tension");
   read_bounds(c, "tension", k.tension.min, k.tension.max, 1e5);
   k.thrust.enabled = constraint_on(c, "thrust");
@@ -367,9 +368,10 @@ void read_constraints(MapReader& c, nmpc::ConstraintParams& k, bool with_jerk) {
   k.sigma.sigma_max = c.number("sigma_max", k.sigma.sigma_max, -1e5, 1e5);
   k.distance.enabled = constraint_on(c, "min_distance");
   k.distance.min_distance = c.number("min_distance", k.distance.min_distance, 0, 100);
-  if (with_jerk) {
+  if (planning) {
     k.cable_jerk.enabled = constraint_on(c, "cable_jerk_max");
     k.cable_jerk.max = c.number("cable_jerk_max", k.cable_jerk.max, 0, 1e6);
+    k.state_free_time = c.number("state_free_time", k.state_free_time, 0, 100);
   }
 }
 
@@ -1047,7 +1049,7 @@ void emit_disturbances(YAML::Emitter& e, const Disturbances& d) {
 }
 
 // the constraint keys of nmpc.constraints and limits, inside an open map
-void emit_constraints(YAML::Emitter& e, const nmpc::ConstraintParams& k, bool with_jerk) {
+void emit_constraints(YAML::Emitter& e, const nmpc::ConstraintParams& k, bool planning) {
   auto bounds = [&](const char* key, bool on, double lo, double hi) {
     e << YAML::Key << key << YAML::Value;
     if (!on) {
@@ -1066,7 +1068,10 @@ void emit_constraints(YAML::Emitter& e, const nmpc::ConstraintParams& k, bool wi
   value("s_z_max", k.cable_z.enabled, k.cable_z.s_z_max);
   value("sigma_max", k.sigma.enabled, k.sigma.sigma_max);
   value("min_distance", k.distance.enabled, k.distance.min_distance);
-  if (with_jerk) value("cable_jerk_max", k.cable_jerk.enabled, k.cable_jerk.max);
+  if (planning) {
+    value("cable_jerk_max", k.cable_jerk.enabled, k.cable_jerk.max);
+    e << YAML::Key << "state_free_time" << YAML::Value << k.state_free_time;
+  }
 }
 
 }  // namespace

@@ -171,6 +171,18 @@ TEST(ScenarioErrors, BadOverride) {
   EXPECT_EQ(error_of(kBase, {"load.colour=2"}).key, "load.colour");
 }
 
+// the time the state-only rows are left free: read, kept by the resolved
+// scenario, range-checked; a key of the NMPC's constraints, not of the limits
+TEST(Scenario, NmpcStateFreeTime) {
+  EXPECT_DOUBLE_EQ(load_string(kBase, "s.yaml").nmpc.params.constraints.state_free_time, 0.2);
+  const Scenario s = load_string(with("nmpc:\n  constraints: {state_free_time: 0.35}\n"), "s.yaml");
+  EXPECT_DOUBLE_EQ(s.nmpc.params.constraints.state_free_time, 0.35);
+  EXPECT_EQ(to_yaml(load_string(to_yaml(s), "resolved.yaml")), to_yaml(s));
+  EXPECT_EQ(error_of(with("nmpc: {constraints: {state_free_time: -0.1}}\n")).key,
+            "nmpc.constraints.state_free_time");
+  EXPECT_EQ(error_of(with("limits: {state_free_time: 0.2}\n")).key, "limits.state_free_time");
+}
+
 TEST(Scenario, NmpcSolverModesAndRealTimeSettings) {
   const Scenario s = load_string(with("nmpc:\n  solver: {mode: rti_qp, barrier_min: 1e-6, restart_step: 0.5, "
                                       "newton_steps: 2, restart_floor: 0.5}\n"),
