@@ -40,7 +40,7 @@
 // cold start).
 //
 // the NMPCs' memory is put in 2 MiB pages once they are built, as
-// `cablesim run` does (platform::use_huge_pages; the line "memory" gives the
+// `cablesim run` does (platform::use_huge_pages; the last table gives the
 // result). --small-pages leaves it in the kernel's default pages: a sweep
 // over a long horizon then misses the TLB at many stages.
 //
