@@ -102,6 +102,10 @@ struct Nmpc::Impl final : qp::OcpQpStageWriter {
   void hold_trajectory(const VectorXd& x, std::vector<VectorXd>& X, std::vector<VectorXd>& U);
   double node_blocks(int k, const VectorXd& x, const VectorXd& u, const VectorXd& x1,
                      const VectorXd& xref, const VectorXd& uref);
+  double node_blocks_at_iterate(int k);
+  void swap_hot(int k);
+  void release_hot();
+  void write_data();
   void declare_structure();
   void linearize_node(int k);
   void linearize();
@@ -181,6 +185,18 @@ struct Nmpc::Impl final : qp::OcpQpStageWriter {
   // KKT residual and cost at the linearisation point (by linearize())
   double kkt_prepared = 0.0, cost_prepared = 0.0;
   int lin_first = 0;  // prepare_step(true): the lowest node linearised so far
+  // prepare_step(true) writes the matrices of nodes 0..N-1 into one set of
+  // blocks that stays in cache: swapped into the data's stage k while the QP
+  // solver loads and factorises it (see qp::OcpQpStageWriter), then swapped
+  // out, so the data's matrices of those nodes are out of date (data_stale)
+  // until write_data(). used when the nodes share one declared structure and
+  // the solver does not read the matrices after loading them
+  struct Blocks {
+    MatrixXd A, B, Q, R, S, C, D;
+  } hot;
+  bool hot_ok = false;
+  int hot_at = -1;  // the stage holding the hot blocks, -1: none
+  bool data_stale = false;
   SolveStats stats;
 };
 
@@ -365,15 +381,55 @@ void Nmpc::Impl::declare_structure() {
       data.B[k].setZero();
     }
   }
+  // one set of blocks serves nodes 0..N-1 if they share the pattern (each
+  // node then overwrites every entry the one before wrote)
+  const auto same = [](const MatrixXd& a, const MatrixXd& b) {
+    return ((a.array() != 0.0) == (b.array() != 0.0)).all();
+  };
+  hot_ok = !solver.matrices_read_after_load();
+  for (int k = 1; k < N && hot_ok; ++k)
+    hot_ok = same(pattern.A[k], pattern.A[0]) && same(pattern.B[k], pattern.B[0]) &&
+             same(pattern.Q[k], pattern.Q[0]) && same(pattern.R[k], pattern.R[0]) &&
+             same(pattern.S[k], pattern.S[0]) && same(pattern.C[k], pattern.C[0]) &&
+             same(pattern.D[k], pattern.D[0]);
+  if (hot_ok) hot = Blocks{data.A[0], data.B[0], data.Q[0], data.R[0], data.S[0], data.C[0], data.D[0]};
+}
+
+// the hot blocks in place of the data's matrices of node k (and back)
+void Nmpc::Impl::swap_hot(int k) {
+  data.A[k].swap(hot.A);
+  data.B[k].swap(hot.B);
+  data.Q[k].swap(hot.Q);
+  data.R[k].swap(hot.R);
+  data.S[k].swap(hot.S);
+  data.C[k].swap(hot.C);
+  data.D[k].swap(hot.D);
+}
+
+void Nmpc::Impl::release_hot() {
+  if (hot_at >= 0) swap_hot(hot_at);
+  hot_at = -1;
+}
+
+// the data's matrices of nodes 0..N-1 rebuilt at the linearisation point
+// (the iterate), if the fused pass left them out of date
+void Nmpc::Impl::write_data() {
+  if (!data_stale) return;
+  for (int k = 0; k < N; ++k) node_blocks_at_iterate(k);
+  data_stale = false;
 }
 
 // the QP data of node k at the iterate, its cost and KKT residual added to
 // cost_prepared and kkt_prepared (the residual is taken while the node's
 // blocks are still in cache)
+double Nmpc::Impl::node_blocks_at_iterate(int k) {
+  const int kp = std::min(k + 1, N), ku = std::min(k, N - 1);
+  return node_blocks(k, xs[k], us[ku], xs[kp], xr[k], ur[ku]);
+}
+
 void Nmpc::Impl::linearize_node(int k) {
   const bool term = k == N;
-  const int kp = std::min(k + 1, N), ku = std::min(k, N - 1);
-  cost_prepared += node_blocks(k, xs[k], us[ku], xs[kp], xr[k], ur[ku]);
+  cost_prepared += node_blocks_at_iterate(k);
   data.lg[k] = (term ? lower_t : lower_s) - g[k];
   data.ug[k] = (term ? upper_t : upper_s) - g[k];
   release_state_rows(k);
@@ -384,14 +440,21 @@ void Nmpc::Impl::linearize_node(int k) {
 void Nmpc::Impl::linearize() {
   cost_prepared = kkt_prepared = 0.0;
   for (int k = 0; k <= N; ++k) linearize_node(k);
+  data_stale = false;
   linearized = true;
   rt_prepared = false;
 }
 
 // prepare_step(true): node k linearised right before the QP solver's backward
-// pass reads it (timed as linearisation)
+// pass reads it (timed as linearisation), its matrices into the hot blocks
 void Nmpc::Impl::write_stage(int k) {
   const auto t0 = Clock::now();
+  release_hot();
+  if (hot_ok && k < N) {
+    swap_hot(k);
+    hot_at = k;
+    data_stale = true;
+  }
   linearize_node(k);
   lin_first = k;
   stats.linearize_time_s += seconds_since(t0);
@@ -413,6 +476,7 @@ void Nmpc::Impl::zero_primal() {
 // cache when the solver reads it; a failed pass leaves the nodes below it to
 // be linearised after.
 void Nmpc::Impl::prepare_step(bool fused) {
+  if (!fused) write_data();
   data.x0.setZero();
   zero_primal();
   if (fused) {
@@ -428,6 +492,7 @@ void Nmpc::Impl::prepare_step(bool fused) {
     stats.factor_time_s += solver.stats().factor_time_s - (stats.linearize_time_s - lin0);
     if (fused) {
       for (int k = lin_first - 1; k >= 0; --k) write_stage(k);
+      release_hot();
       linearized = true;
       fused = false;
     }
@@ -437,6 +502,7 @@ void Nmpc::Impl::prepare_step(bool fused) {
     if (rt_newton >= p.solver.newton_steps) break;
     // take the predicted step and prepare again from there
     if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
+    write_data();
   }
   rt_restarted = true;
   const RestartSolve r = solve_restart();  // its time is part of the preparation's
@@ -449,6 +515,7 @@ void Nmpc::Impl::prepare_step(bool fused) {
 }
 
 Nmpc::Impl::RestartSolve Nmpc::Impl::solve_restart() {
+  write_data();
   zero_primal();
   RestartSolve r{solver.solve(data, sol)};
   if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
@@ -764,6 +831,7 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
       m.zero_primal();
       m.sol.x[0] = m.dx0;
     }
+    m.write_data();
     if (!qp_done(m.solver.solve(m.data, m.sol))) return done(st);
     if (!sqp) break;
     // re-linearise at the new iterate for the next iteration and the check
@@ -782,7 +850,17 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
   return done(st);
 }
 
-long Nmpc::structure_violations() const { return impl_->solver.outside_structure(impl_->data); }
+long Nmpc::structure_violations() {
+  Impl& m = *impl_;
+  long n = m.solver.outside_structure(m.data);
+  // the hot blocks, as node 0's
+  if (m.hot_ok && n >= 0) {
+    m.swap_hot(0);
+    n += m.solver.outside_structure(m.data);
+    m.swap_hot(0);
+  }
+  return n;
+}
 
 void Nmpc::shift() { shift(impl_->dt); }
 

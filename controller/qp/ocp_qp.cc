@@ -805,6 +805,16 @@ bool sizes_ok(const OcpQpDims& d, const OcpQpData& D, const OcpQpSolution& s) {
 
 // ---------------------------------------------------------------- interior point
 
+namespace {
+// row-wise accumulation of CD z and CD^T v pays off when the rows (nnz
+// entries each) are sparse
+bool rows_sparse(const Stage& s, const std::vector<int>& nnz) {
+  long dense_cost = 0;
+  for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(nnz[i]) * nnz[i];
+  return 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
+}
+}  // namespace
+
 OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQpData& data, int k) {
   const int n_stages = N();
   Stage& s = st[k];
@@ -886,10 +896,8 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
     for (int i = 0; i < s.ng; ++i)
       if (no_side(i)) s.nnz[i] = 0;
   }
-  long dense_cost = 0;
-  for (int i = 0; i < s.ng; ++i) dense_cost += static_cast<long>(s.nnz[i]) * s.nnz[i];
-  // row-wise accumulation pays off when the rows are sparse
-  s.sparse_rows = 4 * dense_cost < static_cast<long>(s.ng) * s.nz * s.nz;
+  // a declared structure sets it once, by its pattern
+  if (!fixed) s.sparse_rows = rows_sparse(s, s.nnz);
   if (k < n_stages) {
     if (!fixed) detect_groups(s, row_runs, row_nrun);
     pack_blocks(s);
@@ -1511,6 +1519,7 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
     nonzero_entries(pattern.Q[k], true, s.hq);
     const size_t nh = s.hr.size() + s.hs.size() + s.hq.size();
     s.hess_sparse = 8 * nh < static_cast<size_t>(s.nz) * s.nz;
+    s.sparse_rows = rows_sparse(s, s.pnnz);
     s.hv.assign(nh, 0.0);
     // row groups of [B A]
     if (k < N) {
@@ -1572,6 +1581,14 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
       else
         gx.segment(c0 - s.nu, wd).noalias() += data.A[k].block(r0, c0 - s.nu, len, wd).transpose() * v;
     });
+}
+
+bool OcpQpSolver::matrices_read_after_load() const {
+  const Workspace& w = *ws_;
+  if (!w.fixed) return true;
+  for (const Stage& s : w.st)
+    if (!s.hess_sparse || !s.sparse_rows) return true;
+  return false;
 }
 
 long OcpQpSolver::outside_structure(const OcpQpData& data) const {

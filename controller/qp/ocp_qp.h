@@ -140,6 +140,13 @@ struct OcpQpSolution {
 // linearisation) and hands each stage to prepare() while it is still in the
 // cache: write_stage(k) writes every block and vector of stage k of the data
 // given to prepare(). allocation-free and non-throwing, as prepare() is.
+// in the pass, the matrices (A, B, Q, R, S, C, D) of stage k are read only
+// until write_stage(k - 1) is called (or prepare() returns, at k = 0); later
+// only by the next load of the data (solve(), solve_cold(), prepare()) and,
+// if OcpQpSolver::matrices_read_after_load(), by feedback(). so a writer
+// may write stage k's matrices into one set of blocks that stays in cache,
+// swapped into the data's stage k until write_stage(k - 1), provided the
+// data hold the right matrices again before they are next read.
 class OcpQpStageWriter {
  public:
   virtual void write_stage(int k) = 0;
@@ -291,6 +298,11 @@ class OcpQpSolver {
   void stage_gradient(const OcpQpData& data, int k, const Eigen::VectorXd& dlam,
                       const Eigen::VectorXd* pi_prev, const Eigen::VectorXd* pi,
                       Eigen::VectorXd& gu, Eigen::VectorXd& gx) const;
+  // whether feedback() (and the update of a prepared step) reads the
+  // matrices of the data loaded by the last prepare(): false with a declared
+  // structure whose stages all use their hessian and [D C] rows in packed
+  // form (see OcpQpStageWriter)
+  bool matrices_read_after_load() const;
   // number of entries of data that are nonzero outside the declared
   // structure, -1 if none is declared: a check for tests, it reads every block.
   // throws std::invalid_argument on wrong sizes.

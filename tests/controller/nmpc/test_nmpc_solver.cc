@@ -590,8 +590,11 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
 }
 
 // rti: prepare() builds the QP data inside the backward pass of its Newton
-// system (node by node, from N to 0); a feedback() without prepare() builds
-// them first, then prepares. both take the same steps
+// system (node by node, from N to 0; nodes 0..N-1 in one set of blocks
+// swapped into the data, which are rebuilt when a later solve needs them); a
+// feedback() without prepare() builds them first, then prepares. both take
+// the same steps, also after a kick to the load that needs preparations with
+// more Newton systems and restarts
 TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
   NmpcParams p = test::ring_params(4);
   Nmpc fused(p), apart(p);
@@ -602,9 +605,13 @@ TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
   VectorXd x = test::rest_state(4), xn(x.size());
   const LoadCableModel model(p.model);
   Rk4 plant(model, 4);
+  int restarts = 0, more_newton = 0;
   for (int step = 0; step < 30; ++step) {
+    if (step == 12) x.segment<3>(kV) += Vec3(1.5, -1.0, 0.5);  // a kick
     if (step > 0) fused.prepare(ref);  // apart: its feedback linearises
     const SolveStats a = fused.feedback(x), b = apart.feedback(x);
+    restarts += a.restarted;
+    more_newton += step > 0 && !a.restarted && a.qp_iterations > 1;
     ASSERT_EQ(a.status, SolveStatus::success) << "step " << step;
     EXPECT_EQ(a.qp_iterations, b.qp_iterations) << "step " << step;
     EXPECT_EQ(a.kkt_residual, b.kkt_residual) << "step " << step;
@@ -618,6 +625,8 @@ TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
     fused.shift(fused.dt() / 2);
     apart.shift(apart.dt() / 2);
   }
+  EXPECT_GT(restarts, 0);
+  EXPECT_GT(more_newton, 0);
 }
 
 // rti: the QPs that replace a short step start from the multipliers of the
