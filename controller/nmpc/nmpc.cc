@@ -419,14 +419,15 @@ void Nmpc::Impl::write_data() {
   data_stale = false;
 }
 
-// the QP data of node k at the iterate, its cost and KKT residual added to
-// cost_prepared and kkt_prepared (the residual is taken while the node's
-// blocks are still in cache)
+// node_blocks of node k at the iterate
 double Nmpc::Impl::node_blocks_at_iterate(int k) {
   const int kp = std::min(k + 1, N), ku = std::min(k, N - 1);
   return node_blocks(k, xs[k], us[ku], xs[kp], xr[k], ur[ku]);
 }
 
+// the QP data of node k at the iterate, its cost and KKT residual added to
+// cost_prepared and kkt_prepared (the residual is taken while the node's
+// blocks are still in cache)
 void Nmpc::Impl::linearize_node(int k) {
   const bool term = k == N;
   cost_prepared += node_blocks_at_iterate(k);

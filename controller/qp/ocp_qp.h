@@ -140,13 +140,14 @@ struct OcpQpSolution {
 // linearisation) and hands each stage to prepare() while it is still in the
 // cache: write_stage(k) writes every block and vector of stage k of the data
 // given to prepare(). allocation-free and non-throwing, as prepare() is.
-// in the pass, the matrices (A, B, Q, R, S, C, D) of stage k are read only
-// until write_stage(k - 1) is called (or prepare() returns, at k = 0); later
-// only by the next load of the data (solve(), solve_cold(), prepare()) and,
-// if OcpQpSolver::matrices_read_after_load(), by feedback(). so a writer
-// may write stage k's matrices into one set of blocks that stays in cache,
-// swapped into the data's stage k until write_stage(k - 1), provided the
-// data hold the right matrices again before they are next read.
+// the matrices (A, B, Q, R, S, C, D) of stage k are read in the backward
+// pass until write_stage(k - 1) is called (or the pass ends, at k = 0);
+// after it only by the next load of the data (solve(), solve_cold(),
+// prepare()), unless OcpQpSolver::matrices_read_after_load(): then also by
+// the rest of prepare() and by feedback(). so a writer may write stage k's
+// matrices into one set of blocks that stays in cache, swapped into the
+// data's stage k until write_stage(k - 1), if the data hold the right
+// matrices again before they are next read.
 class OcpQpStageWriter {
  public:
   virtual void write_stage(int k) = 0;
@@ -250,7 +251,8 @@ class OcpQpSolver {
   //     at x_0 = data.x0, the backward sweep.
   //   feedback(x0, sol): the forward sweep from x_0 = x0 (vector operations
   //     only; it reads the data passed to prepare(), which must not have
-  //     changed), the step to the boundary (fraction tau), sol updated.
+  //     changed, their matrices only if matrices_read_after_load()), the
+  //     step to the boundary (fraction tau), sol updated.
   // stats(): residuals of the start point; step_length is the fraction of the
   // Newton step that keeps every interior-point variable interior (fraction
   // tau of the way to the boundary at most): after prepare() predicted for
@@ -298,10 +300,11 @@ class OcpQpSolver {
   void stage_gradient(const OcpQpData& data, int k, const Eigen::VectorXd& dlam,
                       const Eigen::VectorXd* pi_prev, const Eigen::VectorXd* pi,
                       Eigen::VectorXd& gu, Eigen::VectorXd& gx) const;
-  // whether feedback() (and the update of a prepared step) reads the
-  // matrices of the data loaded by the last prepare(): false with a declared
-  // structure whose stages all use their hessian and [D C] rows in packed
-  // form (see OcpQpStageWriter)
+  // whether the sweeps of prepare() and feedback() read the data's matrices
+  // (or only the solver's packed copies, made when a stage is loaded): false
+  // once a declared structure leaves every stage's hessian and [D C] rows
+  // sparse enough to be packed; fixed until the structure changes (see
+  // OcpQpStageWriter)
   bool matrices_read_after_load() const;
   // number of entries of data that are nonzero outside the declared
   // structure, -1 if none is declared: a check for tests, it reads every block.

@@ -1082,6 +1082,68 @@ TEST(OcpQpRealTime, WriterBuildsTheDataStageByStage) {
   }
 }
 
+// a writer that writes the stages as CopyWriter does and sets the matrices
+// of a stage back to NaN once the next stage is asked for (and at done()):
+// what OcpQpStageWriter allows when the solver does not read the matrices
+// after loading them
+struct PoisonWriter final : OcpQpStageWriter {
+  PoisonWriter(const OcpQpData& s, OcpQpData& d) : copy(s, d) {}
+  void done() {
+    if (at < 0) return;
+    const size_t i = static_cast<size_t>(at);
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    if (i < copy.dst.A.size()) {
+      copy.dst.A[i].setConstant(nan);
+      copy.dst.B[i].setConstant(nan);
+    }
+    for (auto blocks : {&OcpQpData::Q, &OcpQpData::S, &OcpQpData::R, &OcpQpData::C, &OcpQpData::D})
+      (copy.dst.*blocks)[i].setConstant(nan);
+    at = -1;
+  }
+  void write_stage(int k) override {
+    done();
+    copy.write_stage(k);
+    at = k;
+  }
+  CopyWriter copy;
+  int at = -1;
+};
+
+// with a declared structure whose stages are packed, prepare() and
+// feedback() read the data's matrices of a stage only until the next stage
+// is written: a writer that sets them to NaN then takes the same step.
+// without a declared structure they are read later too
+TEST(OcpQpRealTime, PackedStagesReadTheMatricesOnlyWhileLoading) {
+  const Size z{6, 31, 12, 10, 3};
+  const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+  Known kn = make_known(d, 870, false, true, true, true, true);
+  OcpQpSolver solver(d);
+  EXPECT_TRUE(solver.matrices_read_after_load());
+  solver.set_structure(kn.qp);
+  ASSERT_FALSE(solver.matrices_read_after_load());
+  OcpQpSolution start(d);
+  solve_neighbour(kn, 871, solver, start);
+  OcpQpSolution s = start, w = start;
+  ASSERT_EQ(solver.prepare(kn.qp, s), OcpQpStatus::success);
+  const double predicted = solver.stats().step_length;
+  const VectorXd x0 = kn.qp.x0 + Rng(872).vec(d.nx[0], 0.05);
+  ASSERT_EQ(solver.feedback(x0, s), OcpQpStatus::success);
+  OcpQpData built(d);
+  PoisonWriter writer(kn.qp, built);
+  ASSERT_EQ(solver.prepare(built, w, &writer), OcpQpStatus::success);
+  writer.done();
+  EXPECT_TRUE(std::isnan(built.A[1](0, 0)) && std::isnan(built.C[3](0, 0)));
+  EXPECT_EQ(solver.stats().step_length, predicted);
+  ASSERT_EQ(solver.feedback(x0, w), OcpQpStatus::success);
+  for (int k = 0; k <= d.N; ++k) {
+    EXPECT_TRUE(s.x[k] == w.x[k] && s.u[k] == w.u[k] && s.lam_lg[k] == w.lam_lg[k] &&
+                s.lam_ug[k] == w.lam_ug[k] && s.tl[k] == w.tl[k] && s.su[k] == w.su[k])
+        << "stage " << k;
+  }
+  solver.clear_structure();
+  EXPECT_TRUE(solver.matrices_read_after_load());
+}
+
 TEST(OcpQpRealTime, FeedbackNeedsAPreparedStep) {
   const auto d = OcpQpDims::uniform(4, 3, 2, 2, 1);
   const Known kn = make_known(d, 9, false, true, true);
