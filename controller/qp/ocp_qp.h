@@ -142,8 +142,8 @@ struct OcpQpSolution {
 // given to prepare(). allocation-free and non-throwing, as prepare() is.
 // the matrices (A, B, Q, R, S, C, D) of stage k are read in the backward
 // pass until write_stage(k - 1) is called (or the pass ends, at k = 0);
-// after it only by the next load of the data (solve(), solve_cold(),
-// prepare()), unless OcpQpSolver::matrices_read_after_load(): then also by
+// after it not until the next solve(), solve_cold() or prepare(), which read
+// them again, unless OcpQpSolver::matrices_read_after_load(): then also by
 // the rest of prepare() and by feedback(). so a writer may write stage k's
 // matrices into one set of blocks that stays in cache, swapped into the
 // data's stage k until write_stage(k - 1), if the data hold the right
