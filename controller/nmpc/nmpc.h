@@ -129,10 +129,11 @@ class Nmpc {
   const SolveStats& stats() const;
   // nonzero entries of the current QP data outside the structure declared to
   // the QP solver at construction (0 unless a block writes an entry the
-  // structure probe did not see; -1 if no structure was declared), with the
-  // blocks the real-time preparation writes nodes 0..N-1 into counted as
-  // node 0's: a check for tests, it reads every block (and swaps those in
-  // and out, so it is not const).
+  // structure probe did not see; -1 if no structure was declared), counted
+  // over the data and once more over the data with the blocks the real-time
+  // preparation writes nodes 0..N-1 into in place of node 0's (so an entry
+  // of another node counts twice): a check for tests, it reads every block
+  // (and swaps those in and out, so it is not const).
   long structure_violations();
 
  private:
