@@ -854,8 +854,8 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
 long Nmpc::structure_violations() {
   Impl& m = *impl_;
   long n = m.solver.outside_structure(m.data);
-  // the hot blocks, as node 0's
-  if (m.hot_ok && n >= 0) {
+  // the hot blocks, as node 0's (hot_ok implies a declared structure)
+  if (m.hot_ok) {
     m.swap_hot(0);
     n += m.solver.outside_structure(m.data);
     m.swap_hot(0);
