@@ -78,6 +78,10 @@ qp::OcpQpOptions qp_options(const SolverParams& s) {
   // rti: the QPs of (re)starts stop at the barrier floor of the real-time
   // steps that follow them, a well-centred start for those
   if (s.mode == SolverMode::rti) o.tol_complementarity = std::max(s.qp_tol, s.barrier_min);
+  // rti: the dual part of a step's update done by the next preparation's
+  // backward pass, node by node (the feedback moves only x and u); whatever
+  // reads the multipliers before it completes the update first
+  o.rt_defer_update = s.mode == SolverMode::rti;
   o.rt_mu_min = s.barrier_min;
   return o;
 }
@@ -439,6 +443,7 @@ void Nmpc::Impl::linearize_node(int k) {
 
 // the QP data at the iterate, node by node
 void Nmpc::Impl::linearize() {
+  solver.complete_update(sol);  // kkt_residual reads the multipliers
   cost_prepared = kkt_prepared = 0.0;
   for (int k = 0; k <= N; ++k) linearize_node(k);
   data_stale = false;
@@ -621,6 +626,7 @@ void Nmpc::Impl::shift_trajectory(std::vector<VectorXd>& X, std::vector<VectorXd
 
 void Nmpc::Impl::shift_multipliers(int m) {
   if (m <= 0) return;
+  solver.complete_update(sol);
   for (int k = 0; k <= N; ++k) {
     const int j = std::min(k + m, N);
     if (k < N) sol.pi[k] = sol.pi[std::min(j, N - 1)];
@@ -639,6 +645,7 @@ void Nmpc::Impl::shift_multipliers(int m) {
 }
 
 void Nmpc::Impl::clear_multipliers() {
+  solver.complete_update(sol);  // nothing of the step left to land on the cleared values
   rt_warm = false;
   for (int k = 0; k <= N; ++k) {
     if (k < N) sol.pi[k].setZero();

@@ -479,6 +479,17 @@ struct OcpQpSolver::Workspace {
   // to 0; the step of the dynamics multipliers is taken on the way from the
   // stationarity of the next stage
   void update(OcpQpSolution& sol, double alpha);
+  // its parts at stage k: x_k and u_k; and, from stage N down (they read
+  // the step of pi_k of stage k + 1), pi_{k-1} and the sides, at k = 0 also
+  // lam_x0 if x0_multiplier. they read only the step and the solver's
+  // packed copies of the data (the caller's data are not read)
+  void update_primal(int k, OcpQpSolution& sol, double alpha);
+  void update_duals(int k, OcpQpSolution& sol, double alpha, bool x0_multiplier);
+  // options.rt_defer_update: the stages pending..0 still to be moved by
+  // update_duals, by pending_alpha (-1: none); complete_update does them
+  int pending = -1;
+  double pending_alpha = 0;
+  void complete_update(OcpQpSolution& sol);
 };
 
 OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
@@ -1195,6 +1206,9 @@ OcpQpStatus OcpQpSolver::Workspace::newton_backward(OcpQpSolution& sol, bool x0_
   if (carry) n_pairs = 0;
   for (int k = N(); k >= 0; --k) {
     if (carry) {
+      // a deferred update of the stage first (it reads the stage's packed
+      // copies of the last load): the writer and the start see its result
+      if (pending == k) update_duals(pending--, sol, pending_alpha, true);
       if (carry->writer) carry->writer->write_stage(k);
       if (const OcpQpStatus s = load_stage(carry->o, carry->data, k); s != OcpQpStatus::success)
         return s;
@@ -1287,34 +1301,53 @@ double OcpQpSolver::Workspace::complementarity_after(double a) const {
   return n_pairs > 0 ? comp / n_pairs : 0.0;
 }
 
-void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
-  const int n_stages = N();
-  for (int k = n_stages; k >= 0; --k) {
-    Stage& s = st[k];
-    // the step of pi_{k-1} from the x rows of the Newton system of stage k
-    // (the x-stationarity, linearised): rz + H dz + CD^T (dlam_u - dlam_l)
-    // + BA^T dpi_k - [0; dpi_{k-1}] = 0. the same step as P_k dx_k + p_k of
-    // the Riccati recursion, without keeping P_k
-    if (k > 0) {
-      s.gn = s.rz;
-      hess_mul_add(s, s.dz, s.gn);
-      side_difference(s, &Side::dlam);
-      cdt_add(s, s.e, s.gn);
-      if (k < n_stages) bat_add(s, s.dpi, s.gn, s.nu, s.nz);
-      st[k - 1].dpi = s.gn.tail(s.nx);
-    }
-    sol.u[k] += alpha * s.dz.head(s.nu);
-    sol.x[k] += alpha * s.dz.tail(s.nx);
-    if (k < n_stages) sol.pi[k] += alpha * s.dpi;
-    for (int j = 0; j < s.n_side; ++j) {
-      Side& d = s.side[j];
-      d.t += alpha * d.dt;
-      d.lam += alpha * d.dlam;
-      d.s += alpha * d.ds;
-      d.nu += alpha * d.dn;
-      store(sol, k, d);
-    }
+void OcpQpSolver::Workspace::update_primal(int k, OcpQpSolution& sol, double alpha) {
+  const Stage& s = st[k];
+  sol.u[k] += alpha * s.dz.head(s.nu);
+  sol.x[k] += alpha * s.dz.tail(s.nx);
+}
+
+void OcpQpSolver::Workspace::update_duals(int k, OcpQpSolution& sol, double alpha, bool x0_multiplier) {
+  Stage& s = st[k];
+  // the step of pi_{k-1} from the x rows of the Newton system of stage k
+  // (the x-stationarity, linearised): rz + H dz + CD^T (dlam_u - dlam_l)
+  // + BA^T dpi_k - [0; dpi_{k-1}] = 0. the same step as P_k dx_k + p_k of
+  // the Riccati recursion, without keeping P_k. at k = 0 these rows give the
+  // multiplier of x_0 = x0 instead: the gradient is affine in the iterate,
+  // so at the new point it is rz + alpha (gn - rz)
+  if (k > 0 || x0_multiplier) {
+    s.gn = s.rz;
+    hess_mul_add(s, s.dz, s.gn);
+    side_difference(s, &Side::dlam);
+    cdt_add(s, s.e, s.gn);
+    if (k < N()) bat_add(s, s.dpi, s.gn, s.nu, s.nz);
   }
+  if (k > 0) {
+    Stage& p = st[k - 1];
+    p.dpi = s.gn.tail(s.nx);
+    sol.pi[k - 1] += alpha * p.dpi;
+  } else if (x0_multiplier) {
+    sol.lam_x0 = s.rz.tail(s.nx) + alpha * (s.gn.tail(s.nx) - s.rz.tail(s.nx));
+  }
+  for (int j = 0; j < s.n_side; ++j) {
+    Side& d = s.side[j];
+    d.t += alpha * d.dt;
+    d.lam += alpha * d.dlam;
+    d.s += alpha * d.ds;
+    d.nu += alpha * d.dn;
+    store(sol, k, d);
+  }
+}
+
+void OcpQpSolver::Workspace::update(OcpQpSolution& sol, double alpha) {
+  for (int k = N(); k >= 0; --k) {
+    update_duals(k, sol, alpha, false);
+    update_primal(k, sol, alpha);
+  }
+}
+
+void OcpQpSolver::Workspace::complete_update(OcpQpSolution& sol) {
+  for (; pending >= 0; --pending) update_duals(pending, sol, pending_alpha, true);
 }
 
 // ---------------------------------------------------------------- solve
@@ -1329,11 +1362,13 @@ OcpQpStatus stamp(OcpQpStats& stats, double OcpQpStats::*time, std::chrono::stea
 }
 }  // namespace
 
-OcpQpStatus OcpQpSolver::begin(const OcpQpData& data, const OcpQpSolution& sol, bool load) {
+OcpQpStatus OcpQpSolver::begin(const OcpQpData& data, OcpQpSolution& sol, bool load) {
   stats_ = OcpQpStats{};
   ws_->prepared = false;
   if (!sizes_ok(dims_, data, sol)) return OcpQpStatus::invalid_input;
-  return load ? ws_->load(options_, data) : OcpQpStatus::success;
+  if (!load) return OcpQpStatus::success;
+  ws_->complete_update(sol);
+  return ws_->load(options_, data);
 }
 
 OcpQpStatus OcpQpSolver::solve(const OcpQpData& data, OcpQpSolution& sol) {
@@ -1457,6 +1492,12 @@ OcpQpStatus OcpQpSolver::feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, O
   stats_.step_length = alpha;
   if (!std::isfinite(alpha)) return finish(OcpQpStatus::nan_detected);
   if (alpha < 1e-12) return finish(OcpQpStatus::step_too_small);
+  if (options_.rt_defer_update && !matrices_read_after_load()) {
+    for (int k = 0; k <= dims_.N; ++k) w.update_primal(k, sol, alpha);
+    w.pending = dims_.N;
+    w.pending_alpha = alpha;
+    return finish(OcpQpStatus::success);
+  }
   w.update(sol, alpha);
   // multiplier of x_0 = x0: the x-part of the stage-0 gradient at the new
   // point without it (as at the end of solve())
@@ -1489,6 +1530,7 @@ long outside_entries(const MatrixXd& m, bool lower, const std::vector<Entry>& es
 void OcpQpSolver::set_structure(const OcpQpData& pattern) {
   require(sizes_ok(dims_, pattern), "set_structure: the pattern's blocks do not have the sizes of the dims");
   Workspace& w = *ws_;
+  require(w.pending < 0, "set_structure: a deferred update is pending (complete_update first)");
   const int N = dims_.N;
   for (int k = 0; k <= N; ++k) {
     Stage& s = w.st[k];
@@ -1535,6 +1577,7 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
 
 void OcpQpSolver::clear_structure() {
   Workspace& w = *ws_;
+  require(w.pending < 0, "clear_structure: a deferred update is pending (complete_update first)");
   for (Stage& s : w.st) {
     s.hess_sparse = false;
     s.cols = s.idx.data();
@@ -1582,6 +1625,10 @@ void OcpQpSolver::stage_gradient(const OcpQpData& data, int k, const VectorXd& d
         gx.segment(c0 - s.nu, wd).noalias() += data.A[k].block(r0, c0 - s.nu, len, wd).transpose() * v;
     });
 }
+
+void OcpQpSolver::complete_update(OcpQpSolution& sol) { ws_->complete_update(sol); }
+
+bool OcpQpSolver::update_pending() const { return ws_->pending >= 0; }
 
 bool OcpQpSolver::matrices_read_after_load() const {
   const Workspace& w = *ws_;

@@ -187,6 +187,16 @@ struct OcpQpOptions {
   // least this value (the iterate is kept interior by the step rule; this
   // only catches zeros, e.g. of a cleared or newly shifted node).
   double rt_lift = 1e-10;
+  // real-time mode: feedback() moves only the primal iterate (x, u) of the
+  // solution and leaves the rest of the update (pi, the inequality duals
+  // and slacks, lam_x0) pending, to be done stage by stage by the next
+  // prepare() in its backward pass, right before it reads (and the writer
+  // writes) each stage, or by the next solve(), solve_cold() or
+  // complete_update(). the feedback then makes one pass over the horizon's
+  // vectors instead of a second one over the stages' data. only where the
+  // update reads no caller's matrices (!matrices_read_after_load()); else
+  // feedback() updates everything, as without the option.
+  bool rt_defer_update = false;
 
   // throws std::invalid_argument on non-positive tolerances etc.
   void validate() const;
@@ -252,7 +262,8 @@ class OcpQpSolver {
   //   feedback(x0, sol): the forward sweep from x_0 = x0 (vector operations
   //     only; it reads the data passed to prepare(), which must not have
   //     changed, their matrices only if matrices_read_after_load()), the
-  //     step to the boundary (fraction tau), sol updated.
+  //     step to the boundary (fraction tau), sol updated (only its x and u
+  //     with options().rt_defer_update, see there).
   // stats(): residuals of the start point; step_length is the fraction of the
   // Newton step that keeps every interior-point variable interior (fraction
   // tau of the way to the boundary at most): after prepare() predicted for
@@ -270,6 +281,15 @@ class OcpQpSolver {
   // written. both never throw and allocate nothing.
   OcpQpStatus prepare(const OcpQpData& data, OcpQpSolution& sol, OcpQpStageWriter* writer = nullptr);
   OcpQpStatus feedback(const Eigen::Ref<const Eigen::VectorXd>& x0, OcpQpSolution& sol);
+  // options().rt_defer_update: the update a feedback() left pending done
+  // now (into sol, the solution given to that feedback(), which must not
+  // have been changed since but for x and u; nothing pending: no-op). a
+  // caller that reads or changes the duals of sol (pi, lam_*, the slacks,
+  // tl, tu, lam_x0) before the next prepare() or solve() calls it first.
+  // never throws, allocates nothing; the next prepare() or solve() checks
+  // the iterate it gives (nan_detected).
+  void complete_update(OcpQpSolution& sol);
+  bool update_pending() const;
 
   const OcpQpStats& stats() const { return stats_; }
   const OcpQpDims& dims() const { return dims_; }
@@ -279,8 +299,8 @@ class OcpQpSolver {
 
   // declared structure (configuration time; allocates, throws
   // std::invalid_argument if a block of pattern does not have the sizes of
-  // the dims): the entries of Q, R (lower triangles), S, A, B, C and D that
-  // are nonzero in pattern are the only ones that can be nonzero. the solver
+  // the dims or an update is pending, see complete_update): the entries of
+  // Q, R (lower triangles), S, A, B, C and D that are nonzero in pattern are the only ones that can be nonzero. the solver
   // then reads the data by this structure instead of scanning it for zeros at
   // every solve (for large stages the scans and the products with the zeros
   // cost memory traffic). the data of every later solve must be zero outside
@@ -288,7 +308,8 @@ class OcpQpSolver {
   // [B A] may cover a few more entries than the pattern (see the header
   // comment); outside_structure() checks against what the solver uses.
   void set_structure(const OcpQpData& pattern);
-  // back to the scans at every solve
+  // back to the scans at every solve (throws as set_structure() does on a
+  // pending update)
   void clear_structure();
   // gradient of the lagrangian (sign convention above) of stage k at x = 0,
   // u = 0: gu = r_k + D_k^T dlam + B_k^T pi_k, gx = q_k - pi_{k-1} + C_k^T dlam
@@ -314,7 +335,7 @@ class OcpQpSolver {
  private:
   // common entry of solve() and prepare(): stats reset, sizes checked, the
   // data loaded (load = false: prepare() loads it stage by stage)
-  OcpQpStatus begin(const OcpQpData& data, const OcpQpSolution& sol, bool load);
+  OcpQpStatus begin(const OcpQpData& data, OcpQpSolution& sol, bool load);
   // solve() and solve_cold(): the interior-point iterations from a warm or a cold start
   OcpQpStatus solve_from(const OcpQpData& data, OcpQpSolution& sol, bool warm);
 

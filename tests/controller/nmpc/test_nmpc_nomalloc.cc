@@ -99,8 +99,10 @@ TEST_P(NoMalloc, ControlStepsAllocateNothing) {
       prep[6] = nmpc.prepare(ref);
       st[6] = nmpc.feedback(x);
       nmpc.set_constraint_bounds(p.constraints);
+      // shifts of a node, half a node and (the multipliers staying, the
+      // update of the feedback done by the next preparation) a quarter
       for (int k = 7; k < 12; ++k) {
-        nmpc.shift(k == 8 ? 0.5 * nmpc.dt() : nmpc.dt());
+        nmpc.shift(k == 8 ? 0.5 * nmpc.dt() : k == 9 ? 0.25 * nmpc.dt() : nmpc.dt());
         prep[k] = nmpc.prepare(ref);
         st[k] = nmpc.feedback(x);
         r = nmpc.uav_reference_at(0, 1.3);

@@ -296,6 +296,47 @@ TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
   EXPECT_EQ(nmpc.reset(zero_q), SolveStatus::nan_detected);
 }
 
+// reset() forgets the flight so far: from it the controller flies as one
+// constructed at that moment, bit for bit (shifts of a quarter node keep
+// the multipliers at their nodes, so the update of the last feedback is
+// still pending at the reset, see SolverParams and qp::OcpQpOptions)
+TEST(NmpcStatus, ResetFliesAsANewController) {
+  const NmpcParams p = test::ring_params(4);
+  Nmpc flown(p);
+  Reference ref(p);
+  ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
+  const LoadCableModel model(p.model);
+  Rk4 plant(model, 4);
+  VectorXd x = test::rest_state(4), xn(x.size());
+  const auto fly = [&](Nmpc& nmpc) {
+    plant.integrate(x, nmpc.input(0), nmpc.dt() / 4, xn);
+    x = xn;
+    nmpc.shift(nmpc.dt() / 4);
+  };
+  for (int step = 0; step < 8; ++step) {
+    flown.prepare(ref);
+    ASSERT_EQ(flown.feedback(x).status, SolveStatus::success) << step;
+    fly(flown);
+  }
+  Nmpc fresh(p);
+  ASSERT_EQ(flown.reset(x), SolveStatus::success);
+  ASSERT_EQ(fresh.reset(x), SolveStatus::success);
+  const VectorXd x_reset = x;
+  for (int step = 0; step < 4; ++step) {
+    flown.prepare(ref);
+    fresh.prepare(ref);
+    const SolveStats a = flown.feedback(x), b = fresh.feedback(x);
+    ASSERT_EQ(a.status, SolveStatus::success) << step;
+    EXPECT_EQ(a.qp_iterations, b.qp_iterations) << step;
+    EXPECT_EQ(a.kkt_residual, b.kkt_residual) << step;
+    for (int k = 0; k < p.nodes; ++k)
+      EXPECT_TRUE(flown.state(k) == fresh.state(k) && flown.input(k) == fresh.input(k)) << step << " " << k;
+    fly(flown);
+    fresh.shift(fresh.dt() / 4);
+  }
+  EXPECT_GT((x - x_reset).norm(), 1e-3);  // the steps after the reset flew somewhere
+}
+
 TEST(NmpcStatus, NanReferenceIsReported) {
   const NmpcParams p = small_problem();
   Nmpc nmpc(p);
@@ -591,10 +632,11 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
 
 // rti: prepare() builds the QP data inside the backward pass of its Newton
 // system (node by node, from N to 0; nodes 0..N-1 in one set of blocks
-// swapped into the data, which are rebuilt when a later solve needs them); a
-// feedback() without prepare() builds them first, then prepares. both take
-// the same steps, also after a kick to the load that needs preparations with
-// more Newton systems and restarts
+// swapped into the data, which are rebuilt when a later solve needs them),
+// after the update of each node's multipliers the last feedback deferred; a
+// feedback() without prepare() completes that update, builds the data, then
+// prepares. both take the same steps, also after a kick to the load that
+// needs preparations with more Newton systems and restarts
 TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
   NmpcParams p = test::ring_params(4);
   Nmpc fused(p), apart(p);
@@ -620,10 +662,12 @@ TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
       EXPECT_TRUE(fused.state(k) == apart.state(k)) << "step " << step << " node " << k;
       EXPECT_TRUE(fused.input(k) == apart.input(k)) << "step " << step << " node " << k;
     }
-    plant.integrate(x, fused.input(0), fused.dt() / 2, xn);
+    // a quarter node: the multipliers stay at their nodes, so the update
+    // the feedback left pending is still to be done when apart linearises
+    plant.integrate(x, fused.input(0), fused.dt() / 4, xn);
     x = xn;
-    fused.shift(fused.dt() / 2);
-    apart.shift(apart.dt() / 2);
+    fused.shift(fused.dt() / 4);
+    apart.shift(apart.dt() / 4);
   }
   EXPECT_GT(restarts, 0);
   EXPECT_GT(more_newton, 0);

@@ -1144,6 +1144,101 @@ TEST(OcpQpRealTime, PackedStagesReadTheMatricesOnlyWhileLoading) {
   EXPECT_TRUE(solver.matrices_read_after_load());
 }
 
+// the duals of stage k of a and b (pi_k, and pi_{k-1} with prev) are equal
+bool same_duals(const OcpQpSolution& a, const OcpQpSolution& b, int k, bool prev) {
+  bool same = a.lam_lg[k] == b.lam_lg[k] && a.lam_ug[k] == b.lam_ug[k] && a.sl[k] == b.sl[k] &&
+              a.su[k] == b.su[k] && a.tl[k] == b.tl[k] && a.tu[k] == b.tu[k] &&
+              a.lam_sl[k] == b.lam_sl[k] && a.lam_su[k] == b.lam_su[k];
+  if (k < static_cast<int>(a.pi.size())) same = same && a.pi[k] == b.pi[k];
+  if (prev && k > 0) same = same && a.pi[k - 1] == b.pi[k - 1];
+  return same;
+}
+
+// a writer (as CopyWriter) that checks, when stage k is asked for, that the
+// duals the solver holds for it are those of a reference (the update a
+// feedback deferred must be done before the writer and the start read them)
+struct DualsCheckWriter final : OcpQpStageWriter {
+  DualsCheckWriter(const OcpQpData& s, OcpQpData& d, const OcpQpSolution& held, const OcpQpSolution& ref)
+      : copy(s, d), held(held), ref(ref) {}
+  void write_stage(int k) override {
+    if (!same_duals(held, ref, k, true)) wrong.push_back(k);
+    copy.write_stage(k);
+  }
+  CopyWriter copy;
+  const OcpQpSolution& held;
+  const OcpQpSolution& ref;
+  std::vector<int> wrong;
+};
+
+// rt_defer_update: feedback() moves only x and u; the rest of the update
+// is done by the next prepare() stage by stage before the writer is asked
+// for the stage, by solve() or by complete_update(), and gives the duals
+// of the update done at once, bit for bit (lam_x0 to rounding). only with
+// packed stages: else the update is done at once
+TEST(OcpQpRealTime, DeferredUpdateTakesTheSameSteps) {
+  const Size z{6, 31, 12, 10, 3};
+  const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+  Known kn = make_known(d, 880, false, true, true, true, true);
+  OcpQpOptions o;
+  OcpQpSolver now(d, o);
+  o.rt_defer_update = true;
+  OcpQpSolver later(d, o);
+  // without packed stages the option does nothing
+  OcpQpSolution start(d);
+  solve_neighbour(kn, 881, now, start);
+  OcpQpSolution a = start, b = start;
+  ASSERT_EQ(later.prepare(kn.qp, b), OcpQpStatus::success);
+  ASSERT_EQ(later.feedback(kn.qp.x0, b), OcpQpStatus::success);
+  EXPECT_FALSE(later.update_pending());
+  now.set_structure(kn.qp);
+  later.set_structure(kn.qp);
+  a = start, b = start;
+  const VectorXd x0 = kn.qp.x0 + Rng(882).vec(d.nx[0], 0.05);
+  OcpQpData pred = kn.qp;
+  OcpQpData built(d);
+  OcpQpSolution held(d);  // a after its last feedback, its update done at once
+  for (int step = 0; step < 4; ++step) {
+    pred.x0 = a.x[0];
+    held = a;
+    // the first step starts from one point; later b's duals are those of
+    // a only once the deferred update is done
+    EXPECT_EQ(later.update_pending(), step > 0);
+    if (step > 0) {
+      EXPECT_FALSE(same_duals(b, held, 0, true)) << step;
+    }
+    DualsCheckWriter writer(pred, built, b, held);
+    ASSERT_EQ(now.prepare(pred, a), OcpQpStatus::success) << step;
+    ASSERT_EQ(later.prepare(built, b, &writer), OcpQpStatus::success) << step;
+    EXPECT_TRUE(writer.wrong.empty()) << "step " << step << ", stage " << writer.wrong.front();
+    EXPECT_FALSE(later.update_pending());
+    EXPECT_EQ(later.stats().step_length, now.stats().step_length) << step;
+    ASSERT_EQ(now.feedback(x0, a), OcpQpStatus::success) << step;
+    ASSERT_EQ(later.feedback(x0, b), OcpQpStatus::success) << step;
+    EXPECT_EQ(later.stats().step_length, now.stats().step_length) << step;
+    for (int k = 0; k <= d.N; ++k) EXPECT_TRUE(a.x[k] == b.x[k] && a.u[k] == b.u[k]) << step << " " << k;
+  }
+  // done by complete_update(): the same duals, lam_x0 to rounding
+  EXPECT_TRUE(later.update_pending());
+  EXPECT_THROW(later.set_structure(kn.qp), std::invalid_argument);
+  later.complete_update(b);
+  EXPECT_FALSE(later.update_pending());
+  for (int k = 0; k <= d.N; ++k) EXPECT_TRUE(same_duals(a, b, k, false)) << "stage " << k;
+  EXPECT_LT((a.lam_x0 - b.lam_x0).cwiseAbs().maxCoeff(), 1e-9 * (1 + a.lam_x0.cwiseAbs().maxCoeff()));
+  // and by solve(): the same solution in the same iterations
+  ASSERT_EQ(now.prepare(pred, a), OcpQpStatus::success);
+  ASSERT_EQ(later.prepare(pred, b), OcpQpStatus::success);
+  ASSERT_EQ(now.feedback(x0, a), OcpQpStatus::success);
+  ASSERT_EQ(later.feedback(x0, b), OcpQpStatus::success);
+  o.warm_start = true;
+  now.set_options(o);
+  later.set_options(o);
+  ASSERT_EQ(now.solve(kn.qp, a), OcpQpStatus::success);
+  ASSERT_EQ(later.solve(kn.qp, b), OcpQpStatus::success);
+  EXPECT_EQ(later.stats().iterations, now.stats().iterations);
+  for (int k = 0; k <= d.N; ++k)
+    EXPECT_TRUE(a.x[k] == b.x[k] && a.u[k] == b.u[k] && same_duals(a, b, k, false)) << "stage " << k;
+}
+
 TEST(OcpQpRealTime, FeedbackNeedsAPreparedStep) {
   const auto d = OcpQpDims::uniform(4, 3, 2, 2, 1);
   const Known kn = make_known(d, 9, false, true, true);
