@@ -195,7 +195,9 @@ struct OcpQpOptions {
   // complete_update(). the feedback then makes one pass over the horizon's
   // vectors instead of a second one over the stages' data. only where the
   // update reads no caller's matrices (!matrices_read_after_load()); else
-  // feedback() updates everything, as without the option.
+  // feedback() updates everything, as without the option. a non-finite
+  // dual step is then reported (nan_detected) by the next prepare() or
+  // solve() instead of by feedback().
   bool rt_defer_update = false;
 
   // throws std::invalid_argument on non-positive tolerances etc.
