@@ -870,6 +870,11 @@ long Nmpc::structure_violations() {
   return n;
 }
 
+const qp::OcpQpSolution& Nmpc::qp_iterate() {
+  impl_->solver.complete_update(impl_->sol);
+  return impl_->sol;
+}
+
 void Nmpc::shift() { shift(impl_->dt); }
 
 void Nmpc::shift(double d) {

@@ -23,6 +23,10 @@
 #include "controller/nmpc/params.h"
 #include "controller/nmpc/uav_reference.h"
 
+namespace cablesim::qp {
+struct OcpQpSolution;
+}
+
 namespace cablesim::nmpc {
 
 enum class SolveStatus {
@@ -135,6 +139,13 @@ class Nmpc {
   // of another node counts twice): a check for tests, it reads every block
   // (and swaps those in and out, so it is not const).
   long structure_violations();
+  // the QP iterate the next step starts from: the steps of x and u from the
+  // linearisation point in its tangent coordinates, the multipliers and
+  // slacks of the dynamics and of the constraint rows, in the QP's units
+  // (the rows scaled as the NMPC builds them). for tests and diagnostics;
+  // not const: it first completes an update the last feedback left to the
+  // next preparation (see qp::OcpQpOptions::rt_defer_update).
+  const qp::OcpQpSolution& qp_iterate();
 
  private:
   struct Impl;

@@ -10,6 +10,7 @@
 #include "controller/nmpc/constraints.h"
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "controller/qp/ocp_qp.h"
 #include "tests/controller/nmpc/nmpc_test_utils.h"
 
 using namespace cablesim;
@@ -236,6 +237,52 @@ TEST(NmpcShift, MovesThePredictionByOneNode) {
   rk4.integrate(before[1], nmpc.input(0), 0.5 * nmpc.dt(), mid);
   local_coordinates(mid, nmpc.state(0), d);
   EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-7);
+}
+
+// rti: a shift by whole nodes moves the multipliers and slacks along with
+// the states (node k takes node k + 1's; the terminal node keeps its own
+// rows), those of the update the last feedback left pending included: a
+// controller whose update was completed before the shift ends with the same
+// iterate as one that shifts with it pending
+TEST(NmpcShift, MovesTheMultipliersByOneNode) {
+  const NmpcParams p = test::ring_params(4);
+  Nmpc a(p), b(p);
+  Reference ref(p);
+  ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
+  const LoadCableModel model(p.model);
+  Rk4 plant(model, 4);
+  VectorXd x = test::rest_state(4), xn(x.size());
+  for (int step = 0; step < 6; ++step) {
+    a.prepare(ref);
+    b.prepare(ref);
+    ASSERT_EQ(a.feedback(x).status, SolveStatus::success) << step;
+    ASSERT_EQ(b.feedback(x).status, SolveStatus::success) << step;
+    plant.integrate(x, a.input(0), a.dt() / 4, xn);
+    x = xn;
+    a.shift(a.dt() / 4);  // the multipliers stay: the update stays pending
+    b.shift(b.dt() / 4);
+  }
+  const qp::OcpQpSolution before = a.qp_iterate();  // completes a's update
+  a.shift();
+  b.shift();
+  const qp::OcpQpSolution& sa = a.qp_iterate();
+  const qp::OcpQpSolution& sb = b.qp_iterate();
+  const int N = p.nodes;
+  for (int k = 0; k < N; ++k) {
+    EXPECT_TRUE(sa.pi[k] == sb.pi[k]) << k;
+    EXPECT_TRUE(sa.pi[k] == before.pi[std::min(k + 1, N - 1)]) << k;
+  }
+  for (int k = 0; k <= N; ++k) {
+    const int j = k < N - 1 ? k + 1 : k;  // the terminal node has its own rows
+    for (auto m : {&qp::OcpQpSolution::lam_lg, &qp::OcpQpSolution::lam_ug, &qp::OcpQpSolution::tl,
+                   &qp::OcpQpSolution::tu, &qp::OcpQpSolution::sl, &qp::OcpQpSolution::su,
+                   &qp::OcpQpSolution::lam_sl, &qp::OcpQpSolution::lam_su}) {
+      EXPECT_TRUE((sa.*m)[k] == (sb.*m)[k]) << k;
+      EXPECT_TRUE((sa.*m)[k] == (before.*m)[j]) << k;
+    }
+  }
+  // the multipliers are not all zero (the test compares something)
+  EXPECT_GT(before.lam_ug[0].cwiseAbs().maxCoeff() + before.lam_lg[0].cwiseAbs().maxCoeff(), 1e-6);
 }
 
 // --- status codes and fallbacks -------------------------------------------------
