@@ -346,7 +346,7 @@ TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
 // reset() forgets the flight so far: from it the controller flies as one
 // constructed at that moment, bit for bit (shifts of a quarter node keep
 // the multipliers at their nodes, so the update of the last feedback is
-// still pending at the reset, see SolverParams and qp::OcpQpOptions)
+// still pending at the reset, see qp::OcpQpOptions::rt_defer_update)
 TEST(NmpcStatus, ResetFliesAsANewController) {
   const NmpcParams p = test::ring_params(4);
   Nmpc flown(p);
