@@ -399,6 +399,9 @@ struct Stage {
 struct OcpQpSolver::Workspace {
   std::vector<Stage> st;
   bool fixed = false;     // a declared structure replaces the sparsity scans
+  // the declared structure packs every stage's hessian and [D C] rows, so
+  // the sweeps read no caller's matrix (see matrices_read_after_load)
+  bool packed_only = false;
   double n_pairs = 0;     // interior-point pairs (complementarity products)
   bool prepared = false;  // real-time mode: prepare() done, feedback() pending
   VectorXd dx0;           // real-time mode: step of x_0 to the measurement
@@ -1572,6 +1575,8 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
     }
   }
   w.fixed = true;
+  w.packed_only = std::all_of(w.st.begin(), w.st.end(),
+                              [](const Stage& s) { return s.hess_sparse && s.sparse_rows; });
   w.prepared = false;
 }
 
@@ -1584,6 +1589,7 @@ void OcpQpSolver::clear_structure() {
     s.stride_rows();
   }
   w.fixed = false;
+  w.packed_only = false;
   w.prepared = false;
 }
 
@@ -1630,13 +1636,7 @@ void OcpQpSolver::complete_update(OcpQpSolution& sol) { ws_->complete_update(sol
 
 bool OcpQpSolver::update_pending() const { return ws_->pending >= 0; }
 
-bool OcpQpSolver::matrices_read_after_load() const {
-  const Workspace& w = *ws_;
-  if (!w.fixed) return true;
-  for (const Stage& s : w.st)
-    if (!s.hess_sparse || !s.sparse_rows) return true;
-  return false;
-}
+bool OcpQpSolver::matrices_read_after_load() const { return !ws_->packed_only; }
 
 long OcpQpSolver::outside_structure(const OcpQpData& data) const {
   require(sizes_ok(dims_, data), "outside_structure: the data's blocks do not have the sizes of the dims");
