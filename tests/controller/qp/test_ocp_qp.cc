@@ -1010,6 +1010,16 @@ TEST(OcpQpRealTime, StepScalesTheStationarityResidual) {
     }
 }
 
+// the duals of stage k of a and b (pi_k, and pi_{k-1} with prev) are equal
+bool same_duals(const OcpQpSolution& a, const OcpQpSolution& b, int k, bool prev) {
+  bool same = a.lam_lg[k] == b.lam_lg[k] && a.lam_ug[k] == b.lam_ug[k] && a.sl[k] == b.sl[k] &&
+              a.su[k] == b.su[k] && a.tl[k] == b.tl[k] && a.tu[k] == b.tu[k] &&
+              a.lam_sl[k] == b.lam_sl[k] && a.lam_su[k] == b.lam_su[k];
+  if (k < static_cast<int>(a.pi.size())) same = same && a.pi[k] == b.pi[k];
+  if (prev && k > 0) same = same && a.pi[k - 1] == b.pi[k - 1];
+  return same;
+}
+
 // a writer that copies the stages of src into dst when asked (dst starts as
 // NaN everywhere but x0, so a stage read before it is written fails the
 // step) and records the order
@@ -1064,12 +1074,8 @@ TEST(OcpQpRealTime, WriterBuildsTheDataStageByStage) {
     ASSERT_EQ(writer.order.size(), static_cast<size_t>(d.N + 1));
     for (int k = 0; k <= d.N; ++k) {
       EXPECT_EQ(writer.order[k], d.N - k);
-      EXPECT_TRUE(s.x[k] == w.x[k] && s.u[k] == w.u[k] && s.lam_lg[k] == w.lam_lg[k] &&
-                  s.lam_ug[k] == w.lam_ug[k] && s.tl[k] == w.tl[k] && s.su[k] == w.su[k])
+      EXPECT_TRUE(s.x[k] == w.x[k] && s.u[k] == w.u[k] && same_duals(s, w, k, false))
           << "nx " << z.nx << " stage " << k;
-      if (k < d.N) {
-        EXPECT_TRUE(s.pi[k] == w.pi[k]) << "nx " << z.nx << " stage " << k;
-      }
     }
     // a NaN in stage 2: the pass stops there, stages 1 and 0 stay unwritten
     OcpQpData bad = kn.qp;
@@ -1136,22 +1142,10 @@ TEST(OcpQpRealTime, PackedStagesReadTheMatricesOnlyWhileLoading) {
   EXPECT_EQ(solver.stats().step_length, predicted);
   ASSERT_EQ(solver.feedback(x0, w), OcpQpStatus::success);
   for (int k = 0; k <= d.N; ++k) {
-    EXPECT_TRUE(s.x[k] == w.x[k] && s.u[k] == w.u[k] && s.lam_lg[k] == w.lam_lg[k] &&
-                s.lam_ug[k] == w.lam_ug[k] && s.tl[k] == w.tl[k] && s.su[k] == w.su[k])
-        << "stage " << k;
+    EXPECT_TRUE(s.x[k] == w.x[k] && s.u[k] == w.u[k] && same_duals(s, w, k, false)) << "stage " << k;
   }
   solver.clear_structure();
   EXPECT_TRUE(solver.matrices_read_after_load());
-}
-
-// the duals of stage k of a and b (pi_k, and pi_{k-1} with prev) are equal
-bool same_duals(const OcpQpSolution& a, const OcpQpSolution& b, int k, bool prev) {
-  bool same = a.lam_lg[k] == b.lam_lg[k] && a.lam_ug[k] == b.lam_ug[k] && a.sl[k] == b.sl[k] &&
-              a.su[k] == b.su[k] && a.tl[k] == b.tl[k] && a.tu[k] == b.tu[k] &&
-              a.lam_sl[k] == b.lam_sl[k] && a.lam_su[k] == b.lam_su[k];
-  if (k < static_cast<int>(a.pi.size())) same = same && a.pi[k] == b.pi[k];
-  if (prev && k > 0) same = same && a.pi[k - 1] == b.pi[k - 1];
-  return same;
 }
 
 // a writer (as CopyWriter) that checks, when stage k is asked for, that the
