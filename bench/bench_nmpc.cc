@@ -9,7 +9,8 @@
 // work with the step's length), median and p99 of the preparation and of the
 // feedback (measurement to command), the mean number of Newton systems
 // (interior-point iterations) per step, the share of steps restarted with a
-// full QP, failures, and the median full step (wall and cpu) over the steps
+// full QP, the share of steps longer than the control period 1 / rate (late:
+// in a real-time loop they miss their deadline), failures, and the median full step (wall and cpu) over the steps
 // that took one Newton system (the fast path, its cost per node interval is
 // what is linear in N) with their share. a second table splits those steps
 // into phases: linearisation, the Newton system's backward pass, the
@@ -139,7 +140,7 @@ struct Loop {
   // preparation's vector sweeps (the rest of prepare), feedback
   std::vector<double> lin_ms, fac_ms, swp_ms, fbo_ms;
   double iters = 0;
-  int failures = 0, restarts = 0;
+  int failures = 0, restarts = 0, late = 0;
 };
 
 // strictly parsed comma-separated list of integers in [lo, hi]
@@ -219,13 +220,13 @@ int main(int argc, char** argv) {
   if (restart_floor > 0)
     std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
-              "systems per step; cpu: thread cpu time; one: steps with one Newton system, median "
+              "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: steps with one Newton system, median "
               "and share; ratio: medians of step and one-Newton step over the first horizon's; "
               "paired: median over the blocks of %d steps of the ratio of the block medians)\n",
               to_string(mode), rate, steps, kBlock);
-  std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %8s | %8s %8s %6s | %5s %5s %6s\n",
+  std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %6s %8s | %8s %8s %6s | %5s %5s %6s\n",
               "uavs", "N", "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99",
-              "fb med", "fb p99", "newton", "restart%", "failures", "one med", "one cpu", "share",
+              "fb med", "fb p99", "newton", "restart%", "late%", "failures", "one med", "one cpu", "share",
               "ratio", "one", "paired");
   for (const int n : sizes) {
     std::vector<std::unique_ptr<Loop>> loops;
@@ -277,6 +278,7 @@ int main(int argc, char** argv) {
             l.fbo_ms.push_back(1e3 * st.feedback_time_s);
           }
           l.restarts += st.restarted;
+          l.late += total > 1e3 / rate;
           l.failures += st.status != SolveStatus::success;
           if (csv)
             std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, horizons[h], rate, total,
@@ -328,12 +330,12 @@ int main(int argc, char** argv) {
       if (h == 0) step0 = step, one0 = one;
       std::vector<double> pair(l.block_ms.size());
       for (size_t b = 0; b < pair.size(); ++b) pair[b] = l.block_ms[b] / loops[0]->block_ms[b];
-      std::printf("%4d %4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %8d | "
+      std::printf("%4d %4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %5.1f%% %8d | "
                   "%8.3f %8.3f %5.1f%% | %5.2f %5.2f %6.3f\n",
                   n, horizons[h], layout::ntx(n), step, quantile(l.step_ms, 0.99),
                   quantile(l.cpu_ms, 0.5), quantile(l.prep_ms, 0.5), quantile(l.prep_ms, 0.99),
                   quantile(l.fb_ms, 0.5), quantile(l.fb_ms, 0.99), l.iters / steps,
-                  100.0 * l.restarts / steps, l.failures, one, l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
+                  100.0 * l.restarts / steps, 100.0 * l.late / steps, l.failures, one, l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
                   100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0,
                   quantile(pair, 0.5));
     }
