@@ -454,6 +454,13 @@ def fig_bench(csv_path, path):
         by_n = {int(n): log[col][log["uavs"] == n] for n in sorted(set(log["uavs"]))}
         box_plot_by_uavs(ax, by_n, what + " [ms]",
                          "NMPC %s, N = %s" % (what.split(" (")[0], "/".join(map(str, nodes))))
+    # the deadline of a real-time loop: the control period
+    rates = sorted(set(float(v) for v in log["rate_hz"])) if "rate_hz" in log else []
+    if len(rates) == 1 and rates[0] > 0:
+        period = 1e3 / rates[0]
+        axes[0].axhline(period, ls="--", lw=1, color="tab:red",
+                        label="control period, %g ms" % period)
+        axes[0].legend(loc="upper left")
     fig.tight_layout()
     return save_to(fig, path)
 
