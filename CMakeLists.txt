@@ -9,6 +9,23 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra)
+# the vector instructions of the machine that builds (AVX2 and FMA), which
+# Eigen's kernels use: the NMPC step is about a fifth shorter (docs/speed.md).
+# the binaries then need a CPU with the same instructions, and results differ
+# from a build without in the last digits. OFF: the portable x86-64 baseline.
+# not AVX-512 with gcc 12: it warns hundreds of times inside its own AVX-512
+# intrinsics and Eigen's unreached wide packets (fixed in gcc 13)
+option(CABLESIM_NATIVE "compile for the CPU of the building machine (-march=native)" ON)
+if(CABLESIM_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native CABLESIM_HAS_MARCH_NATIVE)
+  if(CABLESIM_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      add_compile_options(-mno-avx512f)
+    endif()
+  endif()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

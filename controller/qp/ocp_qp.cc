@@ -377,7 +377,9 @@ struct Stage {
     z.setZero(nz);
     rz.setZero(nz);
     rb.setZero(nx1);
-    llt = Eigen::LLT<MatrixXd>(nu);
+    // the factor sized by a first factorisation (the LLT(size) constructor
+    // leaves fields unset that an assignment would copy)
+    llt.compute(MatrixXd::Identity(nu, nu));
     Yt.setZero(nx, nu);
     p.setZero(nx);
     h.setZero(nz);

@@ -102,14 +102,14 @@ TEST(Manifold, RightJacobianInverseMatchesFiniteDifferences) {
   for (int trial = 0; trial < 10; ++trial) {
     const Vec3 phi = 2.5 * test::random_unit(rng) * (0.1 + 0.1 * trial);
     const MatrixXd fd = fd_jacobian(3, 3, [&](const VectorXd& d, VectorXd& y) {
-      y = quat_log(quat_mul(quat_exp(phi), quat_exp(Vec3(d))));
+      y.head<3>() = quat_log(quat_mul(quat_exp(phi), quat_exp(Vec3(d))));
     });
     EXPECT_LT(rel_err(so3_right_jacobian_inv(phi), fd), 1e-8) << trial;
   }
   // small-angle branch
   const Vec3 tiny(1e-7, -2e-7, 3e-7);
   const MatrixXd fd = fd_jacobian(3, 3, [&](const VectorXd& d, VectorXd& y) {
-    y = quat_log(quat_mul(quat_exp(tiny), quat_exp(Vec3(d))));
+    y.head<3>() = quat_log(quat_mul(quat_exp(tiny), quat_exp(Vec3(d))));
   }, 1e-5);
   EXPECT_LT(rel_err(so3_right_jacobian_inv(tiny), fd), 1e-8);
 }
