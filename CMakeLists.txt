@@ -10,7 +10,7 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra)
 # the vector instructions of the machine that builds (AVX2 and FMA), which
-# Eigen's kernels use: the NMPC step is about a fifth shorter (docs/speed.md).
+# Eigen's kernels use: the NMPC step is about 15 % shorter (docs/speed.md).
 # the binaries then need a CPU with the same instructions, and results differ
 # from a build without in the last digits. OFF: the portable x86-64 baseline.
 # not AVX-512 with gcc 12: it warns hundreds of times inside its own AVX-512
