@@ -10,11 +10,12 @@
 // feedback (measurement to command), the mean number of Newton systems
 // (interior-point iterations) per step, the share of steps restarted with a
 // full QP, the share of steps longer than the control period 1 / rate (late:
-// in a real-time loop they miss their deadline), failures, and the median full step (wall and cpu) over the steps
-// that took one Newton system (the fast path, its cost per node interval is
-// what is linear in N) with their share. a second table splits those steps
-// into phases: linearisation, the Newton system's backward pass, the
-// preparation's vector sweeps and the feedback. a third, with several
+// in a real-time loop they miss their deadline), failures, and the median
+// full step (wall and cpu) over the steps that took one Newton system (the
+// fast path, its cost per node interval is what is linear in N) with their
+// share. a second table splits those steps into phases: linearisation, the
+// Newton system's backward pass, the preparation's vector sweeps and the
+// feedback. a third, with several
 // horizons, gives the cost per node interval of those steps and the marginal
 // cost of a node interval from one horizon to the next: linear cost means a
 // constant marginal cost (the intercept, the median less marginal times N,
@@ -220,8 +221,8 @@ int main(int argc, char** argv) {
   if (restart_floor > 0)
     std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
-              "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: steps with one Newton system, median "
-              "and share; ratio: medians of step and one-Newton step over the first horizon's; "
+              "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: "
+              "steps with one Newton system, median and share; ratio: medians of step and one-Newton step over the first horizon's; "
               "paired: median over the blocks of %d steps of the ratio of the block medians)\n",
               to_string(mode), rate, steps, kBlock);
   std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %6s %8s | %8s %8s %6s | %5s %5s %6s\n",
@@ -335,7 +336,8 @@ int main(int argc, char** argv) {
                   n, horizons[h], layout::ntx(n), step, quantile(l.step_ms, 0.99),
                   quantile(l.cpu_ms, 0.5), quantile(l.prep_ms, 0.5), quantile(l.prep_ms, 0.99),
                   quantile(l.fb_ms, 0.5), quantile(l.fb_ms, 0.99), l.iters / steps,
-                  100.0 * l.restarts / steps, 100.0 * l.late / steps, l.failures, one, l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
+                  100.0 * l.restarts / steps, 100.0 * l.late / steps, l.failures, one,
+                  l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
                   100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0,
                   quantile(pair, 0.5));
     }
