@@ -15,11 +15,11 @@
 // fast path, its cost per node interval is what is linear in N) with their
 // share. a second table splits those steps into phases: linearisation, the
 // Newton system's backward pass, the preparation's vector sweeps and the
-// feedback. a third, with several
-// horizons, gives the cost per node interval of those steps and the marginal
-// cost of a node interval from one horizon to the next: linear cost means a
-// constant marginal cost (the intercept, the median less marginal times N,
-// is why a ratio of two horizons' medians differs from the ratio of N).
+// feedback. a third, with several horizons, gives the cost per node interval
+// of those steps and the marginal cost of a node interval from one horizon
+// to the next: linear cost means a constant marginal cost (the intercept,
+// the median less marginal times N, is why a ratio of two horizons' medians
+// differs from the ratio of N).
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--evict MB]
 //              [--restart-floor F] [--small-pages] [--csv FILE] [sizes ...]
@@ -222,8 +222,8 @@ int main(int argc, char** argv) {
     std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: "
-              "steps with one Newton system, median and share; ratio: medians of step and one-Newton step over the first horizon's; "
-              "paired: median over the blocks of %d steps of the ratio of the block medians)\n",
+              "steps with one Newton system, median and share; ratio: medians of step and "
+              "one-Newton step over the first horizon's; paired: median over the blocks of %d steps of the ratio of the block medians)\n",
               to_string(mode), rate, steps, kBlock);
   std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %6s %8s | %8s %8s %6s | %5s %5s %6s\n",
               "uavs", "N", "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99",
