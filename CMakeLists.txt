@@ -48,7 +48,7 @@ set(CABLESIM_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 set(CABLESIM_PYTHON /usr/bin/python3 CACHE FILEPATH "python with matplotlib for plots")
 
 enable_testing()
-foreach(dir platform scenarios models controller bridge disturbances sim render campaign app bench tests)
+foreach(dir common platform scenarios models controller bridge disturbances sim render campaign app bench tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -59,7 +59,7 @@ void Bridge::measure(const mjData* d, Measurement& out) const {
   out.load.omega_dot = dw;
 
   for (size_t i = 0; i < uav_qpos_.size(); ++i) {
-    inner_loop::State& u = out.uavs[i];
+    controller::State& u = out.uavs[i];
     u.p = vec(d->qpos + uav_qpos_[i]);
     u.q = Vec4(d->qpos[uav_qpos_[i] + 3], d->qpos[uav_qpos_[i] + 4], d->qpos[uav_qpos_[i] + 5],
                d->qpos[uav_qpos_[i] + 6]).normalized();

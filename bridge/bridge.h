@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "controller/geometric.h"
-#include "controller/so3.h"
+#include "common/so3.h"
 #include "models/index.h"
 #include "scenarios/scenario.h"
 
@@ -39,7 +39,7 @@ struct Measurement {
   double t = 0;                                // s
   LoadState load;
   std::vector<CableState> cables;              // per UAV
-  std::vector<inner_loop::State> uavs;         // per UAV, full rigid-body state
+  std::vector<controller::State> uavs;         // per UAV, full rigid-body state
 };
 
 class Bridge {

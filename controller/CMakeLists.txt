@@ -1,7 +1,8 @@
-# controller: rotation helpers, geometric inner loops, NMPC.
-add_library(cablesim_controller so3.cc geometric.cc allocation.cc)
+# controller: geometric inner loops and rotor allocation (namespace controller);
+# the NMPC and its QP solver are the sub-libraries below.
+add_library(cablesim_controller geometric.cc allocation.cc)
 target_include_directories(cablesim_controller PUBLIC ${CABLESIM_ROOT})
-target_link_libraries(cablesim_controller PUBLIC Eigen3::Eigen)
+target_link_libraries(cablesim_controller PUBLIC cablesim_common Eigen3::Eigen)
 
 # sub-libraries, each with its own CMakeLists: qp (structured QP solver), nmpc.
 foreach(dir qp nmpc)

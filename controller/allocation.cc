@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cablesim::inner_loop {
+namespace cablesim::controller {
 
 namespace {
 
@@ -119,4 +119,4 @@ Allocation RotorAllocator::allocate(double thrust, const Vec3& moment) const {
   return out;
 }
 
-}  // namespace cablesim::inner_loop
+}  // namespace cablesim::controller

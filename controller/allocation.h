@@ -17,9 +17,9 @@
 
 #include <array>
 
-#include "controller/so3.h"
+#include "common/so3.h"
 
-namespace cablesim::inner_loop {
+namespace cablesim::controller {
 
 // what the allocator achieved for one request
 struct Allocation {
@@ -62,4 +62,4 @@ class RotorAllocator {
   double fmax_;
 };
 
-}  // namespace cablesim::inner_loop
+}  // namespace cablesim::controller

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace cablesim::inner_loop {
+namespace cablesim::controller {
 
 namespace {
 
@@ -266,4 +266,4 @@ Status GeometricController::step(const State& x, const Reference& ref, Output& o
   return saturated ? Status::saturated : Status::ok;
 }
 
-}  // namespace cablesim::inner_loop
+}  // namespace cablesim::controller

@@ -34,9 +34,9 @@
 #include <string>
 
 #include "controller/allocation.h"
-#include "controller/so3.h"
+#include "common/so3.h"
 
-namespace cablesim::inner_loop {
+namespace cablesim::controller {
 
 enum class Mode { position, attitude };
 
@@ -185,4 +185,4 @@ class GeometricController {
   Counters counters_;
 };
 
-}  // namespace cablesim::inner_loop
+}  // namespace cablesim::controller

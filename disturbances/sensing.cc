@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "controller/nmpc/model.h"
+#include "common/so3.h"
 
 namespace cablesim::disturbances {
 
@@ -40,7 +40,7 @@ void Sensors::add_noise(bridge::Measurement& m) {
   // load
   if (on(MeasuredState::load_p)) m.load.p += e(MeasuredState::load_p);
   if (on(MeasuredState::load_v)) m.load.v += e(MeasuredState::load_v);
-  if (on(MeasuredState::load_q)) m.load.q = quat_mul(m.load.q, nmpc::quat_exp(e(MeasuredState::load_q))).normalized();
+  if (on(MeasuredState::load_q)) m.load.q = quat_mul(m.load.q, quat_exp(e(MeasuredState::load_q))).normalized();
   if (on(MeasuredState::load_omega)) m.load.omega += e(MeasuredState::load_omega);
   // cables, each with its own draws
   for (auto& c : m.cables) {
@@ -52,7 +52,7 @@ void Sensors::add_noise(bridge::Measurement& m) {
   for (auto& u : m.uavs) {
     if (on(MeasuredState::uav_p)) u.p += e(MeasuredState::uav_p);
     if (on(MeasuredState::uav_v)) u.v += e(MeasuredState::uav_v);
-    if (on(MeasuredState::uav_q)) u.q = quat_mul(u.q, nmpc::quat_exp(e(MeasuredState::uav_q))).normalized();
+    if (on(MeasuredState::uav_q)) u.q = quat_mul(u.q, quat_exp(e(MeasuredState::uav_q))).normalized();
     if (on(MeasuredState::uav_omega)) u.omega += e(MeasuredState::uav_omega);
   }
 }

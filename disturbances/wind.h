@@ -10,7 +10,7 @@
 // constant over each physics step.
 #pragma once
 
-#include "controller/so3.h"
+#include "common/so3.h"
 #include "disturbances/random.h"
 #include "scenarios/scenario.h"
 

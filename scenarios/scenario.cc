@@ -9,7 +9,7 @@
 #include <limits>
 #include <sstream>
 
-#include "controller/so3.h"
+#include "common/so3.h"
 #include "scenarios/yaml_reader.h"
 
 namespace cablesim::scenario {
@@ -473,8 +473,8 @@ void read_nmpc(MapReader& r, Scenario& s) {
 
 void read_inner_loop(MapReader& r, Scenario& s) {
   InnerLoopSpec& il = s.inner_loop;
-  il.mode = r.choice("mode", "attitude", {"position", "attitude"}) == "position" ? inner_loop::Mode::position
-                                                                                 : inner_loop::Mode::attitude;
+  il.mode = r.choice("mode", "attitude", {"position", "attitude"}) == "position" ? controller::Mode::position
+                                                                                 : controller::Mode::attitude;
   il.rate = r.number("rate", il.rate, 1, 100000);
   il.max_tilt = r.number("max_tilt", il.max_tilt, 1, 89);
   MapReader g(r.source(), r.take("gains"), r.path_of("gains"));
@@ -488,7 +488,7 @@ void read_inner_loop(MapReader& r, Scenario& s) {
   }
   // the controller's own checks, for every UAV it will fly
   for (const auto& u : s.uavs) {
-    inner_loop::Params p;
+    controller::Params p;
     p.mode = il.mode;
     p.rate = il.rate;
     p.gains = il.gains;
@@ -1218,7 +1218,7 @@ std::string to_yaml(const Scenario& s) {
   e << YAML::EndMap;
   const auto& il = s.inner_loop;
   e << YAML::Key << "inner_loop" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "mode"
-    << YAML::Value << inner_loop::to_string(il.mode) << YAML::Key << "rate" << YAML::Value << il.rate << YAML::Key
+    << YAML::Value << controller::to_string(il.mode) << YAML::Key << "rate" << YAML::Value << il.rate << YAML::Key
     << "gains" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "kx" << YAML::Value << il.gains.kx
     << YAML::Key << "kv" << YAML::Value << il.gains.kv << YAML::Key << "kR" << YAML::Value << il.gains.kR
     << YAML::Key << "kw" << YAML::Value << il.gains.kw << YAML::EndMap << YAML::Key << "max_tilt" << YAML::Value

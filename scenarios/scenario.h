@@ -118,9 +118,9 @@ struct NmpcSpec {
 };
 
 struct InnerLoopSpec {
-  inner_loop::Mode mode = inner_loop::Mode::attitude;
+  controller::Mode mode = controller::Mode::attitude;
   double rate = 500;                  // Hz
-  inner_loop::Gains gains;
+  controller::Gains gains;
   double max_tilt = 60;               // deg, position mode: largest tilt of the desired force
 };
 

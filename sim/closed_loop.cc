@@ -9,8 +9,8 @@ namespace cablesim::sim {
 
 namespace {
 
-inner_loop::Params inner_params(const scenario::Scenario& s, int i) {
-  inner_loop::Params p;
+controller::Params inner_params(const scenario::Scenario& s, int i) {
+  controller::Params p;
   p.mode = s.inner_loop.mode;
   p.rate = s.inner_loop.rate;
   p.gains = s.inner_loop.gains;

@@ -50,7 +50,7 @@ class ClosedLoop {
   double active_plan_time() const;
   const nmpc::Nmpc& nmpc() const { return *nmpc_; }
   const ReferenceTrajectory& reference() const { return ref_traj_; }
-  const std::vector<inner_loop::GeometricController>& inner_loops() const { return inner_; }
+  const std::vector<controller::GeometricController>& inner_loops() const { return inner_; }
 
  private:
   struct Plan {
@@ -72,9 +72,9 @@ class ClosedLoop {
   nmpc::Reference nref_;
   ReferenceTrajectory ref_traj_;
   Eigen::VectorXd x_;
-  std::vector<inner_loop::GeometricController> inner_;
-  inner_loop::Reference il_ref_;
-  inner_loop::Output il_out_;
+  std::vector<controller::GeometricController> inner_;
+  controller::Reference il_ref_;
+  controller::Output il_out_;
   // plans waiting for their delay to pass, and the one in effect (ring buffer)
   std::vector<Plan> plans_;
   int active_ = -1, newest_ = -1;

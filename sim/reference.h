@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "controller/so3.h"
+#include "common/so3.h"
 #include "scenarios/scenario.h"
 
 namespace cablesim::sim {

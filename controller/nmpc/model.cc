@@ -36,22 +36,6 @@ Vec2 sphere_log(const Vec3& s, const Vec3& y) {
   return scale * (sphere_basis(s).transpose() * w);
 }
 
-Vec4 quat_exp(const Vec3& theta) {
-  const double a = theta.norm();
-  if (a < 1e-8) return Vec4(1.0, 0.5 * theta.x(), 0.5 * theta.y(), 0.5 * theta.z()).normalized();
-  const double k = std::sin(0.5 * a) / a;
-  return Vec4(std::cos(0.5 * a), k * theta.x(), k * theta.y(), k * theta.z());
-}
-
-Vec3 quat_log(const Vec4& q_in) {
-  // fold the double cover: q and -q are the same rotation
-  const Vec4 q = q_in[0] < 0 ? Vec4(-q_in) : q_in;
-  const Vec3 v = q.tail<3>();
-  const double vn = v.norm();
-  if (vn < 1e-12) return 2.0 * v / q[0];
-  return (2.0 * std::atan2(vn, q[0]) / vn) * v;
-}
-
 Mat3 so3_right_jacobian_inv(const Vec3& phi) {
   const double th = phi.norm();
   const Mat3 k = hat(phi);

@@ -38,10 +38,6 @@ Mat32 sphere_basis(const Vec3& s);
 Vec3 sphere_exp(const Vec3& s, const Vec2& d);
 // y (-) s: the inverse of sphere_exp for unit y (not antipodal to s)
 Vec2 sphere_log(const Vec3& s, const Vec3& y);
-// quaternion of the rotation vector theta (rad)
-Vec4 quat_exp(const Vec3& theta);
-// rotation vector of the unit quaternion q, angle in [0, pi] (double cover folded)
-Vec3 quat_log(const Vec4& q);
 // inverse right Jacobian of SO(3): Log(Exp(phi) Exp(d)) = phi + Jr^-1(phi) d + O(d^2)
 Mat3 so3_right_jacobian_inv(const Vec3& phi);
 // d q / d dtheta of q (x) Exp(dtheta) at 0 (4 x 3)

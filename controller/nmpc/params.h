@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "controller/so3.h"
+#include "common/so3.h"
 
 namespace cablesim::nmpc {
 

@@ -1,4 +1,3 @@
-cablesim_test(test_so3 SOURCES test_so3.cc LIBS cablesim_controller)
 
 foreach(dir qp nmpc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
@@ -12,7 +11,7 @@ cablesim_test(test_geometric SOURCES test_geometric.cc LIBS cablesim_controller)
 # controller sources built again with Eigen's allocation check switched on
 cablesim_test(test_geometric_nomalloc SOURCES test_geometric_nomalloc.cc
               ${CABLESIM_ROOT}/controller/geometric.cc ${CABLESIM_ROOT}/controller/allocation.cc
-              ${CABLESIM_ROOT}/controller/so3.cc LIBS Eigen3::Eigen)
+              ${CABLESIM_ROOT}/common/so3.cc LIBS Eigen3::Eigen)
 target_compile_definitions(test_geometric_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 # eigen_assert carries the check: keep it in Release builds
 target_compile_options(test_geometric_nomalloc PRIVATE -UNDEBUG)

@@ -10,7 +10,7 @@
 #include "controller/geometric.h"
 
 using namespace cablesim;
-using namespace cablesim::inner_loop;
+using namespace cablesim::controller;
 
 namespace {
 

@@ -17,7 +17,7 @@
 #include "scenarios/scenario.h"
 
 using namespace cablesim;
-using namespace cablesim::inner_loop;
+using namespace cablesim::controller;
 
 namespace {
 

@@ -26,7 +26,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace cablesim;
-using namespace cablesim::inner_loop;
+using namespace cablesim::controller;
 
 namespace {
 

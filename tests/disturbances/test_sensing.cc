@@ -4,7 +4,7 @@
 #include <cmath>
 #include <vector>
 
-#include "controller/nmpc/model.h"
+#include "common/so3.h"
 #include "disturbances/sensing.h"
 
 using namespace cablesim;
@@ -80,7 +80,7 @@ TEST(Sensing, NoiseHasItsBiasAndStd) {
     sensors.process(clean, out);
     p.add(out.load.p - clean.load.p);
     // q_meas = q (x) Exp(e): e is the rotation vector of q^-1 q_meas
-    q.add(nmpc::quat_log(quat_mul(quat_conj(clean.load.q), out.load.q)));
+    q.add(quat_log(quat_mul(quat_conj(clean.load.q), out.load.q)));
     const Vec3 e0 = out.cables[0].r - clean.cables[0].r, e2 = out.cables[2].r - clean.cables[2].r;
     r0.add(e0);
     r2.add(e2);

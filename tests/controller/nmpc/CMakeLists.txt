@@ -5,6 +5,6 @@ cablesim_test(test_nmpc_solver SOURCES test_nmpc_solver.cc LIBS cablesim_nmpc)
 # control steps without heap allocation: the nmpc, qp and so3 sources are compiled
 # in with EIGEN_RUNTIME_NO_MALLOC and without NDEBUG (Eigen's check armed)
 cablesim_test(test_nmpc_nomalloc SOURCES test_nmpc_nomalloc.cc ${CABLESIM_NMPC_SOURCES}
-              ${CABLESIM_QP_SOURCES} ${CABLESIM_ROOT}/controller/so3.cc LIBS Eigen3::Eigen)
+              ${CABLESIM_QP_SOURCES} ${CABLESIM_ROOT}/common/so3.cc LIBS Eigen3::Eigen)
 target_compile_definitions(test_nmpc_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)

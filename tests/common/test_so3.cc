@@ -2,7 +2,7 @@
 
 #include <Eigen/Geometry>
 
-#include "controller/so3.h"
+#include "common/so3.h"
 
 using namespace cablesim;
 

@@ -58,4 +58,9 @@ inline Vec4 quat_conj(const Vec4& q) { return Vec4(q[0], -q[1], -q[2], -q[3]); }
 // rotation angle in radians between two unit quaternions, in [0, pi]
 double quat_angle(const Vec4& a, const Vec4& b);
 
+// quaternion of the rotation vector theta (rad)
+Vec4 quat_exp(const Vec3& theta);
+// rotation vector of the unit quaternion q, angle in [0, pi] (double cover folded)
+Vec3 quat_log(const Vec4& q);
+
 }  // namespace cablesim

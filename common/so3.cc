@@ -1,4 +1,4 @@
-#include "controller/so3.h"
+#include "common/so3.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +29,22 @@ Vec4 rot_to_quat(const Mat3& r) {
 double quat_angle(const Vec4& a, const Vec4& b) {
   const double d = std::min(1.0, std::abs(a.dot(b)));
   return 2.0 * std::acos(d);
+}
+
+Vec4 quat_exp(const Vec3& theta) {
+  const double a = theta.norm();
+  if (a < 1e-8) return Vec4(1.0, 0.5 * theta.x(), 0.5 * theta.y(), 0.5 * theta.z()).normalized();
+  const double k = std::sin(0.5 * a) / a;
+  return Vec4(std::cos(0.5 * a), k * theta.x(), k * theta.y(), k * theta.z());
+}
+
+Vec3 quat_log(const Vec4& q_in) {
+  // fold the double cover: q and -q are the same rotation
+  const Vec4 q = q_in[0] < 0 ? Vec4(-q_in) : q_in;
+  const Vec3 v = q.tail<3>();
+  const double vn = v.norm();
+  if (vn < 1e-12) return 2.0 * v / q[0];
+  return (2.0 * std::atan2(vn, q[0]) / vn) * v;
 }
 
 }  // namespace cablesim
