@@ -1,5 +1,19 @@
 # structure-exploiting OCP QP solver (interior point + Riccati) for the NMPC.
-set(CABLESIM_QP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp.cc
+# one concern per source: data (dims, data, solution), options, workspace
+# allocation, the stage operators, the data load, the declared structure, the
+# iterate (start, residuals, update), the Riccati recursion, the interior-point
+# iterations and the real-time step.
+set(CABLESIM_QP_SOURCES
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_data.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_options.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_workspace.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_stage.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_load.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_structure.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_iterate.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_riccati.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_ipm.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_rti.cc
     CACHE INTERNAL "qp solver sources (tests compile them with EIGEN_RUNTIME_NO_MALLOC)")
 add_library(cablesim_qp ${CABLESIM_QP_SOURCES})
 target_include_directories(cablesim_qp PUBLIC ${CABLESIM_ROOT})

@@ -1,0 +1,107 @@
+// helpers shared by the solver's sources (internal, not part of the
+// interface): configuration checks, norms, the step to the boundary, matrix
+// products blocked for the stack, prefetches.
+#pragma once
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <string>
+
+namespace cablesim::qp::detail {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// throws std::invalid_argument("OcpQp: " + msg) unless ok (configuration only)
+void require(bool ok, const std::string& msg);
+
+inline bool finite(double v) { return std::isfinite(v); }
+
+template <class V>
+double inf_norm(const V& v) {
+  return v.size() == 0 ? 0.0 : v.template lpNorm<Eigen::Infinity>();
+}
+
+// max step in (0, amax] keeping v + a dv >= 0
+inline double max_step(double v, double dv, double amax) { return dv < 0 ? std::min(amax, -v / dv) : amax; }
+
+// matrix products cut into blocks of at most kBlk rows, columns and depth:
+// Eigen's product kernels then keep their packing buffers on the stack
+// (below EIGEN_STACK_ALLOCATION_LIMIT) whatever the problem size, so solve()
+// never reaches the heap.
+constexpr Eigen::Index kBlk = 64;
+
+// dst += lhs * rhs (dst -= lhs * rhs when subtract). no scalar factor: a
+// scaled operand would be evaluated into a heap temporary by Eigen's outer
+// products (inner dimension 1)
+template <class Dst, class Lhs, class Rhs>
+void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) {
+  const Eigen::Index m = dst.rows(), n = dst.cols(), d = lhs.cols();
+  for (Eigen::Index j = 0; j < n; j += kBlk) {
+    const Eigen::Index nj = std::min(kBlk, n - j);
+    for (Eigen::Index i = 0; i < m; i += kBlk) {
+      const Eigen::Index mi = std::min(kBlk, m - i);
+      for (Eigen::Index p = 0; p < d; p += kBlk) {
+        const Eigen::Index dp = std::min(kBlk, d - p);
+        if (subtract)
+          dst.block(i, j, mi, nj).noalias() -= lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
+        else
+          dst.block(i, j, mi, nj).noalias() += lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
+      }
+    }
+  }
+}
+
+// lower triangle of the square dst += lhs * rhs (or -=; upper part untouched)
+template <class Dst, class Lhs, class Rhs>
+void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) {
+  const Eigen::Index n = dst.rows(), d = lhs.cols();
+  for (Eigen::Index j = 0; j < n; j += kBlk) {
+    const Eigen::Index nj = std::min(kBlk, n - j);
+    for (Eigen::Index p = 0; p < d; p += kBlk) {
+      const Eigen::Index dp = std::min(kBlk, d - p);
+      auto tri = dst.block(j, j, nj, nj).template triangularView<Eigen::Lower>();
+      if (subtract)
+        tri -= lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
+      else
+        tri += lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
+    }
+    if (j + nj < n)
+      gemm_add(dst.block(j + nj, j, n - j - nj, nj), lhs.middleRows(j + nj, n - j - nj),
+               rhs.middleCols(j, nj), subtract);
+  }
+}
+
+// asks the cache for the bytes [p, p + bytes): the stages are separate
+// allocations, so a sweep over the horizon jumps to memory that hardware
+// prefetchers do not predict. a sweep prefetches the next stage while it
+// works on the current one (into the second-level cache: the first level
+// has too few slots for a stage's lines, and the loads then wait for them)
+inline void prefetch(const void* p, size_t bytes) {
+  const char* c = static_cast<const char*>(p);
+  for (size_t o = 0; o < bytes; o += 64) __builtin_prefetch(c + o, 0, 2);
+}
+template <class M>
+void prefetch(const M& m) {
+  prefetch(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
+}
+
+// dst += P.middleCols(r0, len) * rhs for a symmetric P stored in its lower
+// triangle only: the rows above r0 from the transposed block left of the
+// diagonal, the diagonal block as a symmetric one, the rows below as stored
+template <class Dst, class Sym, class Rhs>
+void sym_cols_add(Dst&& dst, const Sym& P, int r0, int len, const Rhs& rhs) {
+  const int n = static_cast<int>(P.rows()), r1 = r0 + len;
+  if (r0 > 0) gemm_add(dst.topRows(r0), P.block(r0, 0, len, r0).transpose(), rhs);
+  dst.middleRows(r0, len).noalias() +=
+      P.block(r0, r0, len, len).template selfadjointView<Eigen::Lower>() * rhs;
+  if (r1 < n) gemm_add(dst.bottomRows(n - r1), P.block(r1, r0, n - r1, len), rhs);
+}
+
+
+}  // namespace cablesim::qp::detail
