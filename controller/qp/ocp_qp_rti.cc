@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "controller/qp/ocp_qp_aux.h"
 #include "controller/qp/ocp_qp_workspace.h"
 
 namespace cablesim::qp {
