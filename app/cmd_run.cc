@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "scenarios/scenario.h"
+#include "sim/adapters.h"
 #include "sim/runner.h"
 
 namespace cablesim::app {
@@ -20,7 +21,7 @@ void on_signal(int) { g_stop = true; }
 int cmd_check(const std::vector<std::string>& args) {
   CommonArgs a;
   if (!parse_common(args, {}, a)) return 2;
-  const auto s = scenario::load_file(a.file, a.sets);
+  const auto s = sim::load_scenario(a.file, a.sets);
   std::cout << "# " << a.file << ": valid\n" << scenario::to_yaml(s);
   return 0;
 }
@@ -29,7 +30,7 @@ int cmd_run(const std::vector<std::string>& args) {
   CommonArgs a;
   if (!parse_common(args, {"--no-video", "--plot", "--small-pages"}, a)) return 2;
   const auto flag = [&](const char* f) { return std::find(a.flags.begin(), a.flags.end(), f) != a.flags.end(); };
-  auto s = scenario::load_file(a.file, a.sets);
+  auto s = sim::load_scenario(a.file, a.sets);
   if (flag("--no-video")) s.video.enabled = false;
   sim::RunOptions opt;
   opt.out_dir = a.out.empty() ? "out/" + s.name : a.out;

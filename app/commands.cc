@@ -14,6 +14,7 @@ const std::vector<Command>& commands() {
       {"campaign", "FILE [--out DIR] [--jobs N] [--shard K/N] [--keep-logs] [--set key.path=value ...]"
                    " | merge FILE --out DIR SHARD_DIR... | replay FILE --run K [--out DIR] [--no-video]", cmd_campaign},
       {"falsify", "FILE [--out DIR] [--jobs N] [--set key.path=value ...]", cmd_falsify},
+      {"keys", "[--update FILE.md]", cmd_keys},
   };
   return all;
 }

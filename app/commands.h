@@ -36,6 +36,8 @@ int cmd_plot(const std::vector<std::string>& args);
 // campaigns (FILE, merge, replay) and falsification: app/cmd_campaign.cc
 int cmd_campaign(const std::vector<std::string>& args);
 int cmd_falsify(const std::vector<std::string>& args);
+// the key tables of the scenario format (docs/scenario.md), or their update in a file
+int cmd_keys(const std::vector<std::string>& args);
 
 // renders run_dir's video (output empty: run_dir/video.mp4); 0 on success
 int render_video(const std::string& run_dir, const render::VideoOptions& opt, const std::string& output);

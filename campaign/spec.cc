@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "campaign/random.h"
+#include "sim/adapters.h"
 #include "scenarios/yaml_reader.h"
 
 namespace cablesim::campaign {
@@ -365,7 +366,7 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
   std::vector<std::string> fixed;
   for (const auto& [k, v] : c.sets) fixed.push_back(k + "=" + v);
   try {
-    scenario::load_string(c.scenario_text, c.scenario, fixed);
+    sim::check(scenario::load_string(c.scenario_text, c.scenario, fixed));
   } catch (const ScenarioError& e) {
     blame(e, "");
   }
@@ -497,7 +498,9 @@ std::vector<std::string> run_overrides(const Campaign& c, const RunPlan& p) {
 }
 
 scenario::Scenario load_run(const Campaign& c, const RunPlan& p) {
-  return scenario::load_string(c.scenario_text, c.scenario, run_overrides(c, p));
+  scenario::Scenario s = scenario::load_string(c.scenario_text, c.scenario, run_overrides(c, p));
+  sim::check(s);
+  return s;
 }
 
 std::string run_yaml(const Campaign& c, const RunPlan& p) {

@@ -9,5 +9,5 @@ set(CABLESIM_DISTURBANCES_SOURCES
     CACHE INTERNAL "disturbances sources (the no-malloc test compiles them with EIGEN_RUNTIME_NO_MALLOC)")
 add_library(cablesim_disturbances ${CABLESIM_DISTURBANCES_SOURCES})
 target_include_directories(cablesim_disturbances PUBLIC ${CABLESIM_ROOT})
-target_link_libraries(cablesim_disturbances PUBLIC cablesim_bridge cablesim_nmpc cablesim_models cablesim_scenarios
+target_link_libraries(cablesim_disturbances PUBLIC cablesim_bridge cablesim_models cablesim_scenarios cablesim_common
                       cablesim_mujoco Eigen3::Eigen)

@@ -1,5 +1,7 @@
 #include "models/mjcf.h"
 
+#include "scenarios/keys.h"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -136,9 +138,9 @@ std::string rope_chain(int i, const scenario::Scenario& s) {
 }  // namespace
 
 std::string build_mjcf(const scenario::Scenario& s) {
-  static const char* integrators[] = {"Euler", "RK4", "implicit"};
+  // the scenario's words for integrators and shapes are MJCF's own
   std::ostringstream x;
-  header(x, s.name, s.physics.timestep, integrators[static_cast<int>(s.physics.integrator)]);
+  header(x, s.name, s.physics.timestep, scenario::kIntegrators(s.physics.integrator));
   const auto& l = s.load;
   const int n = static_cast<int>(s.uavs.size());
   const auto uav_pos = scenario::initial_uav_positions(s);
@@ -154,7 +156,7 @@ std::string build_mjcf(const scenario::Scenario& s) {
     << "      <freejoint name=\"load_joint\"/>\n"
     << "      <inertial pos=\"" << v3(l.com_offset) << "\" mass=\"" << num(l.mass) << "\" diaginertia=\""
     << v3(l.inertia) << "\"/>\n";
-  const char* shape = l.shape == scenario::LoadShape::box ? "box" : l.shape == scenario::LoadShape::cylinder ? "cylinder" : "sphere";
+  const char* shape = scenario::kLoadShapes(l.shape);
   x << "      <geom name=\"load_geom\" type=\"" << shape << "\" size=\"";
   if (l.shape == scenario::LoadShape::box) x << v3({l.size[0] / 2, l.size[1] / 2, l.size[2] / 2});
   else if (l.shape == scenario::LoadShape::cylinder) x << num(l.size[0] / 2) << " " << num(l.size[2] / 2);

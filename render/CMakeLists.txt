@@ -5,10 +5,9 @@ add_library(cablesim_render
   renderer.cc
   run_render.cc
   video_encoder.cc
-  video_options.cc
   video_recorder.cc)
 target_include_directories(cablesim_render PUBLIC ${CABLESIM_ROOT})
-target_link_libraries(cablesim_render PUBLIC cablesim_mujoco PRIVATE PkgConfig::OSMESA yaml-cpp)
+target_link_libraries(cablesim_render PUBLIC cablesim_scenarios cablesim_mujoco PRIVATE PkgConfig::OSMESA)
 # plot_run() runs this interpreter on this script
 target_compile_definitions(cablesim_render PRIVATE
   CABLESIM_PYTHON_EXE="${CABLESIM_PYTHON}"

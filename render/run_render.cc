@@ -1,7 +1,5 @@
 #include "render/run_render.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -11,6 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include "render/csv.h"
+#include "scenarios/scenario.h"
 #include "render/video_recorder.h"
 
 namespace cablesim::render {
@@ -29,26 +28,21 @@ struct RunSettings {
   TensionScale tension;
 };
 
-// the few scenario keys the video needs; absent keys keep their defaults
+// what the video needs of the run's scenario.yaml, read by the scenario loader
 RunSettings read_scenario(const std::string& path) {
   RunSettings s;
   try {
-    const YAML::Node root = YAML::LoadFile(path);
-    if (root["duration"]) s.duration = root["duration"].as<double>();
-    // limits.tension: [min, max] (N), the safety limits of the truth (older runs:
-    // nmpc.constraints.tension), or false when the constraint is off
-    const YAML::Node c = root["limits"] ? root["limits"] : root["nmpc"] ? root["nmpc"]["constraints"] : YAML::Node();
-    const YAML::Node t = c ? c["tension"] : YAML::Node();
-    if (t && t.IsSequence() && t.size() == 2) {
-      s.tension.t_min = t[0].as<double>();
-      s.tension.t_max = t[1].as<double>();
+    const scenario::Scenario sc = scenario::load_file(path);
+    s.duration = sc.duration;
+    // the safety limits of the truth colour the cables
+    if (sc.limits.tension.enabled) {
+      s.tension.t_min = sc.limits.tension.min;
+      s.tension.t_max = sc.limits.tension.max;
     } else {
-      std::fprintf(stderr, "render: %s has no limits.tension [min, max]: "
-                   "taut cables are drawn green\n", path.c_str());
+      std::fprintf(stderr, "render: %s has no limits.tension: taut cables are drawn green\n", path.c_str());
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "render: cannot read %s (%s): duration from qpos.csv\n", path.c_str(),
-                 e.what());
+    std::fprintf(stderr, "render: cannot read %s (%s): duration from qpos.csv\n", path.c_str(), e.what());
   }
   return s;
 }

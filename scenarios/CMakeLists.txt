@@ -1,5 +1,6 @@
-# scenarios: the YAML scenario format (strict loader, validation) and the shipped scenario files.
-add_library(cablesim_scenarios scenario.cc yaml_reader.cc)
+# scenarios: the YAML format of a run (plain structs, their one description,
+# the strict loader, the writer, the key tables of the docs). depends on
+# yaml-cpp and common only.
+add_library(cablesim_scenarios read.cc write.cc docs.cc statics.cc video_spec.cc yaml_reader.cc)
 target_include_directories(cablesim_scenarios PUBLIC ${CABLESIM_ROOT})
-# the params structs of the controllers and the renderer validate themselves
-target_link_libraries(cablesim_scenarios PUBLIC yaml-cpp cablesim_controller cablesim_nmpc cablesim_render)
+target_link_libraries(cablesim_scenarios PUBLIC yaml-cpp cablesim_common)

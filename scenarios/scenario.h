@@ -4,14 +4,13 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "controller/geometric.h"
-#include "controller/nmpc/params.h"
-#include "render/video_options.h"
+#include "scenarios/video_spec.h"
 
 namespace cablesim::scenario {
 
@@ -104,23 +103,87 @@ struct IntegralAction {
   double limit = 1.0;                 // m
 };
 
+// weights of the NMPC's squared errors to the reference, one per block
+// (nmpc.weights; the NMPC's WeightParams documents each block)
+struct WeightsSpec {
+  double p = 200, v = 200, q = 500, w = 50, s = 50, r = 100, rdot = 10;
+  double c = 1, t = 1;  // inputs: cable angular jerk, tension
+};
+
+// a bound pair or a single bound that may be switched off (`false` in YAML)
+struct BoundPair {
+  bool enabled = true;
+  double min = 0, max = 0;
+};
+struct Bound {
+  bool enabled = true;
+  double value = 0;
+};
+
+// the constraint keys shared by nmpc.constraints (what the NMPC plans with)
+// and limits (what the truth is judged by); cable_jerk_max and
+// state_free_time only plan
+struct ConstraintsSpec {
+  BoundPair tension{true, 5.0, 40.0};   // N, cable tension
+  BoundPair thrust{true, 2.0, 40.0};    // N, collective thrust of each UAV
+  Bound s_z_max{true, -0.3};            // z of the cable direction in the load frame, in (-1, 0)
+  Bound sigma_max{true, -10.0};         // N, thrust along the cable, < 0
+  Bound min_distance{true, 1.0};        // m, UAV to every other cable
+  Bound cable_jerk_max{true, 50.0};     // rad/s^3, planning only
+  double state_free_time = 0.2;         // s, planning only
+};
+
+// penalty of every soft constraint's slack: l1 sigma + quadratic sigma^2 / 2
+struct SlackSpec {
+  double l1 = 1000.0;
+  double quadratic = 100.0;
+};
+
+enum class SolverMode { rti, rti_qp, sqp };
+
+// nmpc.solver (the NMPC's SolverParams documents each field)
+struct SolverSpec {
+  SolverMode mode = SolverMode::rti;
+  int max_iterations = 50;
+  double tol_kkt = 1e-6;
+  int rk4_substeps = 1;
+  int qp_max_iterations = 50;
+  double qp_tol = 1e-9;
+  bool qp_warm_start = false;
+  int fallback_steps = 3;
+  double barrier_min = 1e-7;
+  double restart_step = 0.9;
+  int newton_steps = 3;
+  double restart_floor = 0.0;
+};
+
 struct NmpcSpec {
   double rate = 100;                  // Hz
   bool delay_measured = false;        // apply each solution after its real solve time
   double delay = 0;                   // s, fixed delay (when not measured)
-  ModelOverrides model;               // as given in nmpc.model
+  double horizon = 2.0;               // s
+  int nodes = 20;                     // shooting intervals over the horizon
+  WeightsSpec weights;
+  ConstraintsSpec constraints;
+  SlackSpec slack;
+  SolverSpec solver;
   IntegralAction integral;
-  // the NMPC's load geometry (load frame, from the geometric centre): the
-  // truth unless nmpc.model overrides it; the controllers' bridge uses it
-  Arr3 com_offset{0, 0, 0};           // m
-  std::vector<Arr3> attach;           // m, per UAV
-  nmpc::NmpcParams params;            // model: the truth with the overrides applied
+  ModelOverrides model;               // as given in nmpc.model
+};
+
+enum class InnerLoopMode { position, attitude };
+
+struct InnerLoopGains {
+  double kx = 16.0;   // N/m, position
+  double kv = 6.4;    // N s/m, velocity
+  double kR = 2.5;    // N m, attitude
+  double kw = 0.32;   // N m s/rad, angular rate
 };
 
 struct InnerLoopSpec {
-  controller::Mode mode = controller::Mode::attitude;
+  InnerLoopMode mode = InnerLoopMode::attitude;
   double rate = 500;                  // Hz
-  controller::Gains gains;
+  InnerLoopGains gains;
   double max_tilt = 60;               // deg, position mode: largest tilt of the desired force
 };
 
@@ -210,6 +273,17 @@ struct Disturbances {
   bool any() const;
 };
 
+// the file a scenario came from, the position of every section in it, and
+// the key paths that --set arguments gave ("key.path=value" by path)
+struct Locations {
+  struct Mark {
+    int line = 1, column = 1;  // 1-based
+  };
+  std::string file;
+  std::map<std::string, Mark> sections;
+  std::map<std::string, std::string> overridden;
+};
+
 struct Scenario {
   std::string name = "scenario";
   std::string source;                 // file it was loaded from
@@ -228,12 +302,15 @@ struct Scenario {
   NmpcSpec nmpc;
   // safety limits the simulated truth is judged by (summary violations and
   // margins, plots, video colours): the paper's values unless given. the NMPC
-  // may plan with backed-off bounds in nmpc.constraints. (the slack and jerk
-  // fields are unused here.)
-  nmpc::ConstraintParams limits;
+  // may plan with backed-off bounds in nmpc.constraints. (cable_jerk_max and
+  // state_free_time are unused here.)
+  ConstraintsSpec limits;
   InnerLoopSpec inner_loop;
   Disturbances disturbances;
-  render::VideoOptions video;
+  VideoSpec video;
+  // where each section was read from, for errors found by the consumers of
+  // the scenario after loading (error_at)
+  Locations locations;
 };
 
 // a scenario error: names the file, line, column (1-based) and key path.
@@ -244,6 +321,11 @@ class ScenarioError : public std::runtime_error {
   std::string file, key;
   int line, column;
 };
+
+// the error of a check made after loading (by a consumer of a section, e.g.
+// the NMPC's own parameter checks) at key path `path`: located at that
+// section in the file, or at the --set argument that gave it
+ScenarioError error_at(const Scenario& s, const std::string& path, const std::string& what);
 
 // load, resolve defaults and validate; overrides are "key.path=value" strings
 // applied before validation. throws ScenarioError.

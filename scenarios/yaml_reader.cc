@@ -32,6 +32,19 @@ ScenarioError::ScenarioError(const std::string& file_, int line_, int column_,
       line(line_),
       column(column_) {}
 
+ScenarioError error_at(const Scenario& s, const std::string& path, const std::string& what) {
+  const Locations& loc = s.locations;
+  Source src{loc.file, loc.overridden, {}};
+  if (const std::string* o = override_of(src, path)) return ScenarioError(loc.file + " (" + *o + ")", 1, 1, path, what);
+  // the section itself, or the nearest enclosing one that was read from the file
+  for (std::string p = path;; p = p.substr(0, p.find_last_of(".["))) {
+    const auto it = loc.sections.find(p);
+    if (it != loc.sections.end()) return ScenarioError(loc.file, it->second.line, it->second.column, path, what);
+    if (p.find_first_of(".[") == std::string::npos) break;
+  }
+  return ScenarioError(loc.file, 1, 1, path, what);
+}
+
 void fail(const Source& src, const YAML::Node& node, const std::string& path,
           const std::string& what) {
   if (const std::string* o = override_of(src, path)) {
@@ -87,6 +100,10 @@ MapReader::MapReader(const Source& src, const YAML::Node& node, std::string path
     for (const auto& kv : node_) {
       if (!seen.insert(kv.first.Scalar()).second) fail(src_, kv.first, path_of(kv.first.Scalar()), "duplicate key");
     }
+  }
+  // where the section is, for checks made after loading (error_at)
+  if (node_.IsDefined() && node_.Mark().line >= 0) {
+    src_.sections[path_] = {node_.Mark().line + 1, node_.Mark().column + 1};
   }
 }
 

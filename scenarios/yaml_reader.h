@@ -19,6 +19,8 @@ namespace cablesim::scenario {
 struct Source {
   std::string file;
   std::map<std::string, std::string> overridden;  // key path -> "--set k=v"
+  // the position of every section read (the readers record them)
+  mutable std::map<std::string, Locations::Mark> sections;
 };
 
 [[noreturn]] void fail(const Source& src, const YAML::Node& node, const std::string& path,

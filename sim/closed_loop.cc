@@ -4,22 +4,11 @@
 #include <cmath>
 
 #include "controller/nmpc/layout.h"
+#include "sim/adapters.h"
 
 namespace cablesim::sim {
 
 namespace {
-
-controller::Params inner_params(const scenario::Scenario& s, int i) {
-  controller::Params p;
-  p.mode = s.inner_loop.mode;
-  p.rate = s.inner_loop.rate;
-  p.gains = s.inner_loop.gains;
-  p.max_tilt = s.inner_loop.max_tilt * 3.14159265358979323846 / 180;
-  const auto& u = s.uavs[i];
-  p.vehicle = {u.mass, Vec3(u.inertia[0], u.inertia[1], u.inertia[2]), u.arm_length, u.rotor_max_thrust,
-               u.yaw_moment_coefficient};
-  return p;
-}
 
 long every(double rate, double dt) { return std::max(1L, std::lround(1.0 / (rate * dt))); }
 
@@ -28,8 +17,9 @@ long every(double rate, double dt) { return std::max(1L, std::lround(1.0 / (rate
 // the cable directions from them)
 scenario::Scenario nominal(const scenario::Scenario& s) {
   scenario::Scenario v = s;
-  v.load.com_offset = s.nmpc.com_offset;
-  for (size_t i = 0; i < v.uavs.size(); ++i) v.uavs[i].attach = s.nmpc.attach[i];
+  const NominalGeometry g = nominal_geometry(s);
+  v.load.com_offset = g.com_offset;
+  for (size_t i = 0; i < v.uavs.size(); ++i) v.uavs[i].attach = g.attach[i];
   return v;
 }
 
@@ -43,23 +33,23 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
       meas_(bridge_.make_measurement()),
       sensors_(s.disturbances.sensing, s.seed, s.physics.timestep, clean_),
       skips_(s.disturbances.computation.skip_probability, s.seed),
-      nmpc_(std::make_unique<nmpc::Nmpc>(s.nmpc.params)),
-      nref_(s.nmpc.params),
+      nmpc_(std::make_unique<nmpc::Nmpc>(nmpc_params(s))),
+      nref_(nmpc_->params()),
       ref_traj_(s.reference),
       x_(Eigen::VectorXd::Zero(nmpc::layout::nx(static_cast<int>(s.uavs.size())))),
       nmpc_every_(every(s.nmpc.rate, s.physics.timestep)),
       inner_every_(every(s.inner_loop.rate, s.physics.timestep)) {
   const int n = static_cast<int>(s.uavs.size());
   for (int i = 0; i < n; ++i) {
-    inner_.emplace_back(inner_params(s, i));
+    inner_.emplace_back(inner_loop_params(s, i));
     nref_.heading[i] = s.uavs[i].heading;
   }
   // enough plans for the longest delay the run can produce (a measured delay
   // is capped at the horizon)
-  const double max_delay = s.nmpc.delay_measured ? s.nmpc.params.horizon : s.nmpc.delay;
+  const double max_delay = s.nmpc.delay_measured ? s.nmpc.horizon : s.nmpc.delay;
   const int capacity = static_cast<int>(std::ceil(max_delay * s.nmpc.rate)) + 2;
   plans_.resize(capacity);
-  for (auto& p : plans_) p.uav.assign(n, std::vector<nmpc::UavReference>(s.nmpc.params.nodes + 1));
+  for (auto& p : plans_) p.uav.assign(n, std::vector<nmpc::UavReference>(s.nmpc.nodes + 1));
   hover_thrust_ = scenario::hover_thrusts(s);
 }
 
@@ -120,7 +110,7 @@ void ClosedLoop::solve(const mjData* d) {
   fill_state(x_);
   last_solve_.stats = nmpc_->feedback(x_);
   last_solve_.t = t;
-  const double delay = s_.nmpc.delay_measured ? std::min(last_solve_.stats.feedback_time_s, s_.nmpc.params.horizon)
+  const double delay = s_.nmpc.delay_measured ? std::min(last_solve_.stats.feedback_time_s, s_.nmpc.horizon)
                                                : s_.nmpc.delay;
   last_solve_.apply_t = t + delay;
   solved_ = true;

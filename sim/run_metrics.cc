@@ -27,7 +27,7 @@ const char* limit_name(Limit l) {
 }
 
 std::array<double, static_cast<int>(Limit::count)> margins(const bridge::Truth& t,
-                                                           const nmpc::ConstraintParams& c) {
+                                                           const scenario::ConstraintsSpec& c) {
   std::array<double, static_cast<int>(Limit::count)> m;
   m.fill(kInf);
   auto lower = [](double x, double lo) { return (x - lo) / std::abs(lo); };
@@ -38,12 +38,12 @@ std::array<double, static_cast<int>(Limit::count)> margins(const bridge::Truth& 
     auto& mf = m[static_cast<int>(Limit::thrust)];
     if (c.thrust.enabled) mf = std::min({mf, lower(t.thrust[i], c.thrust.min), upper(t.thrust[i], c.thrust.max)});
     auto& ms = m[static_cast<int>(Limit::s_z)];
-    if (c.cable_z.enabled) ms = std::min(ms, upper(t.s_z[i], c.cable_z.s_z_max));
+    if (c.s_z_max.enabled) ms = std::min(ms, upper(t.s_z[i], c.s_z_max.value));
     auto& mg = m[static_cast<int>(Limit::sigma)];
-    if (c.sigma.enabled) mg = std::min(mg, upper(t.sigma[i], c.sigma.sigma_max));
+    if (c.sigma_max.enabled) mg = std::min(mg, upper(t.sigma[i], c.sigma_max.value));
   }
-  if (c.distance.enabled && t.tension.size() > 1) {
-    m[static_cast<int>(Limit::distance)] = lower(t.distance_min, c.distance.min_distance);
+  if (c.min_distance.enabled && t.tension.size() > 1) {
+    m[static_cast<int>(Limit::distance)] = lower(t.distance_min, c.min_distance.value);
   }
   return m;
 }

@@ -23,7 +23,7 @@ const char* limit_name(Limit l);
 //   s_z (s_z_max - s_z)/|s_z_max|, sigma (sigma_max - sigma)/|sigma_max|,
 //   distance (d - d_min)/d_min. a disabled constraint has margin +inf.
 std::array<double, static_cast<int>(Limit::count)> margins(const bridge::Truth& t,
-                                                           const nmpc::ConstraintParams& c);
+                                                           const scenario::ConstraintsSpec& c);
 
 class RunMetrics {
  public:

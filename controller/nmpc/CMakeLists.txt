@@ -9,4 +9,4 @@ set(CABLESIM_NMPC_SOURCES
     CACHE INTERNAL "nmpc sources (tests compile them with EIGEN_RUNTIME_NO_MALLOC)")
 add_library(cablesim_nmpc ${CABLESIM_NMPC_SOURCES})
 target_include_directories(cablesim_nmpc PUBLIC ${CABLESIM_ROOT})
-target_link_libraries(cablesim_nmpc PUBLIC cablesim_controller cablesim_qp Eigen3::Eigen)
+target_link_libraries(cablesim_nmpc PUBLIC cablesim_common cablesim_qp Eigen3::Eigen)

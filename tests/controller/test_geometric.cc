@@ -16,15 +16,6 @@ namespace {
 
 constexpr double kG = 9.81;
 
-// unit quaternion of a rotation vector (w, x, y, z)
-Vec4 quat_exp(const Vec3& r) {
-  const double th = r.norm();
-  if (th < 1e-300) return Vec4(1, 0, 0, 0);
-  Vec4 q;
-  q << std::cos(th / 2), std::sin(th / 2) * r / th;
-  return q;
-}
-
 Vec4 random_quat(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   return Vec4(n(rng), n(rng), n(rng), n(rng)).normalized();

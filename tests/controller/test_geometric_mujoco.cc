@@ -33,14 +33,6 @@ Vehicle vehicle_of(const scenario::UavSpec& u) {
   return v;
 }
 
-Vec4 quat_exp(const Vec3& r) {
-  const double th = r.norm();
-  if (th < 1e-300) return Vec4(1, 0, 0, 0);
-  Vec4 q;
-  q << std::cos(th / 2), std::sin(th / 2) * r / th;
-  return q;
-}
-
 // a compiled model with its data and the free joints / rotors of its UAVs
 class Sim {
  public:

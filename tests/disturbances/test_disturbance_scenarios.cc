@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "sim/adapters.h"
 #include "scenarios/scenario.h"
 #include "tests/test_util.h"
 
@@ -77,9 +78,9 @@ TEST(DisturbanceScenario, OffByDefault) {
   EXPECT_FALSE(s.disturbances.any());
   EXPECT_FALSE(s.nmpc.model.any());
   // the NMPC's model is the truth
-  EXPECT_DOUBLE_EQ(s.nmpc.params.model.load_mass, 4.0);
-  EXPECT_NEAR(s.nmpc.params.model.attach[0].x(), 0.707 - 0.01, 1e-15);
-  EXPECT_DOUBLE_EQ(s.nmpc.params.model.cable_length[2], 4.0);
+  EXPECT_DOUBLE_EQ(cablesim::sim::nmpc_params(s).model.load_mass, 4.0);
+  EXPECT_NEAR(cablesim::sim::nmpc_params(s).model.attach[0].x(), 0.707 - 0.01, 1e-15);
+  EXPECT_DOUBLE_EQ(cablesim::sim::nmpc_params(s).model.cable_length[2], 4.0);
 }
 
 TEST(DisturbanceScenario, EveryDisturbanceLoadsAndRoundTrips) {
@@ -99,7 +100,7 @@ TEST(DisturbanceScenario, EveryDisturbanceLoadsAndRoundTrips) {
   EXPECT_FALSE(d.sensing.noise[static_cast<int>(MeasuredState::uav_p)].any());
   EXPECT_DOUBLE_EQ(d.computation.skip_probability, 0.1);
   // the NMPC's nominal model: overrides and scale factors over the truth
-  const auto& m = s.nmpc.params.model;
+  const auto m = cablesim::sim::nmpc_params(s).model;
   EXPECT_DOUBLE_EQ(m.load_mass, 4.8);
   EXPECT_DOUBLE_EQ(m.load_inertia(2, 2), 1.3);
   EXPECT_DOUBLE_EQ(m.cable_length[0], 4.1);
@@ -107,8 +108,8 @@ TEST(DisturbanceScenario, EveryDisturbanceLoadsAndRoundTrips) {
   // rho_i = nominal attach - nominal CoM
   EXPECT_NEAR(m.attach[1].x(), -0.7, 1e-15);
   EXPECT_NEAR(m.attach[1].z(), -0.05, 1e-15);
-  EXPECT_DOUBLE_EQ(s.nmpc.com_offset[2], 0.05);
-  EXPECT_DOUBLE_EQ(s.nmpc.attach[3][0], 0.7);
+  EXPECT_DOUBLE_EQ(cablesim::sim::nominal_geometry(s).com_offset[2], 0.05);
+  EXPECT_DOUBLE_EQ(cablesim::sim::nominal_geometry(s).attach[3][0], 0.7);
   // the truth is untouched
   EXPECT_DOUBLE_EQ(s.load.mass, 4.0);
   EXPECT_DOUBLE_EQ(s.load.com_offset[1], -0.02);
@@ -116,7 +117,7 @@ TEST(DisturbanceScenario, EveryDisturbanceLoadsAndRoundTrips) {
   const std::string y = to_yaml(s);
   const Scenario again = load_string(y, "resolved.yaml");
   EXPECT_EQ(to_yaml(again), y);
-  EXPECT_DOUBLE_EQ(again.nmpc.params.model.load_mass, 4.8);
+  EXPECT_DOUBLE_EQ(cablesim::sim::nmpc_params(again).model.load_mass, 4.8);
   EXPECT_EQ(again.disturbances.actuators.loss_of_effectiveness[1].uav, 3);
   // and the defaults round-trip too
   const Scenario plain = load_string(kBase, "s.yaml");
@@ -126,9 +127,9 @@ TEST(DisturbanceScenario, EveryDisturbanceLoadsAndRoundTrips) {
 TEST(DisturbanceScenario, ScaleFactorsFollowTheTruth) {
   const Scenario s = load_string(with("nmpc: {model: {cable_length_scale: 1.05, load_inertia_scale: 2}}\n"), "s.yaml",
                                  {"uavs[1].cable_length=3"});
-  EXPECT_NEAR(s.nmpc.params.model.cable_length[1], 3.15, 1e-12);
-  EXPECT_NEAR(s.nmpc.params.model.cable_length[0], 4.2, 1e-12);
-  EXPECT_NEAR(s.nmpc.params.model.load_inertia(0, 0), 2 * s.load.inertia[0], 1e-12);
+  EXPECT_NEAR(cablesim::sim::nmpc_params(s).model.cable_length[1], 3.15, 1e-12);
+  EXPECT_NEAR(cablesim::sim::nmpc_params(s).model.cable_length[0], 4.2, 1e-12);
+  EXPECT_NEAR(cablesim::sim::nmpc_params(s).model.load_inertia(0, 0), 2 * s.load.inertia[0], 1e-12);
   // the resolved file keeps the factor, not the value
   EXPECT_NE(to_yaml(s).find("cable_length_scale: 1.05"), std::string::npos);
 }

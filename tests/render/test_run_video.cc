@@ -51,8 +51,9 @@ struct ShortRun {
     fs::create_directories(dir);
     std::ofstream(dir / "model.xml") << xml;
     std::ofstream(dir / "scenario.yaml")
-        << "name: short\nduration: " << kDuration << "\nlog:\n  rate: 100\n"
-        << "nmpc:\n  constraints: {tension: [5, 45], thrust: [0, 48], s_z_max: false}\n";
+        << "name: short\nduration: " << kDuration << "\nuavs: {ring: {count: " << kUavs
+        << ", radius: 0.5, height: 0.1}}\nlog:\n  rate: 100\n"
+        << "limits: {tension: [5, 45], thrust: [0, 48], s_z_max: false}\n";
     log_cols = {"t", "load_px", "load_py", "load_pz"};
     for (int i = 0; i < kUavs; ++i) {
       log_cols.push_back("cable" + std::to_string(i) + "_length");

@@ -174,9 +174,9 @@ TEST(ScenarioErrors, BadOverride) {
 // the time the state-only rows are left free: read, kept by the resolved
 // scenario, range-checked; a key of the NMPC's constraints, not of the limits
 TEST(Scenario, NmpcStateFreeTime) {
-  EXPECT_DOUBLE_EQ(load_string(kBase, "s.yaml").nmpc.params.constraints.state_free_time, 0.2);
+  EXPECT_DOUBLE_EQ(load_string(kBase, "s.yaml").nmpc.constraints.state_free_time, 0.2);
   const Scenario s = load_string(with("nmpc:\n  constraints: {state_free_time: 0.35}\n"), "s.yaml");
-  EXPECT_DOUBLE_EQ(s.nmpc.params.constraints.state_free_time, 0.35);
+  EXPECT_DOUBLE_EQ(s.nmpc.constraints.state_free_time, 0.35);
   EXPECT_EQ(to_yaml(load_string(to_yaml(s), "resolved.yaml")), to_yaml(s));
   EXPECT_EQ(error_of(with("nmpc: {constraints: {state_free_time: -0.1}}\n")).key,
             "nmpc.constraints.state_free_time");
@@ -187,8 +187,8 @@ TEST(Scenario, NmpcSolverModesAndRealTimeSettings) {
   const Scenario s = load_string(with("nmpc:\n  solver: {mode: rti_qp, barrier_min: 1e-6, restart_step: 0.5, "
                                       "newton_steps: 2, restart_floor: 0.5}\n"),
                                  "s.yaml");
-  const auto& o = s.nmpc.params.solver;
-  EXPECT_EQ(o.mode, cablesim::nmpc::SolverMode::rti_qp);
+  const auto& o = s.nmpc.solver;
+  EXPECT_EQ(o.mode, cablesim::scenario::SolverMode::rti_qp);
   EXPECT_DOUBLE_EQ(o.barrier_min, 1e-6);
   EXPECT_DOUBLE_EQ(o.restart_step, 0.5);
   EXPECT_EQ(o.newton_steps, 2);

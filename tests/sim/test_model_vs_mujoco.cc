@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "sim/adapters.h"
 #include "controller/nmpc/layout.h"
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/uav_reference.h"
@@ -26,7 +27,7 @@ void compare(const std::string& yaml, double seconds, double& pos_err, double& a
   mjData* d = phys.data();
   const auto& ix = phys.index();
   const int n = ix.n_uavs();
-  const nmpc::ModelParams& mp = s.nmpc.params.model;
+  const nmpc::ModelParams mp = sim::nmpc_params(s).model;
   const nmpc::LoadCableModel model(mp);
   nmpc::Rk4 rk4(model, 1);
 

@@ -99,7 +99,7 @@ TEST(Runner, AWarmRestartThatFailsIsSolvedAgainFromAColdStart) {
     for (int c = 0; c < 6; ++c) std::getline(row, cell, ',');
     most = std::max(most, std::stol(cell));
   }
-  EXPECT_GT(most, s.nmpc.params.solver.qp_max_iterations);
+  EXPECT_GT(most, s.nmpc.solver.qp_max_iterations);
 }
 
 // with an NMPC delay the UAVs hover until the first plan takes effect:

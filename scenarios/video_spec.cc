@@ -1,29 +1,23 @@
-#include "render/video_options.h"
+#include "scenarios/video_spec.h"
+
+#include "scenarios/keys.h"
 
 #include <cmath>
 #include <stdexcept>
 
-namespace cablesim::render {
+namespace cablesim::scenario {
 
 CameraMode camera_mode_from_string(const std::string& s) {
-  if (s == "follow") return CameraMode::follow;
-  if (s == "fixed") return CameraMode::fixed;
-  if (s == "top") return CameraMode::top;
-  if (s == "side") return CameraMode::side;
-  throw std::invalid_argument("video.camera: '" + s + "' is not one of follow, fixed, top, side");
-}
-
-const char* to_string(CameraMode c) {
-  switch (c) {
-    case CameraMode::follow: return "follow";
-    case CameraMode::fixed: return "fixed";
-    case CameraMode::top: return "top";
-    case CameraMode::side: return "side";
+  CameraMode c = CameraMode::follow;
+  if (!kCameraModes.parse(s, c)) {
+    throw std::invalid_argument("video.camera: '" + s + "' is not one of follow, fixed, top, side");
   }
-  return "?";
+  return c;
 }
 
-void VideoOptions::validate() const {
+const char* to_string(CameraMode c) { return kCameraModes(c); }
+
+void VideoSpec::validate() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("video." + what); };
   // H.264 with 4:2:0 chroma needs even sizes; 16 px is the smallest useful frame.
   if (width < 16 || width > 7680 || width % 2 != 0)
@@ -51,4 +45,4 @@ void VideoOptions::validate() const {
   if (!known) fail("preset: '" + preset + "' is not an x264 preset");
 }
 
-}  // namespace cablesim::render
+}  // namespace cablesim::scenario

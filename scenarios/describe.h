@@ -1,0 +1,223 @@
+// one description per setting: every section of a scenario is described
+// once, here, key by key (name, unit, range, doc line; the default is the
+// struct's own). three visitors walk these descriptions: the reader
+// (read.cc: strict loading with located errors), the writer (write.cc: the
+// resolved scenario.yaml of a run) and the key tables of docs/scenario.md
+// (docs.cc). a visitor V provides:
+//   number(key, double&[, applies])   integer(key, int&[, applies])
+//   flag(key, bool&)                  word(key, std::string&)
+//   vec3(key, Arr3&)                  quaternion(key, Arr4&)  (unit norm)
+//   choice(key, E&, names)            bounds(key, BoundPair&) / bound(key, Bound&)
+//   optional(key, std::optional<T>&)  section(name, doc, T&)
+//   compute(f): the reader runs f (a default computed from keys read before)
+//   other(name, type, doc, read, write): a key of irregular form; the reader
+//     calls read(MapReader&), the writer write(YAML::Emitter&)
+// keys are visited in their order in the file, so a default may depend on
+// any key before it.
+#pragma once
+
+#include "scenarios/keys.h"
+
+namespace cablesim::scenario {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+// principal moments of a solid body of the load's shape and mass (kg m^2)
+Arr3 solid_inertia(const LoadSpec& l);
+
+template <class V>
+void describe(V& v, PhysicsSpec& p) {
+  v.number({"timestep", "s", {1e-5, 0.01}, "physics step"}, p.timestep);
+  v.choice({"integrator", "", {}, "MuJoCo's integrator"}, p.integrator, kIntegrators);
+}
+
+struct ShapeSection {
+  LoadShape& type;
+  Arr3& size;
+};
+
+template <class V>
+void describe(V& v, ShapeSection s) {
+  v.choice({"type", "", {}, ""}, s.type, kLoadShapes);
+  v.vec3({"size", "m", {1e-3, 100}, "full extents: box x y z; cylinder [d, d, h]; sphere [d, d, d]"}, s.size);
+}
+
+template <class V>
+void describe(V& v, LoadSpec& l) {
+  v.number({"mass", "kg", {0.01, 1e4}, ""}, l.mass);
+  ShapeSection shape{l.shape, l.size};
+  v.section("shape", "", shape);
+  v.compute([&] { l.inertia = solid_inertia(l); });
+  v.vec3({"inertia", "kg m²", {1e-6, 1e5}, "principal moments about the CoM, load axes; triangle inequality",
+          "solid body of the shape"},
+         l.inertia);
+  v.vec3({"com_offset", "m", {-50, 50}, "CoM in the load frame"}, l.com_offset);
+  v.vec3({"position", "m", {-1e4, 1e4}, "initial load frame origin, world"}, l.position);
+  v.quaternion({"quaternion", "", {-1.5, 1.5}, "initial attitude (unit norm within 1e-3, then normalised)"},
+               l.quaternion);
+}
+
+// the keys of a UAV, in `uav` (the defaults of every UAV: attach is not
+// one) and in each entry of `uavs`
+struct UavSection {
+  UavSpec& u;
+  bool entry;  // an entry of uavs (attach required)
+};
+
+template <class V>
+void describe(V& v, UavSection s) {
+  UavSpec& u = s.u;
+  v.number({"mass", "kg", {0.05, 100}, ""}, u.mass);
+  v.vec3({"inertia", "kg m²", {1e-6, 100}, "principal, body axes; triangle inequality"}, u.inertia);
+  v.number({"arm_length", "m", {0.02, 5}, "centre to rotor; UAVs may not start closer than the sum of their arms"},
+           u.arm_length);
+  v.number({"rotor_max_thrust", "N", {0.1, 1e4}, "per rotor; 4 rotors in X layout"}, u.rotor_max_thrust);
+  v.number({"rotor_time_constant", "s", {0, 1}, "first-order motor lag; 0 = ideal"}, u.rotor_time_constant);
+  v.number({"yaw_moment_coefficient", "N m/N", {0, 1}, "reaction yaw torque per N of thrust"},
+           u.yaw_moment_coefficient);
+  v.number({"heading", "rad", {-2 * kPi, 2 * kPi}, "reference yaw of the UAV"}, u.heading);
+  v.vec3({"attach", "m", {-100, 100}, "attach point of its cable, load frame (uavs entries only, required)",
+          "required"},
+         u.attach, Applies{s.entry, "the defaults of every UAV have no attach point"});
+  v.number({"cable_length", "m", {0.05, 100}, ""}, u.cable_length);
+}
+
+// the ring shorthand of uavs: attach points on a horizontal circle
+struct RingSpec {
+  int count = 4;
+  double radius = 0;
+  double cable_length = 4.0;
+  double height = 0;
+  double angle_offset = 45;  // deg; default 180 / count
+};
+
+template <class V>
+void describe(V& v, RingSpec& r) {
+  v.integer({"count", "", {2, 10}, "UAVs"}, r.count);
+  v.number({"radius", "m", {0, 100}, "radius of the attach points' circle (required)", "required"}, r.radius);
+  v.number({"cable_length", "m", {0.05, 100}, "", "uav.cable_length"}, r.cable_length);
+  v.number({"height", "m", {-100, 100}, "z of the circle, load frame"}, r.height);
+  v.compute([&] { r.angle_offset = 180.0 / r.count; });
+  v.number({"angle_offset", "deg", {-360, 360}, "angle of the first attach point", "180 / count"}, r.angle_offset);
+}
+
+template <class V>
+void describe(V& v, CableSpec& c) {
+  v.choice({"model", "", {}, "rigid tendon, elastic tendon, or a chain of massive segments"}, c.model, kCableModels);
+  const Applies springy{c.model != CableModel::rigid, "only elastic and rope cables take stiffness and damping"};
+  const Applies rope{c.model == CableModel::rope, "only rope cables take mass and segments"};
+  v.number({"stiffness", "N/m", {1.0, 1e8}, "elastic, rope (whole cable)"}, c.stiffness, springy);
+  v.number({"damping", "N s/m", {0.0, 1e6}, "elastic, rope"}, c.damping, springy);
+  v.number({"mass", "kg", {0.0, 100}, "rope only, per cable, > 0"}, c.mass, rope);
+  v.integer({"segments", "", {2, 50}, "rope only"}, c.segments, rope);
+}
+
+template <class V>
+void describe(V& v, LogSpec& l) {
+  v.number({"rate", "Hz", {1, 10000}, "rows per second of log.csv"}, l.rate);
+}
+
+template <class V>
+void describe(V& v, WeightsSpec& w) {
+  v.number({"p", "1/m²", {0, 1e8}, "load position"}, w.p);
+  v.number({"v", "s²/m²", {0, 1e8}, "load velocity"}, w.v);
+  v.number({"q", "1/rad²", {0, 1e8}, "load attitude (rotation vector of q_ref⁻¹ q)"}, w.q);
+  v.number({"w", "s²/rad²", {0, 1e8}, "load angular velocity"}, w.w);
+  v.number({"s", "", {0, 1e8}, "cable directions"}, w.s);
+  v.number({"r", "s²/rad²", {0, 1e8}, "cable angular velocities"}, w.r);
+  v.number({"rdot", "s⁴/rad²", {0, 1e8}, "cable angular accelerations"}, w.rdot);
+  v.number({"c", "s⁶/rad²", {1e-9, 1e8}, "cable angular jerk (input)"}, w.c);
+  v.number({"t", "1/N²", {1e-9, 1e8}, "cable tension (input)"}, w.t);
+}
+
+// nmpc.constraints (planning) and limits (not planning)
+struct ConstraintsSection {
+  ConstraintsSpec& k;
+  bool planning;
+};
+
+template <class V>
+void describe(V& v, ConstraintsSection s) {
+  ConstraintsSpec& k = s.k;
+  v.bounds({"tension", "N", {-1e5, 1e5}, "cable tension [min, max], or false"}, k.tension);
+  v.bounds({"thrust", "N", {-1e5, 1e5}, "collective thrust of each UAV [min, max], or false"}, k.thrust);
+  v.bound({"s_z_max", "", {-1, 1}, "z of each cable direction in the load frame, in (-1, 0), or false"}, k.s_z_max);
+  v.bound({"sigma_max", "N", {-1e5, 1e5}, "thrust along the cable f_i · s_i, < 0, or false"}, k.sigma_max);
+  v.bound({"min_distance", "m", {0, 100}, "distance of each UAV from every other cable, > 0, or false"},
+          k.min_distance);
+  if (!s.planning) return;
+  v.bound({"cable_jerk_max", "rad/s³", {0, 1e6}, "every component of the cable angular jerk, or false"},
+          k.cable_jerk_max);
+  v.number({"state_free_time", "s", {0, 100}, "the state-only rows are free on the nodes before it"},
+           k.state_free_time);
+}
+
+template <class V>
+void describe(V& v, SlackSpec& s) {
+  v.number({"l1", "", {0, 1e9}, "linear penalty of every soft constraint's slack"}, s.l1);
+  v.number({"quadratic", "", {0, 1e9}, "quadratic penalty of every slack"}, s.quadratic);
+}
+
+template <class V>
+void describe(V& v, SolverSpec& o) {
+  v.choice({"mode", "", {}, "real-time iteration, one QP per step, or SQP"}, o.mode, kSolverModes);
+  v.integer({"max_iterations", "", {1, 1000}, "SQP iterations (sqp)"}, o.max_iterations);
+  v.number({"tol_kkt", "", {1e-14, 1}, "NLP KKT residual (sqp)"}, o.tol_kkt);
+  v.integer({"rk4_substeps", "", {1, 20}, "RK4 steps per shooting interval"}, o.rk4_substeps);
+  v.integer({"qp_max_iterations", "", {1, 1000}, "interior-point iterations per QP"}, o.qp_max_iterations);
+  v.number({"qp_tol", "", {1e-14, 1}, "QP tolerances"}, o.qp_tol);
+  v.flag({"qp_warm_start", "", {}, "start each QP from the shifted multipliers"}, o.qp_warm_start);
+  v.integer({"fallback_steps", "", {0, 1000}, "steps on the shifted plan after a failure, then hold the pose"},
+            o.fallback_steps);
+  v.number({"barrier_min", "", {1e-12, 1e3}, "rti: floor of the barrier parameter"}, o.barrier_min);
+  v.number({"restart_step", "", {0, 1}, "rti: a shorter Newton step restarts"}, o.restart_step);
+  v.integer({"newton_steps", "", {1, 100}, "rti: Newton systems of a preparation before a restart"},
+            o.newton_steps);
+  v.number({"restart_floor", "", {0, 100}, "rti: 0 restarts cold; > 0 warm, multipliers raised to it"},
+           o.restart_floor);
+}
+
+template <class V>
+void describe(V& v, IntegralAction& ia) {
+  v.number({"gain", "1/s", {0, 100}, "integral action on the load position; 0 = off"}, ia.gain);
+  v.number({"radius", "m", {1e-3, 1e3}, "integrates only while the error is shorter"}, ia.radius);
+  v.number({"limit", "m", {0, 1e3}, "largest shift of the aim"}, ia.limit);
+}
+
+template <class V>
+void describe(V& v, InnerLoopGains& g) {
+  v.number({"kx", "N/m", {0, 1e6}, "position"}, g.kx);
+  v.number({"kv", "N s/m", {0, 1e6}, "velocity"}, g.kv);
+  v.number({"kR", "N m", {0, 1e6}, "attitude"}, g.kR);
+  v.number({"kw", "N m s/rad", {0, 1e6}, "angular rate"}, g.kw);
+}
+
+template <class V>
+void describe(V& v, InnerLoopSpec& il) {
+  v.choice({"mode", "", {}, "position: the NMPC's position references; attitude: its thrust and attitude"},
+           il.mode, kInnerLoopModes);
+  v.number({"rate", "Hz", {1, 100000}, "not faster than the physics"}, il.rate);
+  v.section("gains", "", il.gains);
+  v.number({"max_tilt", "deg", {1, 89}, "position mode: largest tilt of the desired force"}, il.max_tilt);
+}
+
+template <class V>
+void describe(V& v, VideoSpec& s) {
+  v.flag({"enabled", "", {}, "render video.mp4 after the run"}, s.enabled);
+  v.integer({"width", "px", {16, 7680}, "even"}, s.width);
+  v.integer({"height", "px", {16, 4320}, "even"}, s.height);
+  v.integer({"fps", "1/s", {1, 240}, "frames per second of simulated time"}, s.fps);
+  v.choice({"camera", "", {}, "follow the formation, a fixed pose, from the top, or from the side"}, s.camera,
+           kCameraModes);
+  v.number({"azimuth", "deg", {-360, 360}, "follow camera heading (0: looking along world +x)"}, s.azimuth);
+  v.number({"elevation", "deg", {-90, 90}, "follow camera pitch (negative: looking down)"}, s.elevation);
+  const Applies fixed{s.camera == CameraMode::fixed, "only the fixed camera takes position and lookat"};
+  v.vec3({"position", "m", {-1e4, 1e4}, "fixed camera eye, world"}, s.fixed_position, fixed);
+  v.vec3({"lookat", "m", {-1e4, 1e4}, "fixed camera target, world"}, s.fixed_lookat, fixed);
+  v.integer({"samples", "", {0, 16}, "multisample anti-aliasing (0: off)"}, s.samples);
+  v.flag({"shadows", "", {}, "shadows of the lights (about half the frame rate)"}, s.shadows);
+  v.integer({"crf", "", {0, 51}, "x264 constant rate factor (0: lossless)"}, s.crf);
+  v.word({"preset", "", {}, "x264 preset, ultrafast … veryslow"}, s.preset);
+}
+
+}  // namespace cablesim::scenario
