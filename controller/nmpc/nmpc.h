@@ -23,11 +23,11 @@
 #include "controller/nmpc/params.h"
 #include "controller/nmpc/uav_reference.h"
 
-namespace cablesim::qp {
-struct OcpQpSolution;
-}
-
 namespace cablesim::nmpc {
+
+namespace detail {
+struct NmpcCore;
+}
 
 enum class SolveStatus {
   success,         // rti: the QP was solved; sqp: KKT residual <= tol_kkt
@@ -84,6 +84,11 @@ struct Reference {
   // all nodes: position p (m, world), attitude q (w, x, y, z), every tension
   // (N); all other entries zero (as in the paper).
   void set_constant(const Vec3& p, const Vec4& q, double tension);
+  // state node k = 0..N: load position p (m, world) and attitude q (w, x, y,
+  // z, load -> world), all other entries zero
+  void set_pose(int k, const Vec3& p, const Vec4& q);
+  // input node k = 0..N-1: every cable tension (N), the cable jerks zero
+  void set_tensions(int k, double tension);
 };
 
 class Nmpc {
@@ -131,25 +136,11 @@ class Nmpc {
   const UavReference& uav_reference(int i, int k) const;
   UavReference uav_reference_at(int i, double tau) const;
   const SolveStats& stats() const;
-  // nonzero entries of the current QP data outside the structure declared to
-  // the QP solver at construction (0 unless a block writes an entry the
-  // structure probe did not see; -1 if no structure was declared), counted
-  // over the data and once more over the data with the blocks the real-time
-  // preparation writes nodes 0..N-1 into in place of node 0's (so an entry
-  // of another node counts twice): a check for tests, it reads every block
-  // (and swaps those in and out, so it is not const).
-  long structure_violations();
-  // the QP iterate the next step starts from: the steps of x and u from the
-  // linearisation point in its tangent coordinates, the multipliers and
-  // slacks of the dynamics and of the constraint rows, in the QP's units
-  // (the rows scaled as the NMPC builds them). for tests and diagnostics;
-  // not const: it first completes an update the last feedback left to the
-  // next preparation (see qp::OcpQpOptions::rt_defer_update).
-  const qp::OcpQpSolution& qp_iterate();
 
  private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
+  // diagnostics for tests (controller/nmpc/test_access.h)
+  friend struct NmpcTestAccess;
+  std::unique_ptr<detail::NmpcCore> impl_;
 };
 
 }  // namespace cablesim::nmpc

@@ -10,6 +10,7 @@
 #include "controller/nmpc/constraints.h"
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "controller/nmpc/test_access.h"
 #include "controller/qp/ocp_qp.h"
 #include "tests/controller/nmpc/nmpc_test_utils.h"
 
@@ -262,11 +263,11 @@ TEST(NmpcShift, MovesTheMultipliersByOneNode) {
     a.shift(a.dt() / 4);  // the multipliers stay: the update stays pending
     b.shift(b.dt() / 4);
   }
-  const qp::OcpQpSolution before = a.qp_iterate();  // completes a's update
+  const qp::OcpQpSolution before = NmpcTestAccess::qp_iterate(a);  // completes a's update
   a.shift();
   b.shift();
-  const qp::OcpQpSolution& sa = a.qp_iterate();
-  const qp::OcpQpSolution& sb = b.qp_iterate();
+  const qp::OcpQpSolution& sa = NmpcTestAccess::qp_iterate(a);
+  const qp::OcpQpSolution& sb = NmpcTestAccess::qp_iterate(b);
   const int N = p.nodes;
   for (int k = 0; k < N; ++k) {
     EXPECT_TRUE(sa.pi[k] == sb.pi[k]) << k;
@@ -655,7 +656,7 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
       p.solver.mode = mode;
       p.solver.max_iterations = 3;
       Nmpc nmpc(p);
-      EXPECT_EQ(nmpc.structure_violations(), 0);
+      EXPECT_EQ(NmpcTestAccess::structure_violations(nmpc), 0);
       Reference ref(p);
       ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
       const LoadCableModel model(p.model);
@@ -666,7 +667,7 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
         const SolveStats st = nmpc.feedback(x);
         ASSERT_NE(st.status, SolveStatus::qp_failure) << "n " << n << " step " << step;
         ASSERT_NE(st.status, SolveStatus::nan_detected) << "n " << n << " step " << step;
-        ASSERT_EQ(nmpc.structure_violations(), 0) << "n " << n << " step " << step;
+        ASSERT_EQ(NmpcTestAccess::structure_violations(nmpc), 0) << "n " << n << " step " << step;
         rk4.integrate(x, nmpc.input(0), nmpc.dt(), xn);
         x = xn;
         nmpc.shift();

@@ -1,0 +1,200 @@
+// internal: the state of an Nmpc and the solver modes that drive it. not a
+// public header (included by the nmpc sources and test_access.cc only).
+//
+// the phase of the controller is held in four enums (each with its
+// transitions below) instead of flags:
+//
+//   IterateState  uninitialised --reset() / first good feedback--> valid
+//                 valid --fail() past solver.fallback_steps--> reinit_pending
+//                 reinit_pending --reset() / next good feedback--> valid
+//                 (a reinit_pending iterate is still shifted; it is replaced
+//                 by the load held at the measured pose before it is used)
+//   QpState       stale --linearize()--> built
+//                 stale / built --prepare_step()--> step_prepared (rti)
+//                 step_prepared --linearize()--> built
+//                 any --a QP or real-time step taken, shift(), reset(),
+//                 set_constraint_bounds(), re-initialisation--> stale
+//   Warmth        cold --a successful QP or real-time step--> warm
+//                 any --clear_multipliers() (reset, failure)--> cold
+//                 (rti: warm makes prepare() build the real-time step and
+//                 feedback() take it; cold makes feedback() solve the QP)
+//   OutputState   none --successful feedback--> plan
+//                 plan / none --fail() past the shifted fallback, with a
+//                 measurement--> hold_pose
+//                 hold_pose --successful feedback--> plan
+//
+// a further enum, MatrixStore, says where the QP matrices of nodes 0..N-1
+// are current: in the data, or only in the hot blocks the fused preparation
+// passed through the QP solver (the data rebuilt by write_data()).
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <chrono>
+#include <memory>
+#include <vector>
+
+#include "controller/nmpc/constraints.h"
+#include "controller/nmpc/cost.h"
+#include "controller/nmpc/model.h"
+#include "controller/nmpc/nmpc.h"
+#include "controller/qp/ocp_qp.h"
+
+namespace cablesim::nmpc::detail {
+
+using Clock = std::chrono::steady_clock;
+inline double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+enum class IterateState { uninitialised, valid, reinit_pending };
+enum class QpState { stale, built, step_prepared };
+enum class Warmth { cold, warm };
+enum class OutputState { none, plan, hold_pose };
+enum class MatrixStore { data, hot_blocks };
+
+// the point where the last QP was built, for the stats of a feedback
+struct SolvePoint {
+  SolveStatus status = SolveStatus::success;
+  double kkt = 0.0;   // NLP KKT residual, the initial-state gap included
+  double cost = 0.0;  // objective without slack penalties
+};
+
+// one solver mode (SolverParams::mode), chosen at construction: what
+// prepare() does once the reference is set, and the solve of feedback()
+// once the iterate is initialised. solve returns false when the step
+// failed (NmpcCore::fail has then set the stats).
+struct NmpcCore;
+
+class ModeStrategy {
+ public:
+  virtual ~ModeStrategy() = default;
+  virtual void prepare(NmpcCore& m) = 0;
+  virtual bool solve(NmpcCore& m, SolvePoint& at) = 0;
+};
+std::unique_ptr<ModeStrategy> make_strategy(SolverMode mode);
+
+struct NmpcCore final : qp::OcpQpStageWriter {
+  explicit NmpcCore(const NmpcParams& params);
+
+  // --- setup and fallback (nmpc_state.cc) ---
+  void fill_penalties();
+  bool normalize_state(const Eigen::Ref<const Eigen::VectorXd>& in, Eigen::VectorXd& out) const;
+  void hold_trajectory(const Eigen::VectorXd& x, std::vector<Eigen::VectorXd>& X,
+                       std::vector<Eigen::VectorXd>& U);
+  void init_from(const Eigen::VectorXd& x);
+  SolveStats& fail(SolveStatus status);
+  void accept(const SolvePoint& at);
+  void set_output_from_iterate();
+  void build_uav_references();
+
+  // --- the QP data (nmpc_linearize.cc) ---
+  double node_blocks(int k, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                     const Eigen::VectorXd& x1, const Eigen::VectorXd& xref,
+                     const Eigen::VectorXd& uref);
+  double node_blocks_at_iterate(int k);
+  void declare_structure();
+  void swap_hot(int k);
+  void release_hot();
+  void write_data();
+  void linearize_node(int k);
+  void linearize();
+  void linearize_timed();
+  void write_stage(int k) override;
+  void release_state_rows(int k);
+  double kkt_residual(int k);
+  double path_violation();
+  void measure_point(SolvePoint& at);
+
+  // --- iterate, multipliers, shift (nmpc_iterate.cc) ---
+  void zero_primal();
+  void step(const qp::OcpQpSolution& sol);
+  void shift_trajectory(std::vector<Eigen::VectorXd>& X, std::vector<Eigen::VectorXd>& U,
+                        double dt);
+  void shift_multipliers(int nodes);
+  void clear_multipliers();
+  bool take_qp(qp::OcpQpStatus qs);
+  bool solve_qp();
+
+  // --- the real-time step (nmpc_rti.cc) ---
+  void prepare_step(bool fused);
+  // rti: the QP of a restart at the current data (data.x0 set by the caller)
+  // from the start of solver.restart_floor; a warm start that fails is
+  // solved once more from a cold start. the solver's stats are those of the
+  // last solve; a failed first try is counted in the result
+  struct RestartSolve {
+    qp::OcpQpStatus status;
+    int failed_iterations = 0;   // of a failed first try
+    double failed_time_s = 0.0;  // its wall time
+  };
+  RestartSolve solve_restart();
+  bool real_time_step();
+
+  NmpcParams p;
+  int n, N;
+  double dt;
+  int state_free_nodes;  // nodes 0.. below it leave the state-only rows free
+  LoadCableModel model;
+  Rk4 rk4;
+  TangentLinearization lin;
+  Constraints con;
+  TrackingCost cost;
+  UavReferenceBuilder uav_builder;
+  qp::OcpQpDims dims;
+  qp::OcpQpData data;
+  qp::OcpQpSolution sol;
+  qp::OcpQpSolver solver;
+  std::unique_ptr<ModeStrategy> mode;
+
+  // phase (see the transitions above)
+  IterateState iterate = IterateState::uninitialised;
+  QpState qp = QpState::stale;
+  Warmth warmth = Warmth::cold;
+  OutputState output = OutputState::none;
+  MatrixStore matrices = MatrixStore::data;
+  bool reference_ok = true;       // last prepare() had a valid reference
+  bool have_measurement = false;  // xlast holds a valid measurement
+
+  // iterate and reference
+  std::vector<Eigen::VectorXd> xs, us, xs_tmp, us_tmp;
+  std::vector<Eigen::VectorXd> xr, ur;
+  std::vector<double> heading;
+  // linearisation workspace
+  Eigen::VectorXd phi, xtmp, dx0, gx, gu, gu_t, xmeas, xlast;  // gu_t: empty (no terminal input)
+  Rk4Sensitivity sens;
+  std::vector<Eigen::VectorXd> g;  // constraint values per node
+  Eigen::VectorXd lower_s, upper_s, l1_s, quad_s, lower_t, upper_t, l1_t, quad_t;
+  Eigen::VectorXd dlam_s, dlam_t;  // lam_ug - lam_lg of a node
+  // output
+  std::vector<Eigen::VectorXd> out_x, out_u;
+  std::vector<std::vector<UavReference>> uav_refs;
+  // static tensions of the hold trajectory
+  Eigen::Matrix<double, 6, Eigen::Dynamic> eq_A;
+  Eigen::MatrixXd eq_M;
+  Eigen::VectorXd eq_rhs, eq_t;
+  Eigen::LLT<Eigen::MatrixXd> eq_llt;
+
+  // rti: the outcome of the step's preparation
+  struct PreparedStep {
+    qp::OcpQpStatus status = qp::OcpQpStatus::success;
+    int newton = 0;          // Newton systems of the preparation
+    bool restarted = false;  // the prepared step comes from a QP solved
+  } prepared;
+  // KKT residual and cost at the linearisation point (by linearize())
+  double kkt_prepared = 0.0, cost_prepared = 0.0;
+  int lin_first = 0;  // prepare_step(true): the lowest node linearised so far
+  // prepare_step(true) writes the matrices of nodes 0..N-1 into one set of
+  // blocks that stays in cache: swapped into the data's stage k while the QP
+  // solver loads and factorises it (see qp::OcpQpStageWriter), then swapped
+  // out, so the data's matrices of those nodes are out of date (matrices ==
+  // hot_blocks) until write_data(). used when the nodes share one declared
+  // structure and the solver does not read the matrices after loading them
+  struct Blocks {
+    Eigen::MatrixXd A, B, Q, R, S, C, D;
+  } hot;
+  bool hot_ok = false;  // configuration: the hot blocks are used
+  int hot_at = -1;      // the stage holding the hot blocks, -1: none
+  SolveStats stats;
+};
+
+}  // namespace cablesim::nmpc::detail

@@ -1,0 +1,94 @@
+// rti: the real-time step, prepared before the measurement and fed it back.
+#include "controller/nmpc/nmpc_impl.h"
+
+#include <algorithm>
+
+namespace cablesim::nmpc::detail {
+
+using namespace layout;
+using Eigen::VectorXd;
+
+// rti: the interior-point step at the current linearisation, up to the
+// measurement, from the linearisation point (x_0 = 0 predicted). a short
+// predicted step (see SolverParams::restart_step) is followed by more steps
+// at the predicted state, up to solver.newton_steps Newton systems in all,
+// then replaced by the QP solved (from the start of solver.restart_floor).
+// fused: the QP data are built on the way by the first Newton system's
+// backward pass (the QP solver's writer), from node N to 0, each node in
+// cache when the solver reads it; a failed pass leaves the nodes below it to
+// be linearised after.
+void NmpcCore::prepare_step(bool fused) {
+  if (!fused) write_data();
+  data.x0.setZero();
+  zero_primal();
+  if (fused) {
+    cost_prepared = kkt_prepared = 0.0;
+    lin_first = N + 1;
+  }
+  qp = QpState::step_prepared;
+  prepared.restarted = false;
+  prepared.newton = 0;
+  for (;;) {
+    const double lin0 = stats.linearize_time_s;
+    prepared.status = solver.prepare(data, sol, fused ? this : nullptr);
+    stats.factor_time_s += solver.stats().factor_time_s - (stats.linearize_time_s - lin0);
+    if (fused) {
+      for (int k = lin_first - 1; k >= 0; --k) write_stage(k);
+      release_hot();
+      fused = false;
+    }
+    ++prepared.newton;
+    if (prepared.status != qp::OcpQpStatus::success) break;
+    if (solver.stats().step_length >= p.solver.restart_step) return;
+    if (prepared.newton >= p.solver.newton_steps) break;
+    // take the predicted step and prepare again from there
+    if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
+    write_data();
+  }
+  prepared.restarted = true;
+  const RestartSolve r = solve_restart();  // its time is part of the preparation's
+  prepared.status = r.status;
+  prepared.newton += r.failed_iterations + solver.stats().iterations;
+  if (prepared.status != qp::OcpQpStatus::success) return;
+  // the step from the solution: zero at x0 = 0, the feedback law otherwise
+  prepared.status = solver.prepare(data, sol);
+  stats.factor_time_s += solver.stats().factor_time_s;
+}
+
+NmpcCore::RestartSolve NmpcCore::solve_restart() {
+  write_data();
+  zero_primal();
+  RestartSolve r{solver.solve(data, sol)};
+  if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
+  r.failed_iterations = solver.stats().iterations;
+  r.failed_time_s = solver.stats().solve_time_s;
+  r.status = solver.solve_cold(data, sol);
+  return r;
+}
+
+// the prepared step fed back the measurement (dx0); a step the measurement
+// makes short (see SolverParams::restart_step) is replaced by the QP solved
+// (from the start of solver.restart_floor)
+bool NmpcCore::real_time_step() {
+  SolveStats& st = stats;
+  qp::OcpQpStatus qs = prepared.status;
+  st.restarted = prepared.restarted;
+  st.qp_iterations = prepared.newton - 1;  // the last one is counted by its feedback
+  if (qs == qp::OcpQpStatus::success) {
+    qs = solver.feedback(dx0, sol);
+    st.step_length = solver.stats().step_length;
+    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step) {
+      st.restarted = true;
+      st.qp_iterations += solver.stats().iterations;
+      st.qp_time_s += solver.stats().solve_time_s;
+      data.x0 = dx0;
+      const RestartSolve r = solve_restart();
+      qs = r.status;
+      st.qp_iterations += r.failed_iterations;
+      st.qp_time_s += r.failed_time_s;
+    }
+  }
+  return take_qp(qs);  // the step consumed: the QP data stale
+}
+
+}  // namespace cablesim::nmpc::detail
