@@ -1,8 +1,9 @@
 // timing of the NMPC control step for 2..10 UAVs (default N = 20, h = 2 s,
 // 100 Hz), single-threaded, over a closed loop on the nominal model that flies
 // the load from rest to the paper's set point (UAVs on a ring, see
-// test::ring_params): every step the plan is shifted by 1 / rate, the plant
-// moves as far with the first input, and the NMPC is prepared and fed back.
+// ring_params in controller/nmpc/paper_problem.h): every step the plan is
+// shifted by 1 / rate, the plant moves as far with the first input, and the
+// NMPC is prepared and fed back.
 // per size: median and p99 of the full step (shift + prepare + feedback), the
 // median of its thread cpu time (the wall time also counts the time the
 // thread waited for a core: on a loaded machine that grows faster than the
@@ -61,8 +62,8 @@
 
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "controller/nmpc/paper_problem.h"
 #include "platform/huge_pages.h"
-#include "tests/controller/nmpc/nmpc_test_utils.h"
 
 using namespace cablesim;
 using namespace cablesim::nmpc;
@@ -126,10 +127,12 @@ constexpr int kBlock = 50;
 // the timings of its steps
 struct Loop {
   Loop(const NmpcParams& p, int n)
-      : nmpc(p), ref(p), model(p.model), plant(model, 4), x(test::rest_state(n)), xn(layout::nx(n)) {
-    ref.set_constant(Vec3(10, 3, 5), Vec4(0.6533, 0.2706, -0.2706, 0.6533).normalized(),
-                     p.model.load_mass * 9.81 / n);
-  }
+      : nmpc(p),
+        ref(paper_reference(p, p.model.load_mass * 9.81 / n)),
+        model(p.model),
+        plant(model, 4),
+        x(rest_state(n)),
+        xn(layout::nx(n)) {}
   Nmpc nmpc;
   Reference ref;
   const LoadCableModel model;  // plant: the nominal model driven by the first input
@@ -161,9 +164,8 @@ bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// the command line
+struct Options {
   int steps = 2000, rate = 100, evict_mb = 0;
   double restart_floor = 0.0;
   bool huge_pages = true;
@@ -171,197 +173,279 @@ int main(int argc, char** argv) {
   SolverMode mode = SolverMode::rti;
   const char* csv_path = nullptr;
   std::vector<int> sizes;
-  // the phase, marginal-cost and memory tables, printed after the main one
-  std::string phases, marginal, memory;
+};
+
+// an option with a value at argv[a] (a moved past the value); false: not one
+// of them. status: 0, or the usage's exit code
+bool parse_valued(int argc, char** argv, int& a, Options& o, int& status) {
+  const std::string arg = argv[a];
+  if (arg != "--steps" && arg != "--nodes" && arg != "--rate" && arg != "--mode" && arg != "--evict" &&
+      arg != "--restart-floor" && arg != "--csv")
+    return false;
+  status = 0;
+  if (a + 1 >= argc) {
+    status = usage((arg + " needs a value").c_str());
+    return true;
+  }
+  const char* v = argv[++a];
+  if (arg == "--steps" && !parse_int(v, 1, 1000000, o.steps)) status = usage("--steps: 1..1000000");
+  else if (arg == "--nodes" && !parse_list(v, 2, 1000, o.horizons))
+    status = usage("--nodes: 2..1000, several comma-separated");
+  else if (arg == "--rate" && !parse_int(v, 1, 10000, o.rate)) status = usage("--rate: 1..10000 Hz");
+  else if (arg == "--evict" && !parse_int(v, 0, 4096, o.evict_mb)) status = usage("--evict: 0..4096 MB");
+  else if (arg == "--restart-floor" && !parse_double(v, 0, 100, o.restart_floor))
+    status = usage("--restart-floor: 0..100");
+  if (arg == "--csv") o.csv_path = v;
+  if (arg == "--mode") {
+    const std::string m = v;
+    if (m == "rti") o.mode = SolverMode::rti;
+    else if (m == "rti_qp") o.mode = SolverMode::rti_qp;
+    else if (m == "sqp") o.mode = SolverMode::sqp;
+    else status = usage("--mode: rti, rti_qp or sqp");
+  }
+  return true;
+}
+
+// 0, or the usage's exit code
+int parse_options(int argc, char** argv, Options& o) {
   for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    const bool has_value = a + 1 < argc;
-    if (arg == "--steps" || arg == "--nodes" || arg == "--rate" || arg == "--mode" || arg == "--evict" ||
-        arg == "--restart-floor" || arg == "--csv") {
-      if (!has_value) return usage((arg + " needs a value").c_str());
-      const char* v = argv[++a];
-      if (arg == "--steps" && !parse_int(v, 1, 1000000, steps)) return usage("--steps: 1..1000000");
-      if (arg == "--nodes" && !parse_list(v, 2, 1000, horizons))
-        return usage("--nodes: 2..1000, several comma-separated");
-      if (arg == "--rate" && !parse_int(v, 1, 10000, rate)) return usage("--rate: 1..10000 Hz");
-      if (arg == "--evict" && !parse_int(v, 0, 4096, evict_mb)) return usage("--evict: 0..4096 MB");
-      if (arg == "--restart-floor" && !parse_double(v, 0, 100, restart_floor))
-        return usage("--restart-floor: 0..100");
-      if (arg == "--csv") csv_path = v;
-      if (arg == "--mode") {
-        const std::string m = v;
-        if (m == "rti") mode = SolverMode::rti;
-        else if (m == "rti_qp") mode = SolverMode::rti_qp;
-        else if (m == "sqp") mode = SolverMode::sqp;
-        else return usage("--mode: rti, rti_qp or sqp");
-      }
+    int status = 0;
+    if (parse_valued(argc, argv, a, o, status)) {
+      if (status != 0) return status;
       continue;
     }
+    const std::string arg = argv[a];
     if (arg == "--small-pages") {
-      huge_pages = false;
+      o.huge_pages = false;
       continue;
     }
     int n = 0;
     if (!parse_int(argv[a], 2, 10, n)) return usage(("not a size in 2..10: " + arg).c_str());
-    sizes.push_back(n);
+    o.sizes.push_back(n);
   }
-  if (sizes.empty()) sizes = {2, 4, 6, 8, 10};
-  FILE* csv = nullptr;
-  if (csv_path) {
-    csv = std::fopen(csv_path, "w");
-    if (!csv) return usage((std::string("cannot write ") + csv_path).c_str());
-    std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n");
-  }
+  if (o.sizes.empty()) o.sizes = {2, 4, 6, 8, 10};
+  return 0;
+}
 
-  // the buffer that evicts the step's data from the caches (--evict)
-  std::vector<double> evict_buf(static_cast<size_t>(evict_mb) << 17, 0.0);
-  volatile double evict_sink = 0.0;
-  if (evict_mb > 0)
-    std::printf("caches evicted before every timed step: %d MB written and read (untimed)\n", evict_mb);
-  if (restart_floor > 0)
-    std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", restart_floor);
+void print_header(const Options& o) {
+  if (o.evict_mb > 0)
+    std::printf("caches evicted before every timed step: %d MB written and read (untimed)\n", o.evict_mb);
+  if (o.restart_floor > 0)
+    std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", o.restart_floor);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: "
               "steps with one Newton system, median and share; ratio: medians of step and "
               "one-Newton step over the first horizon's; paired: median over the blocks of %d steps of the ratio of the block medians)\n",
-              to_string(mode), rate, steps, kBlock);
+              to_string(o.mode), o.rate, o.steps, kBlock);
   std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %6s %8s | %8s %8s %6s | %5s %5s %6s\n",
               "uavs", "N", "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99",
               "fb med", "fb p99", "newton", "restart%", "late%", "failures", "one med", "one cpu", "share",
               "ratio", "one", "paired");
-  for (const int n : sizes) {
-    std::vector<std::unique_ptr<Loop>> loops;
-    for (const int nodes : horizons) {
-      NmpcParams p = test::ring_params(n);  // the test problem, also used by the tests
-      p.horizon = 2.0;
-      p.nodes = nodes;
-      p.solver.mode = mode;
-      p.solver.restart_floor = restart_floor;
-      loops.push_back(std::make_unique<Loop>(p, n));
-      Loop& l = *loops.back();
-      l.nmpc.prepare(l.ref);
-      l.nmpc.feedback(l.x);  // initialisation step, not timed
-    }
-    if (huge_pages) {
-      const platform::HugePageReport hp = platform::use_huge_pages();
-      char line[160];
-      std::snprintf(line, sizeof line, "%4d | %12s %8.1f %8.1f\n", n, to_string(hp.status),
-                    hp.huge_bytes / 1048576.0, hp.anonymous_bytes / 1048576.0);
-      memory += line;
-    }
-    for (int k0 = 0; k0 < steps; k0 += kBlock)
-      for (size_t h = 0; h < loops.size(); ++h) {
-        const int k1 = std::min(steps, k0 + kBlock);
-        for (int k = k0; k < k1; ++k) {
-          Loop& l = *loops[h];
-          l.plant.integrate(l.x, l.nmpc.input(0), 1.0 / rate, l.xn);
-          l.x = l.xn;
-          if (evict_mb > 0) evict_sink = evict_sink + evict(evict_buf);
-          const auto t0 = std::chrono::steady_clock::now();
-          const double c0 = thread_cpu_ms();
-          l.nmpc.shift(1.0 / rate);
-          l.nmpc.prepare(l.ref);
-          const SolveStats st = l.nmpc.feedback(l.x);
-          const double cpu = thread_cpu_ms() - c0;
-          const double total =
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-          l.step_ms.push_back(total);
-          l.cpu_ms.push_back(cpu);
-          l.prep_ms.push_back(1e3 * st.prepare_time_s);
-          l.fb_ms.push_back(1e3 * st.feedback_time_s);
-          l.iters += st.qp_iterations;
-          if (st.qp_iterations == 1 && !st.restarted) {
-            l.one_ms.push_back(total);
-            l.one_cpu_ms.push_back(cpu);
-            l.lin_ms.push_back(1e3 * st.linearize_time_s);
-            l.fac_ms.push_back(1e3 * st.factor_time_s);
-            l.swp_ms.push_back(1e3 * (st.prepare_time_s - st.linearize_time_s - st.factor_time_s));
-            l.fbo_ms.push_back(1e3 * st.feedback_time_s);
-          }
-          l.restarts += st.restarted;
-          l.late += total > 1e3 / rate;
-          l.failures += st.status != SolveStatus::success;
-          if (csv)
-            std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, horizons[h], rate, total,
-                         l.prep_ms.back(), l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
-        }
-        Loop& l = *loops[h];
-        l.block_ms.push_back(quantile({l.step_ms.end() - (k1 - k0), l.step_ms.end()}, 0.5));
-      }
-    double step0 = 0, one0 = 0, ph0[4] = {0, 0, 0, 0};
-    char line[256];
-    for (size_t h = 0; h < loops.size(); ++h) {
-      const Loop& l = *loops[h];
-      if (l.one_ms.empty()) continue;
-      const double ph[4] = {quantile(l.lin_ms, 0.5), quantile(l.fac_ms, 0.5), quantile(l.swp_ms, 0.5),
-                            quantile(l.fbo_ms, 0.5)};
-      if (h == 0) std::copy(ph, ph + 4, ph0);
-      const auto r = [&](int i) { return ph0[i] > 0 ? ph[i] / ph0[i] : 0.0; };
-      std::snprintf(line, sizeof line, "%4d %4d | %8.3f %5.2f | %8.3f %5.2f | %8.3f %5.2f | %8.3f %5.2f\n", n,
-                    horizons[h], ph[0], r(0), ph[1], r(1), ph[2], r(2), ph[3], r(3));
-      phases += line;
-    }
-    // cost per node interval, and the marginal cost from the previous horizon
-    // (of the medians, and the median over the blocks of their difference)
-    double marg0 = std::nan("");  // the first marginal cost
-    for (size_t h = 0; h < loops.size(); ++h) {
-      const Loop& l = *loops[h];
-      if (l.one_ms.empty()) continue;
-      const double one = quantile(l.one_ms, 0.5);
-      std::snprintf(line, sizeof line, "%4d %4d | %8.4f", n, horizons[h], one / horizons[h]);
-      marginal += line;
-      const int dn = h > 0 ? horizons[h] - horizons[h - 1] : 0;
-      if (dn == 0 || loops[h - 1]->one_ms.empty()) {
-        marginal += " |        -        -        - |     -\n";
-        continue;
-      }
-      const Loop& prev = *loops[h - 1];
-      const double marg = (one - quantile(prev.one_ms, 0.5)) / dn;
-      std::vector<double> dblock(l.block_ms.size());
-      for (size_t b = 0; b < dblock.size(); ++b) dblock[b] = (l.block_ms[b] - prev.block_ms[b]) / dn;
-      if (std::isnan(marg0)) marg0 = marg;
-      std::snprintf(line, sizeof line, " | %8.4f %8.4f %8.3f | %5.2f\n", marg, quantile(dblock, 0.5),
-                    one - marg * horizons[h], marg / marg0);
-      marginal += line;
-    }
-    for (size_t h = 0; h < loops.size(); ++h) {
-      const Loop& l = *loops[h];
-      const double step = quantile(l.step_ms, 0.5);
-      const double one = l.one_ms.empty() ? 0.0 : quantile(l.one_ms, 0.5);
-      if (h == 0) step0 = step, one0 = one;
-      std::vector<double> pair(l.block_ms.size());
-      for (size_t b = 0; b < pair.size(); ++b) pair[b] = l.block_ms[b] / loops[0]->block_ms[b];
-      std::printf("%4d %4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %5.1f%% %8d | "
-                  "%8.3f %8.3f %5.1f%% | %5.2f %5.2f %6.3f\n",
-                  n, horizons[h], layout::ntx(n), step, quantile(l.step_ms, 0.99),
-                  quantile(l.cpu_ms, 0.5), quantile(l.prep_ms, 0.5), quantile(l.prep_ms, 0.99),
-                  quantile(l.fb_ms, 0.5), quantile(l.fb_ms, 0.99), l.iters / steps,
-                  100.0 * l.restarts / steps, 100.0 * l.late / steps, l.failures, one,
-                  l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
-                  100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0,
-                  quantile(pair, 0.5));
-    }
-    std::fflush(stdout);
+}
+
+using Loops = std::vector<std::unique_ptr<Loop>>;
+
+// one NMPC per horizon for n UAVs, each through its untimed initialisation step
+Loops make_loops(int n, const Options& o) {
+  Loops loops;
+  for (const int nodes : o.horizons) {
+    NmpcParams p = ring_params(n);  // the test problem, also used by the tests
+    p.horizon = 2.0;
+    p.nodes = nodes;
+    p.solver.mode = o.mode;
+    p.solver.restart_floor = o.restart_floor;
+    loops.push_back(std::make_unique<Loop>(p, n));
+    Loop& l = *loops.back();
+    l.nmpc.prepare(l.ref);
+    l.nmpc.feedback(l.x);  // initialisation step, not timed
   }
+  return loops;
+}
+
+// the row of the memory table for n UAVs
+std::string memory_row(int n) {
+  const platform::HugePageReport hp = platform::use_huge_pages();
+  char line[160];
+  std::snprintf(line, sizeof line, "%4d | %12s %8.1f %8.1f\n", n, to_string(hp.status),
+                hp.huge_bytes / 1048576.0, hp.anonymous_bytes / 1048576.0);
+  return line;
+}
+
+// the cache-evicting buffer of --evict and the sink that keeps its reads
+struct Evictor {
+  std::vector<double> buf;
+  volatile double sink = 0.0;
+};
+
+// one timed step of loop l (n UAVs, the given horizon), its timings recorded
+void timed_step(Loop& l, int n, int nodes, const Options& o, Evictor& ev, FILE* csv) {
+  const int rate = o.rate;
+  l.plant.integrate(l.x, l.nmpc.input(0), 1.0 / rate, l.xn);
+  l.x = l.xn;
+  if (o.evict_mb > 0) ev.sink = ev.sink + evict(ev.buf);
+  const auto t0 = std::chrono::steady_clock::now();
+  const double c0 = thread_cpu_ms();
+  l.nmpc.shift(1.0 / rate);
+  l.nmpc.prepare(l.ref);
+  const SolveStats st = l.nmpc.feedback(l.x);
+  const double cpu = thread_cpu_ms() - c0;
+  const double total =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  l.step_ms.push_back(total);
+  l.cpu_ms.push_back(cpu);
+  l.prep_ms.push_back(1e3 * st.prepare_time_s);
+  l.fb_ms.push_back(1e3 * st.feedback_time_s);
+  l.iters += st.qp_iterations;
+  if (st.qp_iterations == 1 && !st.restarted) {
+    l.one_ms.push_back(total);
+    l.one_cpu_ms.push_back(cpu);
+    l.lin_ms.push_back(1e3 * st.linearize_time_s);
+    l.fac_ms.push_back(1e3 * st.factor_time_s);
+    l.swp_ms.push_back(1e3 * (st.prepare_time_s - st.linearize_time_s - st.factor_time_s));
+    l.fbo_ms.push_back(1e3 * st.feedback_time_s);
+  }
+  l.restarts += st.restarted;
+  l.late += total > 1e3 / rate;
+  l.failures += st.status != SolveStatus::success;
+  if (csv)
+    std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, nodes, rate, total, l.prep_ms.back(),
+                 l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
+}
+
+// the timed steps of every horizon, interleaved in blocks of kBlock steps
+void run_blocks(Loops& loops, int n, const Options& o, Evictor& ev, FILE* csv) {
+  for (int k0 = 0; k0 < o.steps; k0 += kBlock)
+    for (size_t h = 0; h < loops.size(); ++h) {
+      const int k1 = std::min(o.steps, k0 + kBlock);
+      Loop& l = *loops[h];
+      for (int k = k0; k < k1; ++k) timed_step(l, n, o.horizons[h], o, ev, csv);
+      l.block_ms.push_back(quantile({l.step_ms.end() - (k1 - k0), l.step_ms.end()}, 0.5));
+    }
+}
+
+// the rows of the phase table for n UAVs
+std::string phase_rows(const Loops& loops, int n, const std::vector<int>& horizons) {
+  std::string rows;
+  double ph0[4] = {0, 0, 0, 0};
+  char line[256];
+  for (size_t h = 0; h < loops.size(); ++h) {
+    const Loop& l = *loops[h];
+    if (l.one_ms.empty()) continue;
+    const double ph[4] = {quantile(l.lin_ms, 0.5), quantile(l.fac_ms, 0.5), quantile(l.swp_ms, 0.5),
+                          quantile(l.fbo_ms, 0.5)};
+    if (h == 0) std::copy(ph, ph + 4, ph0);
+    const auto r = [&](int i) { return ph0[i] > 0 ? ph[i] / ph0[i] : 0.0; };
+    std::snprintf(line, sizeof line, "%4d %4d | %8.3f %5.2f | %8.3f %5.2f | %8.3f %5.2f | %8.3f %5.2f\n", n,
+                  horizons[h], ph[0], r(0), ph[1], r(1), ph[2], r(2), ph[3], r(3));
+    rows += line;
+  }
+  return rows;
+}
+
+// the rows of the marginal-cost table for n UAVs: cost per node interval, and
+// the marginal cost from the previous horizon (of the medians, and the median
+// over the blocks of their difference)
+std::string marginal_rows(const Loops& loops, int n, const std::vector<int>& horizons) {
+  std::string rows;
+  char line[256];
+  double marg0 = std::nan("");  // the first marginal cost
+  for (size_t h = 0; h < loops.size(); ++h) {
+    const Loop& l = *loops[h];
+    if (l.one_ms.empty()) continue;
+    const double one = quantile(l.one_ms, 0.5);
+    std::snprintf(line, sizeof line, "%4d %4d | %8.4f", n, horizons[h], one / horizons[h]);
+    rows += line;
+    const int dn = h > 0 ? horizons[h] - horizons[h - 1] : 0;
+    if (dn == 0 || loops[h - 1]->one_ms.empty()) {
+      rows += " |        -        -        - |     -\n";
+      continue;
+    }
+    const Loop& prev = *loops[h - 1];
+    const double marg = (one - quantile(prev.one_ms, 0.5)) / dn;
+    std::vector<double> dblock(l.block_ms.size());
+    for (size_t b = 0; b < dblock.size(); ++b) dblock[b] = (l.block_ms[b] - prev.block_ms[b]) / dn;
+    if (std::isnan(marg0)) marg0 = marg;
+    std::snprintf(line, sizeof line, " | %8.4f %8.4f %8.3f | %5.2f\n", marg, quantile(dblock, 0.5),
+                  one - marg * horizons[h], marg / marg0);
+    rows += line;
+  }
+  return rows;
+}
+
+// the rows of the main table for n UAVs
+void print_rows(const Loops& loops, int n, const Options& o) {
+  const int steps = o.steps;
+  double step0 = 0, one0 = 0;
+  for (size_t h = 0; h < loops.size(); ++h) {
+    const Loop& l = *loops[h];
+    const double step = quantile(l.step_ms, 0.5);
+    const double one = l.one_ms.empty() ? 0.0 : quantile(l.one_ms, 0.5);
+    if (h == 0) step0 = step, one0 = one;
+    std::vector<double> pair(l.block_ms.size());
+    for (size_t b = 0; b < pair.size(); ++b) pair[b] = l.block_ms[b] / loops[0]->block_ms[b];
+    std::printf("%4d %4d %5d | %8.3f %8.3f %8.3f | %8.3f %8.3f | %8.3f %8.3f | %6.2f %7.1f%% %5.1f%% %8d | "
+                "%8.3f %8.3f %5.1f%% | %5.2f %5.2f %6.3f\n",
+                n, o.horizons[h], layout::ntx(n), step, quantile(l.step_ms, 0.99),
+                quantile(l.cpu_ms, 0.5), quantile(l.prep_ms, 0.5), quantile(l.prep_ms, 0.99),
+                quantile(l.fb_ms, 0.5), quantile(l.fb_ms, 0.99), l.iters / steps,
+                100.0 * l.restarts / steps, 100.0 * l.late / steps, l.failures, one,
+                l.one_cpu_ms.empty() ? 0.0 : quantile(l.one_cpu_ms, 0.5),
+                100.0 * l.one_ms.size() / steps, step / step0, one0 > 0 ? one / one0 : 0.0,
+                quantile(pair, 0.5));
+  }
+  std::fflush(stdout);
+}
+
+// the phase, marginal-cost and memory tables, after the main one
+void print_tables(const Options& o, const std::string& phases, const std::string& marginal,
+                  const std::string& memory) {
   std::printf("\nphases of the one-Newton steps (medians in ms, each with its ratio to the first "
               "horizon's): linearisation, the backward pass of the Newton system (data, "
               "factorisation, backward sweep), the preparation's vector sweeps, feedback\n");
   std::printf("%4s %4s | %14s | %14s | %14s | %14s\n%s", "uavs", "N", "linearise", "factorise",
               "sweeps", "feedback", phases.c_str());
-  if (horizons.size() > 1) {
+  if (o.horizons.size() > 1) {
     std::printf("\ncost per node interval of the one-Newton steps (ms): median / N; marginal: from the "
                 "previous horizon, of the medians and the median over the blocks (all steps), "
                 "intercept (median - marginal N), and the marginal over the first marginal\n");
     std::printf("%4s %4s | %8s | %8s %8s %8s | %5s\n%s", "uavs", "N", "per node", "marginal",
                 "paired", "intcpt", "ratio", marginal.c_str());
   }
-  if (huge_pages)
+  if (o.huge_pages)
     std::printf("\nmemory once the NMPCs of a size are built (platform::use_huge_pages; "
                 "--small-pages: not done): status, MB of the process's anonymous memory in 2 MiB "
                 "pages, and in all\n%4s | %12s %8s %8s\n%s",
                 "uavs", "huge pages", "in 2 MiB", "all", memory.c_str());
   else
     std::printf("\nmemory in the kernel's default pages (--small-pages)\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  if (const int status = parse_options(argc, argv, o)) return status;
+  FILE* csv = nullptr;
+  if (o.csv_path) {
+    csv = std::fopen(o.csv_path, "w");
+    if (!csv) return usage((std::string("cannot write ") + o.csv_path).c_str());
+    std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n");
+  }
+  // the buffer that evicts the step's data from the caches (--evict)
+  Evictor ev;
+  ev.buf.assign(static_cast<size_t>(o.evict_mb) << 17, 0.0);
+  print_header(o);
+  // the phase, marginal-cost and memory tables, printed after the main one
+  std::string phases, marginal, memory;
+  for (const int n : o.sizes) {
+    Loops loops = make_loops(n, o);
+    if (o.huge_pages) memory += memory_row(n);
+    run_blocks(loops, n, o, ev, csv);
+    phases += phase_rows(loops, n, o.horizons);
+    marginal += marginal_rows(loops, n, o.horizons);
+    print_rows(loops, n, o);
+  }
+  print_tables(o, phases, marginal, memory);
   if (csv) std::fclose(csv);
   return 0;
 }

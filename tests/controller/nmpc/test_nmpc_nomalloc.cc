@@ -10,7 +10,7 @@
 #include <new>
 
 #include "controller/nmpc/nmpc.h"
-#include "tests/controller/nmpc/nmpc_test_utils.h"
+#include "controller/nmpc/paper_problem.h"
 
 // the replaced operators pair malloc with free on purpose
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
@@ -62,7 +62,7 @@ class NoMalloc : public ::testing::TestWithParam<int> {};
 TEST_P(NoMalloc, ControlStepsAllocateNothing) {
   const int n = GetParam();
   for (const SolverMode mode : {SolverMode::rti, SolverMode::rti_qp, SolverMode::sqp}) {
-    NmpcParams p = test::ring_params(n);
+    NmpcParams p = ring_params(n);
     p.solver.mode = mode;
     p.solver.max_iterations = 3;
     p.solver.fallback_steps = 1;
@@ -70,7 +70,7 @@ TEST_P(NoMalloc, ControlStepsAllocateNothing) {
     Nmpc nmpc(p);
     Reference ref(p);
     ref.set_constant(Vec3(2, 1, 1), Vec4(0.9, 0.1, -0.1, 0.4).normalized(), 9.81);
-    VectorXd x = test::rest_state(n), bad = x;
+    VectorXd x = rest_state(n), bad = x;
     bad[kV] = std::numeric_limits<double>::quiet_NaN();
     ConstraintParams contradictory = p.constraints;
     contradictory.tension.min = contradictory.tension.max + 1.0;

@@ -10,6 +10,7 @@
 #include "controller/nmpc/constraints.h"
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "controller/nmpc/paper_problem.h"
 #include "controller/nmpc/test_access.h"
 #include "controller/qp/ocp_qp.h"
 #include "tests/controller/nmpc/nmpc_test_utils.h"
@@ -21,13 +22,8 @@ using Eigen::VectorXd;
 
 namespace {
 
-const Vec4 kQref(0.6533, 0.2706, -0.2706, 0.6533);
-
-Reference paper_reference(const NmpcParams& p) {
-  Reference ref(p);
-  ref.set_constant(Vec3(10, 3, 5), kQref.normalized(), 9.8);
-  return ref;
-}
+// the paper's set point with a 9.8 N tension reference on every cable
+Reference paper_reference(const NmpcParams& p) { return nmpc::paper_reference(p, 9.8); }
 
 // max over the nodes of the tangent inf-norm distance between two predictions
 double trajectory_distance(const Nmpc& a, const Nmpc& b) {
@@ -46,12 +42,12 @@ double trajectory_distance(const Nmpc& a, const Nmpc& b) {
 class PaperProblem : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    NmpcParams p = test::paper_params();
+    NmpcParams p = paper_params();
     p.solver.mode = SolverMode::sqp;
     p.solver.max_iterations = 400;
     sqp_ = new Nmpc(p);
     sqp_->prepare(paper_reference(p));
-    stats_ = sqp_->feedback(test::rest_state(4));
+    stats_ = sqp_->feedback(rest_state(4));
   }
   static void TearDownTestSuite() { delete sqp_; }
   static Nmpc* sqp_;
@@ -75,7 +71,7 @@ TEST_F(PaperProblem, FullSqpConvergesFromRest) {
   EXPECT_LT(st.max_violation, 1e-6);
   // the prediction starts at the measured state, the quaternion and the
   // cables stay unit, and the load heads for the reference
-  const VectorXd x0 = test::rest_state(4);
+  const VectorXd x0 = rest_state(4);
   VectorXd d(ntx(4));
   local_coordinates(sqp_->state(0), x0, d);
   EXPECT_LT(d.norm(), 1e-9);
@@ -85,8 +81,8 @@ TEST_F(PaperProblem, FullSqpConvergesFromRest) {
   }
   const Vec3 target(10, 3, 5);
   EXPECT_LT((sqp_->state(20).segment<3>(kP) - target).norm(), 0.6 * target.norm());
-  EXPECT_LT(quat_angle(sqp_->state(20).segment<4>(kQ), kQref.normalized()),
-            0.5 * quat_angle(Vec4(1, 0, 0, 0), kQref.normalized()));
+  EXPECT_LT(quat_angle(sqp_->state(20).segment<4>(kQ), paper_target_attitude()),
+            0.5 * quat_angle(Vec4(1, 0, 0, 0), paper_target_attitude()));
   // the shooting gaps are closed: the nodes follow the RK4 map
   const NmpcParams& p = sqp_->params();
   const LoadCableModel model(p.model);
@@ -111,11 +107,11 @@ TEST_F(PaperProblem, FullSqpConvergesFromRest) {
 // within the floor's bias of the SQP's.
 void real_time_iteration_against_sqp(const Nmpc& sqp, SolverMode mode, double barrier_min,
                                      double tol, double kkt_tol) {
-  NmpcParams p = test::paper_params();
+  NmpcParams p = paper_params();
   p.solver.mode = mode;
   p.solver.barrier_min = barrier_min;
   const Reference ref = paper_reference(p);
-  const VectorXd x0 = test::rest_state(4);
+  const VectorXd x0 = rest_state(4);
 
   // first step from rest: one Gauss-Newton QP from the hold guess
   Nmpc rti(p);
@@ -210,7 +206,7 @@ TEST_F(PaperProblem, UavReferencesAlongTheSolution) {
 }
 
 TEST(NmpcShift, MovesThePredictionByOneNode) {
-  NmpcParams p = test::paper_params();
+  NmpcParams p = paper_params();
   p.horizon = 1.0;
   p.nodes = 10;
   p.solver.mode = SolverMode::sqp;
@@ -219,7 +215,7 @@ TEST(NmpcShift, MovesThePredictionByOneNode) {
   Reference ref(p);
   ref.set_constant(Vec3(1, 0.5, 0.5), Vec4(1, 0, 0, 0), 9.8);
   nmpc.prepare(ref);
-  ASSERT_EQ(nmpc.feedback(test::rest_state(4)).status, SolveStatus::success);
+  ASSERT_EQ(nmpc.feedback(rest_state(4)).status, SolveStatus::success);
   std::vector<VectorXd> before;
   for (int k = 0; k <= 10; ++k) before.push_back(nmpc.state(k));
   const UavReference u3 = nmpc.uav_reference(1, 3);
@@ -246,13 +242,13 @@ TEST(NmpcShift, MovesThePredictionByOneNode) {
 // controller whose update was completed before the shift ends with the same
 // iterate as one that shifts with it pending
 TEST(NmpcShift, MovesTheMultipliersByOneNode) {
-  const NmpcParams p = test::ring_params(4);
+  const NmpcParams p = ring_params(4);
   Nmpc a(p), b(p);
   Reference ref(p);
   ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
   const LoadCableModel model(p.model);
   Rk4 plant(model, 4);
-  VectorXd x = test::rest_state(4), xn(x.size());
+  VectorXd x = rest_state(4), xn(x.size());
   for (int step = 0; step < 6; ++step) {
     a.prepare(ref);
     b.prepare(ref);
@@ -291,7 +287,7 @@ TEST(NmpcShift, MovesTheMultipliersByOneNode) {
 namespace {
 
 NmpcParams small_problem() {
-  NmpcParams p = test::paper_params();
+  NmpcParams p = paper_params();
   p.horizon = 1.0;
   p.nodes = 10;
   return p;
@@ -299,7 +295,7 @@ NmpcParams small_problem() {
 
 // a point near the rest state, on the way to the reference
 VectorXd moved_state(double dz) {
-  VectorXd x = test::rest_state(4);
+  VectorXd x = rest_state(4);
   x[kP + 2] = dz;
   x[kV + 2] = 0.2;
   return x;
@@ -311,7 +307,7 @@ TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
   const NmpcParams p = small_problem();
   Nmpc nmpc(p);
   const Reference ref = paper_reference(p);
-  VectorXd bad = test::rest_state(4);
+  VectorXd bad = rest_state(4);
   bad[kV] = std::numeric_limits<double>::quiet_NaN();
   // nothing known yet: no fallback possible
   nmpc.prepare(ref);
@@ -320,7 +316,7 @@ TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
   EXPECT_EQ(st.fallback, Fallback::none);
   EXPECT_EQ(st.sqp_iterations, 0);
   // first good measurement
-  st = nmpc.feedback(test::rest_state(4));
+  st = nmpc.feedback(rest_state(4));
   EXPECT_EQ(st.status, SolveStatus::success);
   EXPECT_EQ(st.fallback, Fallback::none);
   EXPECT_EQ(st.consecutive_failures, 0);
@@ -338,7 +334,7 @@ TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
   EXPECT_EQ(st.fallback, Fallback::none);
   EXPECT_NEAR(nmpc.state(0)[kP + 2], 0.05, 1e-12);
   // a degenerate quaternion is invalid as well
-  VectorXd zero_q = test::rest_state(4);
+  VectorXd zero_q = rest_state(4);
   zero_q.segment<4>(kQ).setZero();
   EXPECT_EQ(nmpc.feedback(zero_q).status, SolveStatus::nan_detected);
   EXPECT_EQ(nmpc.reset(zero_q), SolveStatus::nan_detected);
@@ -349,13 +345,13 @@ TEST(NmpcStatus, NanStateIsReportedAndTheControllerRecovers) {
 // the multipliers at their nodes, so the update of the last feedback is
 // still pending at the reset, see qp::OcpQpOptions::rt_defer_update)
 TEST(NmpcStatus, ResetFliesAsANewController) {
-  const NmpcParams p = test::ring_params(4);
+  const NmpcParams p = ring_params(4);
   Nmpc flown(p);
   Reference ref(p);
   ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
   const LoadCableModel model(p.model);
   Rk4 plant(model, 4);
-  VectorXd x = test::rest_state(4), xn(x.size());
+  VectorXd x = rest_state(4), xn(x.size());
   const auto fly = [&](Nmpc& nmpc) {
     plant.integrate(x, nmpc.input(0), nmpc.dt() / 4, xn);
     x = xn;
@@ -390,7 +386,7 @@ TEST(NmpcStatus, NanReferenceIsReported) {
   Nmpc nmpc(p);
   Reference ref = paper_reference(p);
   ASSERT_EQ(nmpc.prepare(ref), SolveStatus::success);
-  ASSERT_EQ(nmpc.feedback(test::rest_state(4)).status, SolveStatus::success);
+  ASSERT_EQ(nmpc.feedback(rest_state(4)).status, SolveStatus::success);
   ref.u[4][t(2)] = std::numeric_limits<double>::infinity();
   nmpc.shift();
   EXPECT_EQ(nmpc.prepare(ref), SolveStatus::nan_detected);
@@ -405,7 +401,7 @@ TEST(NmpcStatus, ContradictoryBoundsAreInfeasibleUntilCorrected) {
   Nmpc nmpc(p);
   const Reference ref = paper_reference(p);
   nmpc.prepare(ref);
-  ASSERT_EQ(nmpc.feedback(test::rest_state(4)).status, SolveStatus::success);
+  ASSERT_EQ(nmpc.feedback(rest_state(4)).status, SolveStatus::success);
   ConstraintParams bad = p.constraints;
   bad.tension.min = 30.0;
   bad.tension.max = 20.0;
@@ -447,7 +443,7 @@ TEST(NmpcStatus, IterationCapIsReported) {
   Nmpc nmpc(p);
   const Reference ref = paper_reference(p);
   nmpc.prepare(ref);
-  SolveStats st = nmpc.feedback(test::rest_state(4));
+  SolveStats st = nmpc.feedback(rest_state(4));
   EXPECT_EQ(st.status, SolveStatus::max_iterations);
   EXPECT_EQ(st.sqp_iterations, 1);
   // the capped iterate is still used, and the next steps keep improving it
@@ -455,7 +451,7 @@ TEST(NmpcStatus, IterationCapIsReported) {
   const double kkt1 = st.kkt_residual;
   for (int it = 0; it < 40; ++it) {
     nmpc.prepare(ref);
-    st = nmpc.feedback(test::rest_state(4));
+    st = nmpc.feedback(rest_state(4));
     EXPECT_EQ(st.status, SolveStatus::max_iterations);
   }
   EXPECT_LT(st.kkt_residual, kkt1);
@@ -466,7 +462,7 @@ TEST(NmpcStatus, QpFailureIsReported) {
   p.solver.qp_max_iterations = 1;
   Nmpc nmpc(p);
   nmpc.prepare(paper_reference(p));
-  const SolveStats st = nmpc.feedback(test::rest_state(4));
+  const SolveStats st = nmpc.feedback(rest_state(4));
   EXPECT_EQ(st.status, SolveStatus::qp_failure);
   EXPECT_EQ(st.qp_status, 1);  // qp::OcpQpStatus::max_iterations
   // the measurement is known: the load is held at its pose
@@ -556,7 +552,7 @@ TEST(NmpcParams, ValidationNamesTheField) {
     }
     return std::string();
   };
-  NmpcParams p = test::paper_params();
+  NmpcParams p = paper_params();
   EXPECT_EQ(message(p), "");
   NmpcParams q = p;
   q.model.cable_length.pop_back();
@@ -595,7 +591,7 @@ TEST(NmpcConstraints, StateRowsStartAtStateFreeTime) {
     Nmpc nmpc(p);
     Reference ref(p);
     ref.set_constant(Vec3::Zero(), Vec4(1, 0, 0, 0), 9.81);
-    VectorXd x = test::rest_state(4);
+    VectorXd x = rest_state(4);
     x.segment<3>(s(0)) = Vec3(0.5, 0.0, -4.0).normalized();
     nmpc.prepare(ref);
     const SolveStats st = nmpc.feedback(x);
@@ -617,7 +613,7 @@ TEST(NmpcConstraints, StateRowsStartAtStateFreeTime) {
   Nmpc free_rows(p);
   Reference ref(p);
   ref.set_constant(Vec3::Zero(), Vec4(1, 0, 0, 0), 9.81);
-  VectorXd x = test::rest_state(4);
+  VectorXd x = rest_state(4);
   x.segment<3>(s(0)) = Vec3(0.5, 0.0, -4.0).normalized();
   free_rows.prepare(ref);
   const SolveStats st = free_rows.feedback(x);
@@ -652,7 +648,7 @@ TEST(NmpcConstraints, StateFreeTimeIsATimeNotACountOfNodes) {
 TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
   for (const int n : {2, 4, 7})
     for (const SolverMode mode : {SolverMode::rti, SolverMode::sqp}) {
-      NmpcParams p = test::ring_params(n);
+      NmpcParams p = ring_params(n);
       p.solver.mode = mode;
       p.solver.max_iterations = 3;
       Nmpc nmpc(p);
@@ -661,7 +657,7 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
       ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
       const LoadCableModel model(p.model);
       Rk4 rk4(model, p.solver.rk4_substeps);
-      VectorXd x = test::rest_state(n), xn(nx(n));
+      VectorXd x = rest_state(n), xn(nx(n));
       for (int step = 0; step < 80; ++step) {
         nmpc.prepare(ref);
         const SolveStats st = nmpc.feedback(x);
@@ -686,13 +682,13 @@ TEST(NmpcStructure, QpDataStayInTheDeclaredStructure) {
 // prepares. both take the same steps, also after a kick to the load that
 // needs preparations with more Newton systems and restarts
 TEST(NmpcRealTime, LinearisationInThePreparationTakesTheSameSteps) {
-  NmpcParams p = test::ring_params(4);
+  NmpcParams p = ring_params(4);
   Nmpc fused(p), apart(p);
   Reference ref(p);
   ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
   fused.prepare(ref);
   apart.prepare(ref);
-  VectorXd x = test::rest_state(4), xn(x.size());
+  VectorXd x = rest_state(4), xn(x.size());
   const LoadCableModel model(p.model);
   Rk4 plant(model, 4);
   int restarts = 0, more_newton = 0;
@@ -732,15 +728,15 @@ TEST(NmpcRealTime, RestartsFromTheLiftedMultipliersTakeFewerIterations) {
     VectorXd x;
   };
   const auto fly = [](double floor) {
-    NmpcParams p = test::ring_params(4);
+    NmpcParams p = ring_params(4);
     p.solver.restart_floor = floor;
     Nmpc nmpc(p);
     Reference ref(p);
-    ref.set_constant(Vec3(10, 3, 5), kQref.normalized(), p.model.load_mass * 9.81 / 4);
+    ref.set_constant(paper_target_position(), paper_target_attitude(), p.model.load_mass * 9.81 / 4);
     const LoadCableModel model(p.model);
     Rk4 plant(model, 4);
     Flight f;
-    f.x = test::rest_state(4);
+    f.x = rest_state(4);
     VectorXd xn(f.x.size());
     for (int step = 0; step < 300; ++step) {
       nmpc.prepare(ref);
@@ -773,13 +769,13 @@ TEST(NmpcRealTime, RestartsFromTheLiftedMultipliersTakeFewerIterations) {
 // every mode, the backward passes of the Newton systems in rti only
 TEST(NmpcStats, PreparationPhasesArePartsOfIt) {
   for (const SolverMode mode : {SolverMode::rti, SolverMode::sqp}) {
-    NmpcParams p = test::ring_params(4);
+    NmpcParams p = ring_params(4);
     p.solver.mode = mode;
     p.solver.max_iterations = 3;
     Nmpc nmpc(p);
     Reference ref(p);
     ref.set_constant(Vec3(2, -1, 1.5), Vec4(0.9, 0.2, -0.1, 0.4).normalized(), 9.81);
-    const VectorXd x = test::rest_state(4);
+    const VectorXd x = rest_state(4);
     for (int step = 0; step < 5; ++step) {
       nmpc.prepare(ref);
       const SolveStats st = nmpc.stats();
