@@ -46,6 +46,7 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
       nmpc_(std::make_unique<nmpc::Nmpc>(s.nmpc.params)),
       nref_(s.nmpc.params),
       ref_traj_(s.reference),
+      measured_(static_cast<int>(s.uavs.size())),
       x_(Eigen::VectorXd::Zero(nmpc::layout::nx(static_cast<int>(s.uavs.size())))),
       nmpc_every_(every(s.nmpc.rate, s.physics.timestep)),
       inner_every_(every(s.inner_loop.rate, s.physics.timestep)) {
@@ -69,17 +70,18 @@ const std::vector<std::vector<nmpc::UavReference>>& ClosedLoop::active_plan() co
 
 double ClosedLoop::active_plan_time() const { return active_ >= 0 ? plans_[active_].t0 : 0.0; }
 
-void ClosedLoop::fill_state(Eigen::VectorXd& x) const {
-  using namespace nmpc::layout;
-  x.segment<3>(kP) = meas_.load.p;
-  x.segment<3>(kV) = meas_.load.v;
-  x.segment<4>(kQ) = meas_.load.q;
-  x.segment<3>(kW) = meas_.load.omega;
+void ClosedLoop::fill_state(Eigen::VectorXd& x) {
+  nmpc::MeasuredState& m = measured_;
+  m.p = meas_.load.p;
+  m.v = meas_.load.v;
+  m.q = meas_.load.q;
+  m.omega = meas_.load.omega;
   for (int i = 0; i < bridge_.n_uavs(); ++i) {
-    x.segment<3>(s(i)) = meas_.cables[i].s;
-    x.segment<3>(r(i)) = meas_.cables[i].r;
-    x.segment<3>(rdot(i)) = meas_.cables[i].r_dot;
+    m.cables[i].s = meas_.cables[i].s;
+    m.cables[i].r = meas_.cables[i].r;
+    m.cables[i].rdot = meas_.cables[i].r_dot;
   }
+  m.pack(x);
 }
 
 void ClosedLoop::update_target_shift(double t, double since) {
@@ -103,15 +105,9 @@ void ClosedLoop::solve(const mjData* d) {
   // reference over the horizon from the current time, shifted by the integral action
   for (int k = 0; k <= nmpc_->nodes(); ++k) {
     const PoseRef pr = ref_traj_.at(t + k * h);
-    auto& xk = nref_.x[k];
-    xk.setZero();
-    xk.segment<3>(nmpc::layout::kP) = pr.p + target_shift_;
-    xk.segment<4>(nmpc::layout::kQ) = pr.q;
+    nref_.set_pose(k, pr.p + target_shift_, pr.q);
   }
-  for (auto& uk : nref_.u) {
-    uk.setZero();
-    for (int i = 0; i < bridge_.n_uavs(); ++i) uk[nmpc::layout::t(i)] = ref_traj_.tension();
-  }
+  for (int k = 0; k < nmpc_->nodes(); ++k) nref_.set_tensions(k, ref_traj_.tension());
   // real-time iteration: shift the previous solution by the control periods
   // since it was made, linearise, then embed the measurement and solve
   if (step_ > 0) nmpc_->shift(since);

@@ -13,6 +13,7 @@
 
 #include "bridge/bridge.h"
 #include "controller/geometric.h"
+#include "controller/nmpc/measured_state.h"
 #include "controller/nmpc/nmpc.h"
 #include "disturbances/computation.h"
 #include "disturbances/sensing.h"
@@ -60,7 +61,8 @@ class ClosedLoop {
   void solve(const mjData* d);
   // integral action: the error since the last solve (since, s) at time t (s)
   void update_target_shift(double t, double since);
-  void fill_state(Eigen::VectorXd& x) const;
+  // the measured state (meas_) into the NMPC's ambient vector x
+  void fill_state(Eigen::VectorXd& x);
 
   const scenario::Scenario& s_;
   const Physics& phys_;
@@ -71,6 +73,7 @@ class ClosedLoop {
   std::unique_ptr<nmpc::Nmpc> nmpc_;
   nmpc::Reference nref_;
   ReferenceTrajectory ref_traj_;
+  nmpc::MeasuredState measured_;
   Eigen::VectorXd x_;
   std::vector<controller::GeometricController> inner_;
   controller::Reference il_ref_;

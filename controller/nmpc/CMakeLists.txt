@@ -5,6 +5,7 @@ set(CABLESIM_NMPC_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/constraints.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/cost.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/uav_reference.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/measured_state.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/nmpc.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/nmpc_state.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/nmpc_linearize.cc

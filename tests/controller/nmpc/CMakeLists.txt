@@ -2,6 +2,8 @@
 cablesim_test(test_nmpc_derivatives SOURCES test_nmpc_derivatives.cc LIBS cablesim_nmpc)
 # SQP / RTI on the paper's 4-UAV problem, status codes and fallbacks
 cablesim_test(test_nmpc_solver SOURCES test_nmpc_solver.cc LIBS cablesim_nmpc cablesim_nmpc_test_access)
+# the typed measured state against the ambient layout
+cablesim_test(test_nmpc_measured_state SOURCES test_nmpc_measured_state.cc LIBS cablesim_nmpc)
 # control steps without heap allocation: the nmpc, qp and so3 sources are compiled
 # in with EIGEN_RUNTIME_NO_MALLOC and without NDEBUG (Eigen's check armed)
 cablesim_test(test_nmpc_nomalloc SOURCES test_nmpc_nomalloc.cc ${CABLESIM_NMPC_SOURCES}

@@ -9,6 +9,7 @@
 #include <limits>
 #include <new>
 
+#include "controller/nmpc/measured_state.h"
 #include "controller/nmpc/nmpc.h"
 #include "controller/nmpc/paper_problem.h"
 
@@ -77,8 +78,12 @@ TEST_P(NoMalloc, ControlStepsAllocateNothing) {
     SolveStatus prep[12];
     SolveStats st[12];
     UavReference r{};
+    MeasuredState measured(n);
     {
       NoAlloc guard;
+      // the measurement through the typed state
+      measured.unpack(x);
+      measured.pack(x);
       // first step (initialisation from the measurement), normal steps
       prep[0] = nmpc.prepare(ref);
       st[0] = nmpc.feedback(x);
