@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "controller/nmpc/layout.h"
+#include "controller/nmpc/measured_state.h"
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/uav_reference.h"
 #include "scenarios/scenario.h"
@@ -35,12 +36,14 @@ void compare(const std::string& yaml, double seconds, double& pos_err, double& a
   const Vec4 q0(s.load.quaternion[0], s.load.quaternion[1], s.load.quaternion[2], s.load.quaternion[3]);
   const Vec3 com = Vec3(s.load.position[0], s.load.position[1], s.load.position[2]) +
                    quat_to_rot(q0) * Vec3(s.load.com_offset[0], s.load.com_offset[1], s.load.com_offset[2]);
-  x.segment<3>(L::kP) = com;
-  x.segment<4>(L::kQ) = q0;
+  nmpc::MeasuredState state(n);
+  state.p = com;
+  state.q = q0;
   for (int i = 0; i < n; ++i) {
     const auto& dir = s.initial_cable_directions[i];
-    x.segment<3>(L::s(i)) = Vec3(dir[0], dir[1], dir[2]);
+    state.cables[i].s = Vec3(dir[0], dir[1], dir[2]);
   }
+  state.pack(x);
   const double dt = m->opt.timestep;
   const int steps = static_cast<int>(std::lround(seconds / dt));
   pos_err = att_err = 0;
@@ -61,8 +64,9 @@ void compare(const std::string& yaml, double seconds, double& pos_err, double& a
     const Vec3 p = Vec3(d->xipos + 3 * ix.load_body);
     const Vec4 q(d->xquat[4 * ix.load_body], d->xquat[4 * ix.load_body + 1], d->xquat[4 * ix.load_body + 2],
                  d->xquat[4 * ix.load_body + 3]);
-    pos_err = std::max(pos_err, (p - x.segment<3>(L::kP)).norm());
-    att_err = std::max(att_err, quat_angle(q, x.segment<4>(L::kQ)));
+    state.unpack(x);
+    pos_err = std::max(pos_err, (p - state.p).norm());
+    att_err = std::max(att_err, quat_angle(q, state.q));
     ASSERT_EQ(phys.integrate(), sim::StepStatus::ok);
     rk4.integrate(x, u, dt, xn);
     x = xn;
