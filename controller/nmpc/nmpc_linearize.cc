@@ -47,7 +47,7 @@ void generic_point(int n, double a, VectorXd& x, VectorXd& u) {
 // the structure of the QP blocks, declared once to the QP solver: the union
 // of their nonzeros at three generic points. the blocks are never cleared
 // after it: node_blocks writes the same entries at every point, so the data
-// stay zero outside the structure (checked by structure_violations())
+// stay zero outside the structure (checked by NmpcTestAccess::structure_violations)
 void NmpcCore::declare_structure() {
   qp::OcpQpData pattern(dims);
   VectorXd x(nx(n)), x1(nx(n)), xref(nx(n)), u(nu(n)), uref(nu(n));

@@ -13,7 +13,6 @@
 #include "controller/nmpc/paper_problem.h"
 #include "controller/nmpc/test_access.h"
 #include "controller/qp/ocp_qp.h"
-#include "tests/controller/nmpc/nmpc_test_utils.h"
 
 using namespace cablesim;
 using namespace cablesim::nmpc;
