@@ -8,19 +8,29 @@
 //   flag(key, bool&)                  word(key, std::string&)
 //   vec3(key, Arr3&)                  quaternion(key, Arr4&)  (unit norm)
 //   choice(key, E&, names)            bounds(key, BoundPair&) / bound(key, Bound&)
-//   optional(key, std::optional<T>&)  section(name, doc, T&)
+//   spread(key, Arr3&)   a number for every component, or 3 numbers
+//   optional(key, std::optional<T>&)  (double or Arr3; absent: unset)
+//   per_uav(key, std::vector<T>&, n)  (double or Arr3; absent: empty)
+//   section(name, doc, T&)            list(name, doc, std::vector<T>&)
+//   optional_section(name, doc, bool& present, T&)
 //   compute(f): the reader runs f (a default computed from keys read before)
-//   other(name, type, doc, read, write): a key of irregular form; the reader
-//     calls read(MapReader&), the writer write(YAML::Emitter&)
+//   custom(key, field): a key of irregular form, read and written by
+//     read_field / write_field overloads for the field's type (read.cc,
+//     write.cc); the docs take its key
 // keys are visited in their order in the file, so a default may depend on
 // any key before it.
 #pragma once
+
+#include <vector>
 
 #include "scenarios/keys.h"
 
 namespace cablesim::scenario {
 
 inline constexpr double kPi = 3.14159265358979323846;
+
+// the default text of a key that must be given (the reader refuses its absence)
+inline constexpr char kRequired[] = "required";
 
 // principal moments of a solid body of the load's shape and mass (kg m^2)
 Arr3 solid_inertia(const LoadSpec& l);
@@ -76,8 +86,7 @@ void describe(V& v, UavSection s) {
   v.number({"yaw_moment_coefficient", "N m/N", {0, 1}, "reaction yaw torque per N of thrust"},
            u.yaw_moment_coefficient);
   v.number({"heading", "rad", {-2 * kPi, 2 * kPi}, "reference yaw of the UAV"}, u.heading);
-  v.vec3({"attach", "m", {-100, 100}, "attach point of its cable, load frame (uavs entries only, required)",
-          "required"},
+  v.vec3({"attach", "m", {-100, 100}, "attach point of its cable, load frame (uavs entries only)", kRequired},
          u.attach, Applies{s.entry, "the defaults of every UAV have no attach point"});
   v.number({"cable_length", "m", {0.05, 100}, ""}, u.cable_length);
 }
@@ -94,7 +103,7 @@ struct RingSpec {
 template <class V>
 void describe(V& v, RingSpec& r) {
   v.integer({"count", "", {2, 10}, "UAVs"}, r.count);
-  v.number({"radius", "m", {0, 100}, "radius of the attach points' circle (required)", "required"}, r.radius);
+  v.number({"radius", "m", {0, 100}, "radius of the attach points' circle", kRequired}, r.radius);
   v.number({"cable_length", "m", {0.05, 100}, "", "uav.cable_length"}, r.cable_length);
   v.number({"height", "m", {-100, 100}, "z of the circle, load frame"}, r.height);
   v.compute([&] { r.angle_offset = 180.0 / r.count; });
@@ -218,6 +227,209 @@ void describe(V& v, VideoSpec& s) {
   v.flag({"shadows", "", {}, "shadows of the lights (about half the frame rate)"}, s.shadows);
   v.integer({"crf", "", {0, 51}, "x264 constant rate factor (0: lossless)"}, s.crf);
   v.word({"preset", "", {}, "x264 preset, ultrafast … veryslow"}, s.preset);
+}
+
+
+// nmpc.delay: seconds, or `measured`
+struct DelayField {
+  NmpcSpec& n;
+};
+
+// nmpc.model: the NMPC's nominal values where they differ from the truth
+struct ModelSection {
+  ModelOverrides& o;
+  size_t n;  // UAVs
+};
+
+template <class V>
+void describe(V& v, ModelSection m) {
+  ModelOverrides& o = m.o;
+  v.optional({"load_mass", "kg", {0.01, 1e4}, "the NMPC's load mass (or load_mass_scale)", "truth"}, o.load_mass);
+  v.optional({"load_mass_scale", "", {0.1, 10}, "the NMPC's load mass, times the truth", "1"}, o.load_mass_scale);
+  v.optional({"load_inertia", "kg m²", {1e-6, 1e5}, "principal moments about the CoM; triangle inequality", "truth"},
+             o.load_inertia);
+  v.optional({"load_inertia_scale", "", {0.1, 10}, "the NMPC's load inertia, times the truth", "1"},
+             o.load_inertia_scale);
+  v.optional({"com_offset", "m", {-50, 50}, "the CoM the NMPC believes, load frame", "truth"}, o.com_offset);
+  v.per_uav({"cable_length", "m", {0.05, 100}, "the NMPC's cable lengths, one per UAV", "truth"}, o.cable_length, m.n);
+  v.optional({"cable_length_scale", "", {0.5, 2}, "every cable length, times the truth", "1"}, o.cable_length_scale);
+  v.per_uav({"attach", "m", {-100, 100}, "the attach points the NMPC believes, load frame, one per UAV", "truth"},
+            o.attach, m.n);
+}
+
+// the nmpc section; n: UAVs
+struct NmpcSection {
+  NmpcSpec& n;
+  size_t uavs;
+};
+
+template <class V>
+void describe(V& v, NmpcSection s) {
+  NmpcSpec& n = s.n;
+  v.number({"rate", "Hz", {0.1, 10000}, "solves per second"}, n.rate);
+  v.number({"horizon", "s", {0.01, 60}, "prediction horizon h"}, n.horizon);
+  v.integer({"nodes", "", {1, 200}, "shooting intervals N over the horizon"}, n.nodes);
+  v.custom({"delay", "s", {0, 10}, "a solution takes effect this long after its measurement, or `measured`: after "
+                                   "its feedback phase's real time", "0"},
+           DelayField{n});
+  v.section("weights", "", n.weights);
+  v.section("constraints", "", ConstraintsSection{n.constraints, true});
+  v.section("slack", "", n.slack);
+  v.section("solver", "", n.solver);
+  v.section("integral", "", n.integral);
+  v.section("model", "", ModelSection{n.model, s.uavs});
+}
+
+// disturbances.actuators
+struct RotorsField {
+  std::vector<int>& rotors;
+};
+
+template <class V>
+void describe(V& v, RotorLoss& l) {
+  v.integer({"uav", "", {-1e6, 1e6}, "index of the UAV", kRequired}, l.uav);
+  v.custom({"rotors", "", {0, 3}, "its rotors that lose thrust (0..3, docs/conventions.md), each in one entry only",
+            kRequired},
+           RotorsField{l.rotors});
+  v.number({"effectiveness", "", {0, 1}, "share of the commanded thrust they give", kRequired}, l.effectiveness);
+  v.number({"start", "s", {0, 3600}, "from this time on, before the end of the run", kRequired}, l.start);
+}
+
+template <class V>
+void describe(V& v, Dropout& d) {
+  v.integer({"uav", "", {-1e6, 1e6}, "index of the UAV", kRequired}, d.uav);
+  v.number({"start", "s", {0, 3600}, "before the end of the run", kRequired}, d.start);
+  v.number({"duration", "s", {0, 3600}, "every rotor commanded to zero on [start, start + duration); at least a "
+                                         "physics step", kRequired},
+           d.duration);
+}
+
+template <class V>
+void describe(V& v, ActuatorDisturbances& a) {
+  v.list("loss_of_effectiveness", "", a.loss_of_effectiveness);
+  v.list("dropout", "", a.dropout);
+}
+
+// disturbances.aerodynamics
+template <class V>
+void describe(V& v, Gust& g) {
+  v.number({"start", "s", {0, 3600}, "before the end of the run", kRequired}, g.start);
+  v.number({"duration", "s", {0, 60}, "at least two physics steps, ending by the end of the run", kRequired},
+           g.duration);
+  v.vec3({"amplitude", "m/s", {-100, 100}, "peak wind, world, not zero", kRequired}, g.amplitude);
+}
+
+template <class V>
+void describe(V& v, Turbulence& t) {
+  v.spread({"intensity", "m/s", {0, 50}, "standard deviation per world axis, not all zero", kRequired}, t.intensity);
+  v.spread({"length_scale", "m", {0.1, 1e4}, "Dryden length scale per axis", kRequired}, t.length_scale);
+  v.number({"airspeed", "m/s", {0.1, 200}, "carries the frozen field past the vehicle", kRequired}, t.airspeed);
+}
+
+template <class V>
+void describe(V& v, AeroDisturbances& a) {
+  v.number({"density", "kg/m³", {0, 2000}, "medium density (air: 1.2)"}, a.density);
+  v.number({"viscosity", "Pa s", {0, 1}, "medium viscosity (air: 1.8e-5)"}, a.viscosity);
+  v.vec3({"wind", "m/s", {-100, 100}, "constant wind, world"}, a.wind);
+  v.list("gusts", "1-cosine gusts", a.gusts);
+  v.optional_section("turbulence", "Dryden-type turbulence; absent: off", a.turbulence.enabled, a.turbulence);
+}
+
+// disturbances.sensing
+struct NoiseField {
+  std::array<NoiseSpec, kMeasuredStates>& noise;
+};
+
+template <class V>
+void describe(V& v, SensingDisturbances& sn) {
+  v.number({"delay", "s", {0, 1}, "age of every measurement, whole physics steps (at least one if not 0)"},
+           sn.delay);
+  v.custom({"noise", "", {}, "`{STATE: {bias, std}}`, see below", "off"}, NoiseField{sn.noise});
+}
+
+template <class V>
+void describe(V& v, ComputationDisturbances& c) {
+  v.number({"skip_probability", "", {0, 1}, "chance that a due NMPC update is skipped, below 1"},
+           c.skip_probability);
+}
+
+template <class V>
+void describe(V& v, Disturbances& d) {
+  v.section("actuators", "", d.actuators);
+  v.section("aerodynamics", "", d.aerodynamics);
+  v.section("sensing", "", d.sensing);
+  v.section("computation", "", d.computation);
+}
+
+
+// a section whose checks need the rest of the scenario (the reader's
+// check_read overloads); the keys are the section's own
+template <class T>
+struct InScenario {
+  T& x;
+  const Scenario& s;
+};
+
+template <class V, class T>
+void describe(V& v, InScenario<T> c) {
+  describe(v, c.x);
+}
+
+template <class V>
+void describe(V& v, InScenario<NmpcSpec> c) {
+  describe(v, NmpcSection{c.x, c.s.uavs.size()});
+}
+
+template <class V>
+void describe(V& v, InScenario<Disturbances> d) {
+  v.section("actuators", "", InScenario<ActuatorDisturbances>{d.x.actuators, d.s});
+  v.section("aerodynamics", "", InScenario<AeroDisturbances>{d.x.aerodynamics, d.s});
+  v.section("sensing", "", InScenario<SensingDisturbances>{d.x.sensing, d.s});
+  v.section("computation", "", InScenario<ComputationDisturbances>{d.x.computation, d.s});
+}
+
+// the top level's keys of irregular form
+struct SeedField {
+  unsigned& seed;
+};
+struct UavsField {
+  Scenario& s;
+};
+struct DirectionsField {
+  Scenario& s;
+};
+struct ReferenceField {
+  Scenario& s;
+};
+
+template <class V>
+void describe(V& v, Scenario& s) {
+  v.word({"name", "", {}, "a word (letters, digits, no / or spaces): names the default output folder out/NAME/"},
+         s.name);
+  v.number({"duration", "s", {1e-3, 3600}, "simulated time"}, s.duration);
+  v.custom({"seed", "", {0, 2147483647}, "seeds every random number of the run", "1"}, SeedField{s.seed});
+  v.section("physics", "", s.physics);
+  v.optional({"ground_height", "m", {-1e4, 1e4}, "z of the floor plane; absent: no floor; the load starts above it",
+              "none"},
+             s.ground_height);
+  v.section("load", "", s.load);
+  v.custom({"uavs", "", {}, "2 to 10 UAVs: a list of `uav` keys with attach, or {ring: ...}; `uav`: the defaults "
+                            "of every UAV", kRequired},
+           UavsField{s});
+  v.section("cable", "", s.cable);
+  v.custom({"initial_cable_directions", "", {}, "`vertical` or one unit vector s_i per UAV (UAV to attach point, "
+                                                "world); the cables start taut along them", "vertical"},
+           DirectionsField{s});
+  v.section("log", "", s.log);
+  v.choice({"controller", "", {}, "the closed loop (NMPC and inner loops), or every UAV holding its hover thrust"},
+           s.controller, kControllers);
+  v.custom({"reference", "", {}, "the load's set point or waypoints, see below", "hold the initial pose"},
+           ReferenceField{s});
+  v.section("nmpc", "", InScenario<NmpcSpec>{s.nmpc, s});
+  v.section("limits", "", ConstraintsSection{s.limits, false});
+  v.section("inner_loop", "", InScenario<InnerLoopSpec>{s.inner_loop, s});
+  v.section("disturbances", "", InScenario<Disturbances>{s.disturbances, s});
+  v.section("video", "", s.video);
 }
 
 }  // namespace cablesim::scenario

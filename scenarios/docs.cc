@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "scenarios/describe.h"
@@ -40,7 +41,7 @@ std::string num(double v) {
 }
 
 template <class A>
-std::string list(const A& a) {
+std::string listed(const A& a) {
   std::string s = "[";
   for (size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + num(a[i]);
   return s + "]";
@@ -51,13 +52,31 @@ std::string range(const Range& r) { return "[" + num(r.lo) + ", " + num(r.hi) + 
 // a row per key: key | unit | default | range | meaning
 class DocTable {
  public:
-  explicit DocTable(std::string prefix = "") : prefix_(std::move(prefix)) {}
+  // nested: the rows of subsections too (else only the section's own keys)
+  explicit DocTable(std::string prefix = "", bool nested = true) : prefix_(std::move(prefix)), nested_(nested) {}
   void number(const Key& k, double x, Applies = {}) { row(k, num(x), range(k.range)); }
   void integer(const Key& k, int x, Applies = {}) { row(k, std::to_string(x), range(k.range)); }
   void flag(const Key& k, bool x) { row(k, x ? "true" : "false", "true, false"); }
   void word(const Key& k, const std::string& x) { row(k, "`" + x + "`", ""); }
-  void vec3(const Key& k, const Arr3& x, Applies = {}) { row(k, list(x), "each in " + range(k.range)); }
-  void quaternion(const Key& k, const Arr4& x) { row(k, list(x), "unit norm"); }
+  void vec3(const Key& k, const Arr3& x, Applies = {}) { row(k, listed(x), "each in " + range(k.range)); }
+  void spread(const Key& k, const Arr3& x) { row(k, listed(x), "a number or 3, each in " + range(k.range)); }
+  void quaternion(const Key& k, const Arr4& x) { row(k, listed(x), "unit norm"); }
+  void optional(const Key& k, const std::optional<double>&) { row(k, "", range(k.range)); }
+  void optional(const Key& k, const std::optional<Arr3>&) { row(k, "", "each in " + range(k.range)); }
+  template <class T>
+  void per_uav(const Key& k, const std::vector<T>&, size_t) { row(k, "", "one per UAV, each in " + range(k.range)); }
+  template <class F>
+  void custom(const Key& k, F) { row(k, "", k.range.lo < k.range.hi ? range(k.range) : ""); }
+  template <class T>
+  void optional_section(const char* name, const char* doc, bool, T& x) { section(name, doc, x); }
+  // the keys of every entry, as name[].key
+  template <class T>
+  void list(const char* name, const char*, std::vector<T>&) {
+    T entry;
+    DocTable sub(prefix_ + name + "[].");
+    describe(sub, entry);
+    rows_ += sub.rows_;
+  }
   template <class E, size_t N>
   void choice(const Key& k, E x, const Names<E, N>& names) {
     std::string all;
@@ -72,6 +91,7 @@ class DocTable {
   }
   template <class T>
   void section(const char* name, const char*, T&& x) {
+    if (!nested_) return;
     DocTable sub(prefix_ + name + ".");
     describe(sub, x);
     rows_ += sub.rows_;
@@ -88,6 +108,7 @@ class DocTable {
              rng + " | " + k.doc + " |\n";
   }
   std::string prefix_;
+  bool nested_;
   std::string rows_;
 };
 
@@ -102,6 +123,12 @@ std::string table_of(T&& x) {
 
 std::string key_table(const std::string& section) {
   Scenario s;  // the defaults
+  if (section == "top level") {
+    // the keys of the top level; its sections have their own tables
+    DocTable t("", false);
+    describe(t, s);
+    return t.table();
+  }
   if (section == "physics") return table_of(s.physics);
   if (section == "load") return table_of(s.load);
   if (section == "uav") {
@@ -122,14 +149,27 @@ std::string key_table(const std::string& section) {
   if (section == "nmpc.integral") return table_of(s.nmpc.integral);
   if (section == "inner_loop") return table_of(s.inner_loop);
   if (section == "video") return table_of(s.video);
+  if (section == "nmpc") {
+    // the keys of the section itself; its subsections have their own tables
+    DocTable t("", false);
+    describe(t, NmpcSection{s.nmpc, 0});
+    return t.table();
+  }
+  if (section == "nmpc.model") return table_of(ModelSection{s.nmpc.model, 0});
+  if (section == "disturbances.actuators") return table_of(s.disturbances.actuators);
+  if (section == "disturbances.aerodynamics") return table_of(s.disturbances.aerodynamics);
+  if (section == "disturbances.sensing") return table_of(s.disturbances.sensing);
+  if (section == "disturbances.computation") return table_of(s.disturbances.computation);
   return "";
 }
 
 const std::vector<std::string>& described_sections() {
-  static const std::vector<std::string> all = {"physics",          "load",        "uav",        "uavs.ring",
-                                               "cable",            "log",         "nmpc.weights", "nmpc.constraints",
-                                               "nmpc.slack",       "nmpc.solver", "nmpc.integral", "limits",
-                                               "inner_loop",       "video"};
+  static const std::vector<std::string> all = {
+      "top level",      "physics",        "load",          "uav",         "uavs.ring",
+      "cable",          "log",           "nmpc",        "nmpc.weights",
+      "nmpc.constraints", "nmpc.slack",  "nmpc.solver", "nmpc.integral",
+      "nmpc.model",     "limits",        "inner_loop",  "disturbances.actuators",
+      "disturbances.aerodynamics", "disturbances.sensing", "disturbances.computation", "video"};
   return all;
 }
 

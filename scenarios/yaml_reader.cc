@@ -36,13 +36,19 @@ ScenarioError error_at(const Scenario& s, const std::string& path, const std::st
   const Locations& loc = s.locations;
   Source src{loc.file, loc.overridden, {}};
   if (const std::string* o = override_of(src, path)) return ScenarioError(loc.file + " (" + *o + ")", 1, 1, path, what);
+  // a check of a whole section also names the --set arguments inside it
+  std::string inside;
+  for (const auto& [key, text] : loc.overridden) {
+    if (key.rfind(path + ".", 0) == 0 || key.rfind(path + "[", 0) == 0) inside += (inside.empty() ? "" : ", ") + text;
+  }
+  const std::string file = inside.empty() ? loc.file : loc.file + " (with " + inside + ")";
   // the section itself, or the nearest enclosing one that was read from the file
   for (std::string p = path;; p = p.substr(0, p.find_last_of(".["))) {
     const auto it = loc.sections.find(p);
-    if (it != loc.sections.end()) return ScenarioError(loc.file, it->second.line, it->second.column, path, what);
+    if (it != loc.sections.end()) return ScenarioError(file, it->second.line, it->second.column, path, what);
     if (p.find_first_of(".[") == std::string::npos) break;
   }
-  return ScenarioError(loc.file, 1, 1, path, what);
+  return ScenarioError(file, 1, 1, path, what);
 }
 
 void fail(const Source& src, const YAML::Node& node, const std::string& path,

@@ -1,1 +1,2 @@
 cablesim_test(test_scenario SOURCES test_scenario.cc LIBS cablesim_scenarios)
+cablesim_test(test_description SOURCES test_description.cc LIBS cablesim_scenarios)
