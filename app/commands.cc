@@ -7,15 +7,63 @@ namespace cablesim::app {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> all = {
-      {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video] [--plot] [--small-pages]", cmd_run},
-      {"check", "FILE [--set key.path=value ...]", cmd_check},
-      {"render", "RUN_DIR [--width W] [--height H] [--fps F] [--camera follow|fixed|top|side] [--out FILE]", cmd_render},
-      {"plot", "RUN_DIR... [--solve-time FILE.png] | --bench BENCH.csv OUT.png", cmd_plot},
+      {"run", "FILE [--out DIR] [--set key.path=value ...] [--no-video] [--plot] [--small-pages]",
+       "Simulates the scenario FILE headless and writes its run folder (logs, summary.json, video.mp4).\n"
+       "  --out DIR              the run folder (default out/NAME, NAME the scenario's name)\n"
+       "  --set key.path=value   overrides one scenario key (repeatable), e.g. --set duration=5\n"
+       "  --no-video             skips the video\n"
+       "  --plot                 also draws the figures into DIR/plots/ (as cablesim plot DIR)\n"
+       "  --small-pages          leaves the run's memory in the kernel's default pages (no 2 MiB pages)\n",
+       cmd_run},
+      {"check", "FILE [--set key.path=value ...]",
+       "Validates the scenario FILE and prints it resolved, every default filled in.\n"
+       "  --set key.path=value   overrides one scenario key (repeatable)\n",
+       cmd_check},
+      {"render", "RUN_DIR [--width W] [--height H] [--fps F] [--camera follow|fixed|top|side] [--out FILE]",
+       "Renders the video of a run folder again from its qpos.csv (defaults: the run's scenario.yaml).\n"
+       "  --width W, --height H  frame size in pixels\n"
+       "  --fps F                frames per second\n"
+       "  --camera MODE          follow, fixed, top or side\n"
+       "  --out FILE             the video file (default RUN_DIR/video.mp4)\n",
+       cmd_render},
+      {"plot", "RUN_DIR... [--solve-time FILE.png] | --bench BENCH.csv OUT.png",
+       "Draws the figures of one or more run folders into RUN_DIR/plots/.\n"
+       "  --solve-time FILE.png  also the box plot of NMPC solve time against the number of UAVs,\n"
+       "                         over all the given runs\n"
+       "  --bench BENCH.csv OUT.png\n"
+       "                         box plots of step times from the csv of bench_nmpc --csv\n",
+       cmd_plot},
       {"campaign", "FILE [--out DIR] [--jobs N] [--shard K/N] [--keep-logs] [--set key.path=value ...]"
-                   " | merge FILE --out DIR SHARD_DIR... | replay FILE --run K [--out DIR] [--no-video]", cmd_campaign},
-      {"falsify", "FILE [--out DIR] [--jobs N] [--set key.path=value ...]", cmd_falsify},
+                   " | merge FILE --out DIR SHARD_DIR... | replay FILE --run K [--out DIR] [--no-video]",
+       "Runs the Monte Carlo campaign FILE in worker processes (docs/campaign.md); an interrupted\n"
+       "campaign resumes with the same command.\n"
+       "  --out DIR              the campaign folder (default out/NAME)\n"
+       "  --jobs N               worker processes (default: one per core)\n"
+       "  --shard K/N            runs only the runs k with k mod N = K - 1\n"
+       "  --keep-logs            keeps every run's log.csv and qpos.csv\n"
+       "  --set key.path=value   overrides one campaign key (repeatable)\n"
+       "merge FILE --out DIR SHARD_DIR...\n"
+       "                         merges the folders of the shards of one campaign\n"
+       "replay FILE --run K [--out DIR] [--no-video]\n"
+       "                         writes run K's scenario (run.yaml) and runs it with cablesim run\n",
+       cmd_campaign},
+      {"falsify", "FILE [--out DIR] [--jobs N] [--set key.path=value ...]",
+       "Searches the campaign FILE's parameters for the worst constraint margin (NLopt), against\n"
+       "random sampling with as many simulations; writes falsify.json and worst_case.yaml.\n"
+       "  --out DIR              the report's folder (default out/NAME-falsify)\n"
+       "  --jobs N               worker processes\n"
+       "  --set key.path=value   overrides one campaign key (repeatable)\n",
+       cmd_falsify},
   };
   return all;
+}
+
+bool wants_help(const std::vector<std::string>& args) {
+  return std::any_of(args.begin(), args.end(), [](const std::string& a) { return a == "-h" || a == "--help"; });
+}
+
+void print_help(const Command& c) {
+  std::printf("usage: cablesim %s %s\n\n%s", c.name, c.usage, c.help);
 }
 
 bool parse_common(const std::vector<std::string>& args, const std::vector<std::string>& known_flags,

@@ -13,11 +13,17 @@ namespace cablesim::app {
 struct Command {
   const char* name;
   const char* usage;  // one line: arguments and options
+  const char* help;   // what it does and every option, one per line (for --help)
   int (*main)(const std::vector<std::string>& args);  // args after the subcommand
 };
 
 // every subcommand, for dispatch and help
 const std::vector<Command>& commands();
+
+// true if args hold -h or --help (then the subcommand prints its help and exits 0)
+bool wants_help(const std::vector<std::string>& args);
+// prints "usage: cablesim NAME USAGE" and the command's help to stdout
+void print_help(const Command& c);
 
 // shared parsing: FILE or RUN_DIR, --out DIR, --set k=v (repeatable), and
 // flags; returns false and prints a message on bad usage

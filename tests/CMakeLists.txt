@@ -18,11 +18,12 @@ endfunction()
 # cablesim_cli_test(name EXIT code REGEX regex COMMAND "shell command"): the
 # command's output (stdout and stderr) must match regex and its exit status be
 # code (ctest ignores the exit status of a test with PASS_REGULAR_EXPRESSION,
-# so the status is printed after the output and matched too)
+# so the status is printed after the output and matched too, whole: exit=1
+# does not match a status of 130)
 function(cablesim_cli_test name)
   cmake_parse_arguments(T "" "EXIT;REGEX;COMMAND" "" ${ARGN})
-  add_test(NAME ${name} COMMAND sh -c "${T_COMMAND} 2>&1; echo exit=$?")
-  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_REGEX}.*exit=${T_EXIT}")
+  add_test(NAME ${name} COMMAND sh -c "${T_COMMAND} 2>&1; echo \"exit=$? (end)\"")
+  set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_REGEX}.*exit=${T_EXIT} \\(end\\)")
 endfunction()
 
 foreach(dir common platform scenarios models controller bridge disturbances sim render campaign app)

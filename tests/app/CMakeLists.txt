@@ -2,10 +2,8 @@
 cablesim_cli_test(app_check_valid EXIT 0
   COMMAND "$<TARGET_FILE:cablesim> check ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml" REGEX "valid")
 
-add_test(NAME app_check_unknown_key COMMAND cablesim check ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_key.yaml)
-set_tests_properties(app_check_unknown_key PROPERTIES WILL_FAIL TRUE)
-
-cablesim_cli_test(app_check_unknown_key_message EXIT 3
+# a bad scenario: exit status 3 and a message naming file, line, column and key
+cablesim_cli_test(app_check_unknown_key EXIT 3
   COMMAND "$<TARGET_FILE:cablesim> check ${CMAKE_CURRENT_SOURCE_DIR}/bad_unknown_key.yaml"
   REGEX "bad_unknown_key.yaml:4:23: cable.lenght: unknown key")
 
@@ -26,3 +24,26 @@ cablesim_cli_test(app_run_reports_nmpc_failures EXIT 0
 cablesim_cli_test(app_run_small_pages EXIT 0
   COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --set duration=0.05 --no-video --small-pages --out ${CMAKE_CURRENT_BINARY_DIR}/small_pages"
   REGEX "paper_4uav: ok.*paper_4uav: memory in the kernel's default pages")
+
+# every subcommand prints its usage and options with --help and -h, on stdout, and exits 0
+foreach(cmd run check render plot campaign falsify)
+  cablesim_cli_test(app_help_${cmd} EXIT 0
+    COMMAND "($<TARGET_FILE:cablesim> ${cmd} --help 2>/dev/null)"
+    REGEX "^usage: cablesim ${cmd} .*  --[a-z]")
+  cablesim_cli_test(app_help_short_${cmd} EXIT 0
+    COMMAND "($<TARGET_FILE:cablesim> ${cmd} -h 2>/dev/null)"
+    REGEX "^usage: cablesim ${cmd} ")
+endforeach()
+# --help wins over the other arguments (nothing is run)
+cablesim_cli_test(app_help_with_file EXIT 0
+  COMMAND "$<TARGET_FILE:cablesim> run no_such_file.yaml --help"
+  REGEX "^usage: cablesim run FILE.*--no-video")
+# an unknown option is still bad usage
+cablesim_cli_test(app_run_unknown_option EXIT 2
+  COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --no-such-option"
+  REGEX "unexpected argument '--no-such-option'")
+
+# --version: the project's version and MuJoCo's (library and headers)
+cablesim_cli_test(app_version EXIT 0
+  COMMAND "$<TARGET_FILE:cablesim> --version"
+  REGEX "^cablesim ${PROJECT_VERSION}.MuJoCo 2\\.2\\.2 \\(library\\), built with the headers of 2\\.2\\.2")
