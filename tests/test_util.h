@@ -1,9 +1,11 @@
-// small helpers shared by the tests.
+// small helpers shared by the tests. a test calling summary_number links
+// cablesim_campaign (its JSON reader).
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <exception>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign/json_value.h"
 #include "scenarios/scenario.h"
 
 namespace cablesim::testing {
@@ -23,17 +26,80 @@ inline std::string slurp(const std::filesystem::path& p) {
   return b.str();
 }
 
-// the number of "key": inside the object "section": of a summary.json text (the
-// first occurrence after the section's key); NaN when absent or null
+// the member at path ("tracking.position_error_m.t5": object keys separated by
+// dots) of a parsed JSON value, or nullptr
+inline const campaign::JsonValue* json_at(const campaign::JsonValue& root, const std::string& path) {
+  const campaign::JsonValue* v = &root;
+  size_t start = 0;
+  while (v && start <= path.size()) {
+    const size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    v = v->find(key);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return v;
+}
+
+// the number at path in a summary.json text (see json_at; null is NaN). fails the
+// test, naming the path, when the text is not JSON or the path is missing or not a
+// number, and returns NaN then
+inline double summary_number(const std::string& json, const std::string& path) {
+  campaign::JsonValue root;
+  try {
+    root = campaign::parse_json(json, "summary.json");
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "summary.json does not parse: " << e.what();
+    return std::nan("");
+  }
+  const campaign::JsonValue* v = json_at(root, path);
+  if (!v) {
+    ADD_FAILURE() << "summary.json has no key " << path;
+    return std::nan("");
+  }
+  if (v->type == campaign::JsonValue::Type::null) return std::nan("");
+  if (v->type != campaign::JsonValue::Type::number) {
+    ADD_FAILURE() << "summary.json: " << path << " is not a number";
+    return std::nan("");
+  }
+  return v->number;
+}
+
+// the path of the one object member named section anywhere in root ("" when none,
+// "?" when several)
+inline std::string json_section_path(const campaign::JsonValue& v, const std::string& section,
+                                     const std::string& prefix = "") {
+  std::string found;
+  for (size_t i = 0; v.type == campaign::JsonValue::Type::object && i < v.keys.size(); ++i) {
+    const std::string here = prefix.empty() ? v.keys[i] : prefix + "." + v.keys[i];
+    std::string p = v.keys[i] == section && v.items[i].type == campaign::JsonValue::Type::object
+                        ? here
+                        : json_section_path(v.items[i], section, here);
+    if (p.empty()) continue;
+    if (!found.empty() || p == "?") return "?";
+    found = p;
+  }
+  return found;
+}
+
+// the number "key" directly inside the one object named section (at any depth,
+// e.g. section "position_error_m" is tracking.position_error_m) of a summary.json
+// text; fails the test as summary_number(json, path) does, and also when no or
+// several objects are named section
 inline double summary_number(const std::string& json, const std::string& section, const std::string& key) {
-  const size_t sec = json.find("\"" + section + "\":");
-  if (sec == std::string::npos) return std::nan("");
-  const size_t k = json.find("\"" + key + "\":", sec);
-  if (k == std::string::npos) return std::nan("");
-  const char* start = json.c_str() + k + key.size() + 3;
-  char* end = nullptr;
-  const double v = std::strtod(start, &end);
-  return end == start ? std::nan("") : v;
+  campaign::JsonValue root;
+  try {
+    root = campaign::parse_json(json, "summary.json");
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "summary.json does not parse: " << e.what();
+    return std::nan("");
+  }
+  const std::string path = json_section_path(root, section);
+  if (path.empty() || path == "?") {
+    ADD_FAILURE() << "summary.json has " << (path.empty() ? "no" : "more than one") << " object " << section;
+    return std::nan("");
+  }
+  return summary_number(json, path + "." + key);
 }
 
 // the error of loading yaml (named s.yaml) with overrides; fails the test if it loads

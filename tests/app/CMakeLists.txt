@@ -47,3 +47,6 @@ cablesim_cli_test(app_run_unknown_option EXIT 2
 cablesim_cli_test(app_version EXIT 0
   COMMAND "$<TARGET_FILE:cablesim> --version"
   REGEX "^cablesim ${PROJECT_VERSION}.MuJoCo 2\\.2\\.2 \\(library\\), built with the headers of 2\\.2\\.2")
+
+# the summary.json lookups of tests/test_util.h
+cablesim_test(test_summary_lookup SOURCES test_summary_lookup.cc LIBS cablesim_campaign)
