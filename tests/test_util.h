@@ -41,9 +41,9 @@ inline const campaign::JsonValue* json_at(const campaign::JsonValue& root, const
   return v;
 }
 
-// the number at path in a summary.json text (see json_at; null is NaN). fails the
-// test, naming the path, when the text is not JSON or the path is missing or not a
-// number, and returns NaN then
+// the number at path in a summary.json text (see json_at; null is NaN, a boolean 1
+// or 0). fails the test, naming the path, when the text is not JSON or the path is
+// missing or not a number, and returns NaN then
 inline double summary_number(const std::string& json, const std::string& path) {
   campaign::JsonValue root;
   try {
@@ -58,6 +58,7 @@ inline double summary_number(const std::string& json, const std::string& path) {
     return std::nan("");
   }
   if (v->type == campaign::JsonValue::Type::null) return std::nan("");
+  if (v->type == campaign::JsonValue::Type::boolean) return v->boolean ? 1.0 : 0.0;
   if (v->type != campaign::JsonValue::Type::number) {
     ADD_FAILURE() << "summary.json: " << path << " is not a number";
     return std::nan("");

@@ -14,7 +14,7 @@ using cablesim::testing::summary_number;
 
 const std::string kSummary = R"({
   "tracking": {"position_error_m": {"initial": 11.5, "t5": 0.08}, "max_speed_vertical": 4.1},
-  "constraints": {"tension_min_N": 6.7, "slack_events": 0},
+  "constraints": {"tension_min_N": 6.7, "slack_events": 0, "violated": {"tension": false, "s_z": true}},
   "nmpc": {"solves": 2001, "time_ms": {"median": null}, "status_counts": {"success": 2001}, "fallbacks": 0}
 })";
 
@@ -22,6 +22,8 @@ TEST(SummaryLookup, ByPath) {
   EXPECT_EQ(summary_number(kSummary, "tracking.position_error_m.t5"), 0.08);
   EXPECT_EQ(summary_number(kSummary, "nmpc.status_counts.success"), 2001);
   EXPECT_TRUE(std::isnan(summary_number(kSummary, "nmpc.time_ms.median")));
+  EXPECT_EQ(summary_number(kSummary, "constraints.violated.tension"), 0);
+  EXPECT_EQ(summary_number(kSummary, "constraints.violated.s_z"), 1);
 }
 
 TEST(SummaryLookup, BySectionAtAnyDepth) {
