@@ -31,3 +31,7 @@ foreach(dir common platform scenarios models controller bridge disturbances sim 
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# the results tables of README.md and docs/speed.md are what tools/results_tables.py
+# generates from results/ (exit 1 and the difference when a table is stale)
+add_test(NAME docs_results_tables COMMAND ${CABLESIM_PYTHON} ${CABLESIM_ROOT}/tools/results_tables.py --check)
