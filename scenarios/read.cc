@@ -5,7 +5,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -27,7 +30,11 @@ Arr4 unit_quaternion(MapReader& r, const std::string& key, const Arr4& def) {
     o << "quaternion must have unit norm (w x y z), its norm is " << n;
     r.fail_at(key, o.str());
   }
-  for (double& c : q) c /= n;
+  // a quaternion already unit to rounding (as a run's scenario.yaml writes
+  // it) is kept as it is, so that it reads back to the same numbers
+  if (std::abs(n - 1.0) > 4e-16) {
+    for (double& c : q) c /= n;
+  }
   return q;
 }
 
@@ -299,7 +306,9 @@ void read_initial_directions(MapReader& top, Scenario& s) {
       const auto v = as_numbers(src, d[i], p, 3, -1.5, 1.5);
       const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
       if (std::abs(norm - 1) > 1e-3) fail(src, d[i], p, "must be a unit vector");
-      s.initial_cable_directions.push_back({v[0] / norm, v[1] / norm, v[2] / norm});
+      // unit to rounding: kept as it is (see unit_quaternion)
+      const double k = std::abs(norm - 1) > 4e-16 ? norm : 1.0;
+      s.initial_cable_directions.push_back({v[0] / k, v[1] / k, v[2] / k});
     }
     if (s.initial_cable_directions.size() != n) {
       fail(src, d, "initial_cable_directions",
@@ -376,12 +385,20 @@ Scenario parse(const YAML::Node& root, Source& src) {
   return s;
 }
 
+// one YAML document (a second one, even after ---, is an error)
 YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  std::vector<YAML::Node> docs;
   try {
-    return YAML::Load(text);
+    docs = YAML::LoadAll(text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(file, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
   }
+  if (docs.size() > 1) {
+    const YAML::Mark m = docs[1].Mark();
+    throw ScenarioError(file, m.line >= 0 ? m.line + 1 : 1, m.column >= 0 ? m.column + 1 : 1, "",
+                        "a second YAML document: a scenario is one document");
+  }
+  return docs.empty() ? YAML::Node() : docs[0];
 }
 
 Scenario load_node(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides) {
@@ -398,12 +415,33 @@ Scenario load_string(const std::string& yaml, const std::string& name_for_errors
   return load_node(parse_yaml(yaml, name_for_errors), name_for_errors, overrides);
 }
 
+std::string read_scenario_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw ScenarioError(path, 0, 0, "", "cannot open file: " + (ec ? ec.message() : std::strerror(ENOENT)));
+  }
+  if (!std::filesystem::is_regular_file(status)) throw ScenarioError(path, 0, 0, "", "not a regular file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes) {
+    throw ScenarioError(path, 0, 0, "",
+                        "larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes (" +
+                            std::to_string(size) + " bytes)");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ScenarioError(path, 0, 0, "", std::string("cannot open file: ") + std::strerror(errno));
+  // at most one byte more than the limit, should the file grow meanwhile
+  std::string text(kMaxFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes) {
+    throw ScenarioError(path, 0, 0, "", "larger than the limit of " + std::to_string(kMaxFileBytes) + " bytes");
+  }
+  return text;
+}
+
 Scenario load_file(const std::string& path, const std::vector<std::string>& overrides) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(path, 0, 0, "", "cannot open file");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return load_node(parse_yaml(buf.str(), path), path, overrides);
+  return load_node(parse_yaml(read_scenario_file(path), path), path, overrides);
 }
 
 }  // namespace cablesim::scenario

@@ -277,8 +277,12 @@ void check_read(MapReader& r, const InScenario<ComputationDisturbances>& in) {
 }
 
 void check_read(MapReader& top, const Scenario& s) {
-  if (s.name.empty() || s.name.find_first_of("/\\ ") != std::string::npos) {
-    top.fail_at("name", "must be a non-empty word without slashes or spaces");
+  // a name is a folder of out/: letters, digits, _, - and ., not . or .. alone
+  const bool word = !s.name.empty() && s.name.size() <= 128 &&
+                    s.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") ==
+                        std::string::npos;
+  if (!word || s.name == "." || s.name == "..") {
+    top.fail_at("name", "must be a word of letters, digits, _, - and . (not . or .. alone), at most 128 characters");
   }
   const YAML::Node& root = top.node();
   if (s.cable.model == CableModel::rope) check_rope(top.source(), root, s);

@@ -327,11 +327,17 @@ class ScenarioError : public std::runtime_error {
 // section in the file, or at the --set argument that gave it
 ScenarioError error_at(const Scenario& s, const std::string& path, const std::string& what);
 
+// the largest scenario (or campaign) file read, bytes
+inline constexpr size_t kMaxFileBytes = 1 << 20;
+
 // load, resolve defaults and validate; overrides are "key.path=value" strings
 // applied before validation. throws ScenarioError.
 Scenario load_file(const std::string& path, const std::vector<std::string>& overrides = {});
 Scenario load_string(const std::string& yaml, const std::string& name_for_errors,
                      const std::vector<std::string>& overrides = {});
+// the text of a scenario or campaign file: a regular file of at most
+// kMaxFileBytes; throws ScenarioError naming the file and why not
+std::string read_scenario_file(const std::string& path);
 
 // initial world positions of every attach point and every UAV (cables taut
 // along initial_cable_directions; elastic cables stretched by their static

@@ -2,16 +2,28 @@
 // scenario.yaml of a run loads back to the same scenario.
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
+
 #include "scenarios/describe.h"
 
 namespace cablesim::scenario {
 
 namespace {
 
+// a number in its shortest form that reads back to the same double
+struct Num {
+  double v;
+};
+YAML::Emitter& operator<<(YAML::Emitter& e, Num n) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, n.v);
+  return e << std::string(buf, r.ptr);
+}
+
 template <class A>
 void emit_seq(YAML::Emitter& e, const A& a) {
   e << YAML::Flow << YAML::BeginSeq;
-  for (double v : a) e << v;
+  for (double v : a) e << Num{v};
   e << YAML::EndSeq;
 }
 
@@ -20,7 +32,7 @@ void emit_seq(YAML::Emitter& e, const A& a) {
 void write_field(YAML::Emitter& e, const Key& k, DelayField f) {
   e << YAML::Key << k.name << YAML::Value;
   if (f.n.delay_measured) e << "measured";
-  else e << f.n.delay;
+  else e << Num{f.n.delay};
 }
 
 void write_field(YAML::Emitter& e, const Key& k, RotorsField f) {
@@ -55,7 +67,7 @@ class Writer {
  public:
 
   void number(const Key& k, const double& x, Applies a = {}) {
-    if (a.yes) e_ << YAML::Key << k.name << YAML::Value << x;
+    if (a.yes) e_ << YAML::Key << k.name << YAML::Value << Num{x};
   }
   void integer(const Key& k, const int& x, Applies a = {}) {
     if (a.yes) e_ << YAML::Key << k.name << YAML::Value << x;
@@ -74,7 +86,7 @@ class Writer {
   }
   // unset optional values and empty per-UAV lists are left out
   void optional(const Key& k, const std::optional<double>& x) {
-    if (x) e_ << YAML::Key << k.name << YAML::Value << *x;
+    if (x) e_ << YAML::Key << k.name << YAML::Value << Num{*x};
   }
   void optional(const Key& k, const std::optional<Arr3>& x) {
     if (x) vec3(k, *x);
@@ -112,11 +124,11 @@ class Writer {
   void bounds(const Key& k, const BoundPair& b) {
     e_ << YAML::Key << k.name << YAML::Value;
     if (!b.enabled) e_ << false;
-    else e_ << YAML::Flow << YAML::BeginSeq << b.min << b.max << YAML::EndSeq;
+    else e_ << YAML::Flow << YAML::BeginSeq << Num{b.min} << Num{b.max} << YAML::EndSeq;
   }
   void bound(const Key& k, const Bound& b) {
     e_ << YAML::Key << k.name << YAML::Value;
-    if (b.enabled) e_ << b.value;
+    if (b.enabled) e_ << Num{b.value};
     else e_ << false;
   }
   template <class T>
@@ -161,10 +173,10 @@ void write_field(YAML::Emitter& e, const Key& k, DirectionsField f) {
 // a set point is the first waypoint, written as one
 void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
   const ReferenceSpec& r = f.s.reference;
-  e << YAML::Key << k.name << YAML::Value << YAML::BeginMap << YAML::Key << "tension" << YAML::Value << r.tension
+  e << YAML::Key << k.name << YAML::Value << YAML::BeginMap << YAML::Key << "tension" << YAML::Value << Num{r.tension}
     << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
   for (const auto& w : r.waypoints) {
-    e << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << w.t << YAML::Key << "position"
+    e << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << Num{w.t} << YAML::Key << "position"
       << YAML::Value;
     emit_seq(e, w.position);
     e << YAML::Key << "quaternion" << YAML::Value;
@@ -179,7 +191,6 @@ void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
 std::string to_yaml(const Scenario& scenario) {
   Scenario s = scenario;  // the writer visits the descriptions, which take mutable structs
   YAML::Emitter e;
-  e.SetDoublePrecision(12);
   Writer::write_section(e, s, 0);
   return std::string(e.c_str()) + "\n";
 }

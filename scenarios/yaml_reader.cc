@@ -1,7 +1,9 @@
 #include "scenarios/yaml_reader.h"
 
 #include <cmath>
+#include <regex>
 #include <sstream>
+#include <variant>
 
 namespace cablesim::scenario {
 
@@ -21,6 +23,14 @@ const std::string* override_of(const Source& src, const std::string& path) {
   return nullptr;
 }
 
+// the first override below this path (it created the path's map), if any
+const std::string* override_inside(const Source& src, const std::string& path) {
+  for (const auto& [key, text] : src.overridden) {
+    if (key.rfind(path + ".", 0) == 0 || key.rfind(path + "[", 0) == 0) return &text;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 ScenarioError::ScenarioError(const std::string& file_, int line_, int column_,
@@ -36,12 +46,9 @@ ScenarioError error_at(const Scenario& s, const std::string& path, const std::st
   const Locations& loc = s.locations;
   Source src{loc.file, loc.overridden, {}};
   if (const std::string* o = override_of(src, path)) return ScenarioError(loc.file + " (" + *o + ")", 1, 1, path, what);
-  // a check of a whole section also names the --set arguments inside it
-  std::string inside;
-  for (const auto& [key, text] : loc.overridden) {
-    if (key.rfind(path + ".", 0) == 0 || key.rfind(path + "[", 0) == 0) inside += (inside.empty() ? "" : ", ") + text;
-  }
-  const std::string file = inside.empty() ? loc.file : loc.file + " (with " + inside + ")";
+  // a check of a whole section also names a --set argument inside it
+  const std::string* inside = override_inside(src, path);
+  const std::string file = inside ? loc.file + " (with " + *inside + ")" : loc.file;
   // the section itself, or the nearest enclosing one that was read from the file
   for (std::string p = path;; p = p.substr(0, p.find_last_of(".["))) {
     const auto it = loc.sections.find(p);
@@ -57,19 +64,23 @@ void fail(const Source& src, const YAML::Node& node, const std::string& path,
     throw ScenarioError(src.file + " (" + *o + ")", 1, 1, path, what);
   }
   int line = 1, column = 1;
-  if (node.IsDefined()) {
-    const YAML::Mark m = node.Mark();
-    if (m.line >= 0) {
-      line = m.line + 1;
-      column = m.column + 1;
-    }
+  const bool in_file = node.IsDefined() && node.Mark().line >= 0;
+  if (in_file) {
+    line = node.Mark().line + 1;
+    column = node.Mark().column + 1;
+  } else if (const std::string* o = override_inside(src, path)) {
+    // a key no file holds: made by the --set that wrote below it
+    throw ScenarioError(src.file + " (" + *o + ")", 1, 1, path, what);
   }
   throw ScenarioError(src.file, line, column, path, what);
 }
 
 double as_number(const Source& src, const YAML::Node& n, const std::string& path, double lo,
                  double hi) {
+  if (n.IsNull()) fail(src, n, path, "expected a number, got null");
   if (!n.IsScalar()) fail(src, n, path, "expected a number");
+  // a quoted scalar is a string, whatever it spells
+  if (n.Tag() == "!") fail(src, n, path, "expected a number, got the string '" + n.Scalar() + "'");
   double v = 0;
   try {
     v = n.as<double>();
@@ -86,7 +97,7 @@ double as_number(const Source& src, const YAML::Node& n, const std::string& path
 std::vector<double> as_numbers(const Source& src, const YAML::Node& n, const std::string& path,
                                size_t size, double lo, double hi) {
   if (!n.IsSequence() || n.size() != size) {
-    fail(src, n, path, "expected a list of " + std::to_string(size) + " numbers");
+    fail(src, n, path, "expected a list of " + std::to_string(size) + " numbers" + (n.IsNull() ? ", got null" : ""));
   }
   std::vector<double> out;
   for (size_t i = 0; i < size; ++i) {
@@ -117,9 +128,9 @@ std::string MapReader::path_of(const std::string& key) const {
   return path_.empty() ? key : path_ + "." + key;
 }
 
-bool MapReader::has(const std::string& key) const {
-  return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
-}
+// a key given with any value, null included (a null is refused where a
+// value is required: the readers of numbers, words and lists say so)
+bool MapReader::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
 
 YAML::Node MapReader::take(const std::string& key) {
   used_.insert(key);
@@ -163,10 +174,10 @@ bool MapReader::boolean(const std::string& key, bool def) {
   }
   const YAML::Node n = take(key);
   try {
-    if (n.IsScalar()) return n.as<bool>();
+    if (n.IsScalar() && n.Tag() != "!") return n.as<bool>();
   } catch (const YAML::Exception&) {
   }
-  fail(src_, n, path_of(key), "expected true or false");
+  fail(src_, n, path_of(key), n.IsNull() ? "expected true or false, got null" : "expected true or false");
 }
 
 std::string MapReader::text(const std::string& key, const std::string& def) {
@@ -175,6 +186,7 @@ std::string MapReader::text(const std::string& key, const std::string& def) {
     return def;
   }
   const YAML::Node n = take(key);
+  if (n.IsNull()) fail(src_, n, path_of(key), "expected a word, got null");
   if (!n.IsScalar()) fail(src_, n, path_of(key), "expected a string");
   return n.Scalar();
 }
@@ -216,63 +228,86 @@ void MapReader::finish() const {
   }
 }
 
+namespace {
+
+// the part of a --set argument at column (1-based) of the argument
+[[noreturn]] void bad_override(const std::string& assignment, size_t column, const std::string& path,
+                               const std::string& what) {
+  throw ScenarioError("--set " + assignment, 1, static_cast<int>(column), path, what);
+}
+
+// a key path: key(.key|[index])*, keys words of letters, digits and _, indices decimal
+std::vector<std::variant<std::string, size_t>> parse_key_path(const std::string& assignment, const std::string& path) {
+  static const std::regex key_re("[A-Za-z_][A-Za-z0-9_]*");
+  std::vector<std::variant<std::string, size_t>> parts;
+  size_t i = 0;
+  while (i < path.size()) {
+    if (path[i] == '[') {
+      const size_t close = path.find(']', i);
+      const std::string digits = path.substr(i + 1, close == std::string::npos ? std::string::npos : close - i - 1);
+      if (close == std::string::npos || digits.empty() || digits.size() > 6 ||
+          digits.find_first_not_of("0123456789") != std::string::npos) {
+        bad_override(assignment, i + 1, path, "a list index is a decimal number in [ ]");
+      }
+      parts.emplace_back(static_cast<size_t>(std::stoul(digits)));
+      i = close + 1;
+    } else {
+      if (i > 0) {
+        if (path[i] != '.') bad_override(assignment, i + 1, path, "expected . or [ after a key");
+        ++i;
+      }
+      const size_t stop = path.find_first_of(".[", i);
+      const std::string key = path.substr(i, stop == std::string::npos ? std::string::npos : stop - i);
+      if (!std::regex_match(key, key_re)) {
+        bad_override(assignment, i + 1, path, "expected a key (letters, digits, _) at '" + path.substr(i) + "'");
+      }
+      parts.emplace_back(key);
+      i = stop == std::string::npos ? path.size() : stop;
+    }
+  }
+  return parts;
+}
+
+}  // namespace
+
 void apply_override(YAML::Node& root, const std::string& assignment, Source& src) {
   const size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw ScenarioError("--set", 1, 1, assignment, "expected key.path=value");
-  }
+  if (eq == std::string::npos || eq == 0) bad_override(assignment, 1, assignment, "expected key.path=value");
   const std::string path = assignment.substr(0, eq);
+  const auto parts = parse_key_path(assignment, path);
+  if (!std::holds_alternative<std::string>(parts.front())) bad_override(assignment, 1, path, "expected a key first");
   YAML::Node value;
   try {
     value = YAML::Load(assignment.substr(eq + 1));
   } catch (const YAML::Exception& e) {
-    throw ScenarioError("--set", 1, static_cast<int>(eq) + 2, path, "bad value: " + e.msg);
+    bad_override(assignment, eq + 2, path, "bad value: " + e.msg);
   }
-  // split "a.b[2].c" into map keys and sequence indices
+  if (value.IsNull()) bad_override(assignment, eq + 2, path, "needs a value (null and empty are not one)");
+  // walk the tree: map keys are created, list elements must exist
   YAML::Node cur = root;
-  size_t i = 0;
   std::string walked;
-  while (i < path.size()) {
-    const size_t stop = path.find_first_of(".[", i);
-    std::string key = path.substr(i, stop == std::string::npos ? std::string::npos : stop - i);
-    const bool last_key = stop == std::string::npos;
-    if (!key.empty()) {
-      walked += (walked.empty() ? "" : ".") + key;
-      if (!cur.IsMap() && cur.IsDefined() && !cur.IsNull()) {
-        throw ScenarioError("--set", 1, 1, walked, "is not inside a map");
-      }
-      if (last_key) {
-        cur[key] = value;
+  for (size_t k = 0; k < parts.size(); ++k) {
+    const bool last = k + 1 == parts.size();
+    if (const auto* key = std::get_if<std::string>(&parts[k])) {
+      walked += (walked.empty() ? "" : ".") + *key;
+      if (!cur.IsMap() && cur.IsDefined() && !cur.IsNull()) bad_override(assignment, 1, walked, "is not inside a map");
+      if (last) {
+        cur[*key] = value;
         break;
       }
-      YAML::Node next = cur[key];
+      YAML::Node next = cur[*key];
+      cur.reset(next);
+    } else {
+      const size_t index = std::get<size_t>(parts[k]);
+      walked += "[" + std::to_string(index) + "]";
+      if (!cur.IsSequence() || index >= cur.size()) bad_override(assignment, 1, walked, "no such list element");
+      if (last) {
+        cur[index] = value;
+        break;
+      }
+      YAML::Node next = cur[index];
       cur.reset(next);
     }
-    i = stop;
-    if (path[i] == '.') {
-      ++i;
-      continue;
-    }
-    // an index [k]
-    const size_t close = path.find(']', i);
-    if (close == std::string::npos) throw ScenarioError("--set", 1, 1, path, "missing ]");
-    int index = -1;
-    try {
-      index = std::stoi(path.substr(i + 1, close - i - 1));
-    } catch (const std::exception&) {
-    }
-    walked += path.substr(i, close - i + 1);
-    if (!cur.IsSequence() || index < 0 || index >= static_cast<int>(cur.size())) {
-      throw ScenarioError("--set", 1, 1, walked, "no such list element");
-    }
-    i = close + 1;
-    if (i >= path.size()) {
-      cur[index] = value;
-      break;
-    }
-    YAML::Node next = cur[index];
-    cur.reset(next);
-    if (path[i] == '.') ++i;
   }
   src.overridden[path] = "--set " + assignment;
 }

@@ -123,7 +123,7 @@ TEST(CampaignFile, RelativeBaseComesFromDefaultsToo) {
           load_campaign(g);
         } catch (const scenario::ScenarioError& e) {
           const std::string expected = g + ":4:3: parameters.uavs[1].cable_length: the scenario is invalid: " +
-                                       "--set:1:1: uavs[1]: no such list element";
+                                       "--set uavs[1].cable_length=1:1:1: uavs[1]: no such list element";
           EXPECT_EQ(std::string(e.what()).rfind(expected, 0), 0u) << e.what();
           throw;
         }
