@@ -5,7 +5,7 @@
 namespace cablesim::sim {
 
 CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns)
-    : n_(columns.size()), buf_(32 * columns.size() + 64) {
+    : n_(columns.size()), buf_(32 * columns.size() + 64), values_(columns.size()) {
   f_ = std::fopen(path.c_str(), "w");
   if (!f_) throw std::runtime_error("cannot create " + path);
   for (size_t i = 0; i < columns.size(); ++i) std::fprintf(f_, i ? ",%s" : "%s", columns[i].c_str());

@@ -1,6 +1,12 @@
 // an append-only CSV time series: the header is written once, every row is
 // formatted into a preallocated buffer (no allocation per row) and flushed so
 // that an interrupted run leaves a readable file.
+//
+// a row description names and fills the columns together: describe(out)
+// calls out(name, value) once per column, in order, where name is a callable
+// returning the column's name. the header is made from it (csv_columns, the
+// names built at configuration) and so is every row (CsvLog::write, the names
+// never built), so the columns and the values cannot disagree.
 #pragma once
 
 #include <cstdio>
@@ -8,6 +14,15 @@
 #include <vector>
 
 namespace cablesim::sim {
+
+// the column names of a row description
+template <class Describe>
+std::vector<std::string> csv_columns(const Describe& describe) {
+  std::vector<std::string> names;
+  auto out = [&](const auto& name, double) { names.emplace_back(name()); };
+  describe(out);
+  return names;
+}
 
 class CsvLog {
  public:
@@ -19,6 +34,16 @@ class CsvLog {
 
   // values.size() must equal the number of columns
   void row(const double* values, size_t count);
+  // one row of the description the columns were made from
+  template <class Describe>
+  void write(const Describe& describe) {
+    size_t k = 0;
+    auto out = [&](const auto&, double v) {
+      if (k < n_) values_[k++] = v;
+    };
+    describe(out);
+    row(values_.data(), k);
+  }
   void flush();
   size_t columns() const { return n_; }
 
@@ -26,6 +51,7 @@ class CsvLog {
   FILE* f_ = nullptr;
   size_t n_ = 0;
   std::vector<char> buf_;
+  std::vector<double> values_;  // the row write() fills
 };
 
 }  // namespace cablesim::sim

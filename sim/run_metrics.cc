@@ -21,14 +21,8 @@ double percentile(std::vector<double> v, double q) {
 
 }  // namespace
 
-const char* limit_name(Limit l) {
-  static const char* names[] = {"tension", "thrust", "s_z", "sigma", "distance"};
-  return names[static_cast<int>(l)];
-}
-
-std::array<double, static_cast<int>(Limit::count)> margins(const bridge::Truth& t,
-                                                           const scenario::ConstraintsSpec& c) {
-  std::array<double, static_cast<int>(Limit::count)> m;
+std::array<double, kLimits> margins(const bridge::Truth& t, const scenario::ConstraintsSpec& c) {
+  std::array<double, kLimits> m;
   m.fill(kInf);
   auto lower = [](double x, double lo) { return (x - lo) / std::abs(lo); };
   auto upper = [](double x, double hi) { return (hi - x) / std::abs(hi); };
@@ -117,29 +111,50 @@ void RunMetrics::add_solve(const nmpc::SolveStats& st) {
   if (st.fallback != nmpc::Fallback::none) ++fallbacks_;
 }
 
-void RunMetrics::write(Json& j) const {
-  j.begin("tracking");
-  j.begin("position_error_m").num("initial", pos_err_[0]).num("t5", pos_err_[1]).num("t10", pos_err_[2]).num("final", pos_err_[3]).end();
-  j.begin("attitude_error_deg").num("initial", att_err_[0]).num("t5", att_err_[1]).num("t10", att_err_[2]).num("final", att_err_[3]).end();
-  j.num("max_speed_horizontal", vh_max_).num("max_speed_vertical", vv_max_).end();
-  j.begin("constraints");
-  j.num("tension_min_N", t_min_).num("tension_max_N", t_max_).num("thrust_min_N", f_min_).num("thrust_max_N", f_max_);
-  j.num("s_z_max", sz_max_).num("sigma_max_N", sigma_max_).num("distance_min_m", d_min_);
-  j.num("violation_fraction", steps_ ? static_cast<double>(violating_steps_) / steps_ : 0.0);
-  j.num("slack_events", slack_events_).num("slack_time_s", slack_steps_ * dt_);
-  j.num("slack_longest_s", slack_longest_ * dt_).num("slack_depth_max_m", slack_depth_max_);
-  j.num("margin_min", margin_min_);
-  j.begin("violated");
-  for (int k = 0; k < static_cast<int>(Limit::count); ++k) j.boolean(limit_name(static_cast<Limit>(k)), violated_[k]);
-  j.end().end();
-  j.begin("nmpc").num("solves", static_cast<double>(solve_ms_.size()));
-  j.begin("time_ms").num("median", percentile(solve_ms_, 0.5)).num("p99", percentile(solve_ms_, 0.99));
-  j.num("max", solve_ms_.empty() ? std::nan("") : *std::max_element(solve_ms_.begin(), solve_ms_.end())).end();
-  j.begin("status_counts");
-  for (int k = 0; k < static_cast<int>(status_counts_.size()); ++k) {
-    if (status_counts_[k]) j.num(nmpc::to_string(static_cast<nmpc::SolveStatus>(k)), status_counts_[k]);
-  }
-  j.end().num("fallbacks", fallbacks_).end();
+TrackingSummary RunMetrics::tracking() const {
+  TrackingSummary t;
+  t.position_error_m = {pos_err_[0], pos_err_[1], pos_err_[2], pos_err_[3]};
+  t.attitude_error_deg = {att_err_[0], att_err_[1], att_err_[2], att_err_[3]};
+  t.max_speed_horizontal = vh_max_;
+  t.max_speed_vertical = vv_max_;
+  return t;
+}
+
+ConstraintSummary RunMetrics::constraints() const {
+  ConstraintSummary c;
+  c.tension_min_N = t_min_;
+  c.tension_max_N = t_max_;
+  c.thrust_min_N = f_min_;
+  c.thrust_max_N = f_max_;
+  c.s_z_max = sz_max_;
+  c.sigma_max_N = sigma_max_;
+  c.distance_min_m = d_min_;
+  c.violation_fraction = steps_ ? static_cast<double>(violating_steps_) / steps_ : 0.0;
+  c.slack_events = slack_events_;
+  c.slack_time_s = slack_steps_ * dt_;
+  c.slack_longest_s = slack_longest_ * dt_;
+  c.slack_depth_max_m = slack_depth_max_;
+  c.margin_min = margin_min_;
+  c.violated = violated_;
+  return c;
+}
+
+NmpcSummary RunMetrics::nmpc() const {
+  NmpcSummary n;
+  n.time_median_ms = percentile(solve_ms_, 0.5);
+  n.time_p99_ms = percentile(solve_ms_, 0.99);
+  n.time_max_ms = solve_ms_.empty() ? std::nan("") : *std::max_element(solve_ms_.begin(), solve_ms_.end());
+  n.status_counts = status_counts_;
+  n.fallbacks = fallbacks_;
+  return n;
+}
+
+void RunMetrics::report(RunSummary& r) const {
+  r.tracking = tracking();
+  r.constraints = constraints();
+  r.nmpc = nmpc();
+  r.nmpc_solves = solves();
+  r.nmpc_failures = failed_solves();
 }
 
 }  // namespace cablesim::sim

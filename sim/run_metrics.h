@@ -1,5 +1,5 @@
 // statistics of a run on the simulated truth, accumulated every physics step,
-// and the closed-loop part of summary.json.
+// and of its NMPC solves: the summary's tracking, constraint and NMPC figures.
 #pragma once
 
 #include <array>
@@ -9,31 +9,35 @@
 #include "bridge/metrics.h"
 #include "controller/nmpc/nmpc.h"
 #include "scenarios/scenario.h"
-#include "sim/json.h"
+#include "sim/run_observer.h"
+#include "sim/run_summary.h"
 
 namespace cablesim::sim {
-
-// which constraint a normalised margin belongs to
-enum class Limit { tension, thrust, s_z, sigma, distance, count };
-const char* limit_name(Limit l);
 
 // normalised margins of one instant (>= 0 satisfied, < 0 violated), per limit
 // the smallest over cables, UAVs and pairs:
 //   tension (t - t_min)/t_min and (t_max - t)/t_max, thrust likewise,
 //   s_z (s_z_max - s_z)/|s_z_max|, sigma (sigma_max - sigma)/|sigma_max|,
 //   distance (d - d_min)/d_min. a disabled constraint has margin +inf.
-std::array<double, static_cast<int>(Limit::count)> margins(const bridge::Truth& t,
-                                                           const scenario::ConstraintsSpec& c);
+std::array<double, kLimits> margins(const bridge::Truth& t, const scenario::ConstraintsSpec& c);
 
-class RunMetrics {
+// as an observer: every step's truth, every solve, and the summary's
+// tracking, constraints, nmpc and solve counts
+class RunMetrics : public RunObserver {
  public:
   explicit RunMetrics(const scenario::Scenario& s);
-  // one physics step at time t (s): truth and the load's CoM velocity (world)
+  // one physics step at time t (s): truth and the load's CoM velocity (m/s, world)
   void add(double t, const bridge::Truth& truth, const Vec3& load_velocity);
-  // one NMPC solve; wall time of prepare + feedback in s
+  // one NMPC solve (its wall times of prepare and feedback)
   void add_solve(const nmpc::SolveStats& st);
-  // the "tracking", "constraints" and "nmpc" objects of summary.json
-  void write(Json& j) const;
+  TrackingSummary tracking() const;
+  ConstraintSummary constraints() const;
+  NmpcSummary nmpc() const;
+
+  void on_step(const StepView& v) override { add(v.d->time, *v.truth, v.truth_meas->load.v); }
+  void on_solve(const SolveRecord& r) override { add_solve(r.stats); }
+  void report(RunSummary& r) const override;
+
   // the smallest margin of the last step (for the log)
   double last_margin() const { return last_margin_; }
   // NMPC solves so far, and those whose status was not success
@@ -49,7 +53,7 @@ class RunMetrics {
   double vh_max_ = 0, vv_max_ = 0;
   double t_min_, t_max_, f_min_, f_max_, sz_max_, sigma_max_, d_min_;
   double margin_min_, last_margin_ = 0;
-  std::array<bool, static_cast<int>(Limit::count)> violated_{};
+  std::array<bool, kLimits> violated_{};
   std::vector<bool> was_slack_;
   long slack_events_ = 0, slack_steps_ = 0;
   // per cable: steps of its current slack interval; over the run: the longest

@@ -24,8 +24,9 @@ double final_position_error(const std::string& gain) {
   std::filesystem::remove_all(dir);
   sim::RunOptions o;
   o.out_dir = dir.string();
-  EXPECT_EQ(sim::run_scenario(s, o).status, sim::RunStatus::ok);
-  return cablesim::testing::summary_number(cablesim::testing::slurp(dir / "summary.json"), "position_error_m", "final");
+  const sim::RunSummary r = sim::run_scenario(s, o);
+  EXPECT_EQ(r.status, sim::RunStatus::ok);
+  return r.tracking.position_error_m.final;
 }
 
 TEST(IntegralAction, RemovesTheSteadyOffsetOfAWind) {

@@ -4,9 +4,7 @@
 #include <string>
 
 #include "scenarios/scenario.h"
-#include "sim/json.h"
 #include "sim/run_metrics.h"
-#include "tests/test_util.h"
 
 namespace cablesim {
 namespace {
@@ -24,10 +22,6 @@ bridge::Truth taut_truth(const scenario::Scenario& s) {
   t.slack.assign(n, false);
   t.distance_min = 2.0;
   return t;
-}
-
-double field(const std::string& json, const std::string& key) {
-  return cablesim::testing::summary_number(json, "constraints", key);
 }
 
 TEST(RunMetrics, SlackIntervalsAndDepth) {
@@ -55,15 +49,11 @@ TEST(RunMetrics, SlackIntervalsAndDepth) {
   }
   t = taut_truth(s);
   add(5);
-  sim::Json j;
-  j.begin();
-  m.write(j);
-  j.end();
-  const std::string& out = j.text();
-  EXPECT_EQ(field(out, "slack_events"), 2) << out;
-  EXPECT_NEAR(field(out, "slack_time_s"), 8 * dt, 1e-12) << out;
-  EXPECT_NEAR(field(out, "slack_longest_s"), 7 * dt, 1e-12) << out;
-  EXPECT_NEAR(field(out, "slack_depth_max_m"), 0.03, 1e-12) << out;
+  const sim::ConstraintSummary c = m.constraints();
+  EXPECT_EQ(c.slack_events, 2);
+  EXPECT_NEAR(c.slack_time_s, 8 * dt, 1e-12);
+  EXPECT_NEAR(c.slack_longest_s, 7 * dt, 1e-12);
+  EXPECT_NEAR(c.slack_depth_max_m, 0.03, 1e-12);
 }
 
 TEST(RunMetrics, NoSlackGivesZeroDepthAndLength) {
@@ -71,13 +61,10 @@ TEST(RunMetrics, NoSlackGivesZeroDepthAndLength) {
   sim::RunMetrics m(s);
   const bridge::Truth t = taut_truth(s);
   for (int k = 0; k < 20; ++k) m.add(k * s.physics.timestep, t, Vec3::Zero());
-  sim::Json j;
-  j.begin();
-  m.write(j);
-  j.end();
-  EXPECT_EQ(field(j.text(), "slack_events"), 0);
-  EXPECT_EQ(field(j.text(), "slack_longest_s"), 0);
-  EXPECT_EQ(field(j.text(), "slack_depth_max_m"), 0);
+  const sim::ConstraintSummary c = m.constraints();
+  EXPECT_EQ(c.slack_events, 0);
+  EXPECT_EQ(c.slack_longest_s, 0);
+  EXPECT_EQ(c.slack_depth_max_m, 0);
 }
 
 }  // namespace

@@ -52,10 +52,23 @@ TEST(Runner, WritesEveryOutputAndIsDeterministic) {
   EXPECT_EQ(slurp(base / "a" / "qpos.csv"), slurp(base / "b" / "qpos.csv"));
   // 0.5 s at 100 rows per second, plus the header and the row at t = 0
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 52);
-  const std::string summary_a = slurp(base / "a" / "summary.json"), summary_b = slurp(base / "b" / "summary.json");
-  EXPECT_NE(summary_a.find("\"status\": \"ok\""), std::string::npos);
-  EXPECT_NE(summary_a.find("\"huge_pages\": \"off\""), std::string::npos);
-  EXPECT_EQ(summary_b.find("\"huge_pages\": \"off\""), std::string::npos);
+  // every row of log.csv has the header's columns
+  std::istringstream lines(log);
+  std::string header, line;
+  std::getline(lines, header);
+  const long commas = std::count(header.begin(), header.end(), ',');
+  EXPECT_GT(commas, 100);
+  while (std::getline(lines, line)) ASSERT_EQ(std::count(line.begin(), line.end(), ','), commas) << line;
+  // summary.json is the returned summary
+  EXPECT_EQ(slurp(base / "a" / "summary.json"), sim::summary_json(ra));
+  EXPECT_EQ(slurp(base / "b" / "summary.json"), sim::summary_json(rb));
+  EXPECT_FALSE(ra.huge_pages);
+  EXPECT_TRUE(rb.huge_pages);
+  EXPECT_NE(sim::summary_json(ra).find("\"huge_pages\": \"off\""), std::string::npos);
+  EXPECT_EQ(sim::summary_json(rb).find("\"huge_pages\": \"off\""), std::string::npos);
+  EXPECT_NEAR(ra.simulated_time, 0.5, 1e-9);
+  EXPECT_EQ(ra.tracking.position_error_m.final, rb.tracking.position_error_m.final);
+  EXPECT_FALSE(ra.disturbances.has_value());
   // one solve per control period, at t = 0 and at the end too, all of them successful
   EXPECT_EQ(ra.nmpc_solves, 51);
   EXPECT_EQ(ra.nmpc_failures, 0);
@@ -73,7 +86,8 @@ TEST(Runner, CountsTheSolvesTheNmpcDidNotSucceedIn) {
   EXPECT_EQ(r.status, sim::RunStatus::ok);
   EXPECT_EQ(r.nmpc_solves, 21);
   EXPECT_EQ(r.nmpc_failures, 21);
-  EXPECT_NE(slurp(dir / "summary.json").find("\"qp_failure\": 21"), std::string::npos);
+  EXPECT_EQ(r.nmpc.status_counts[static_cast<int>(nmpc::SolveStatus::qp_failure)], 21);
+  EXPECT_NE(sim::summary_json(r).find("\"qp_failure\": 21"), std::string::npos);
 }
 
 // with solver.restart_floor the restarts start warm; in this flight (the
@@ -112,8 +126,8 @@ TEST(Runner, TeamHoversUntilTheFirstPlanTakesEffect) {
        "video.enabled=false"});
   const auto [r, dir] = run_in(s, "cablesim_test_runner_delay");
   ASSERT_EQ(r.status, sim::RunStatus::ok);
-  const std::string summary = slurp(dir / "summary.json");
-  EXPECT_NE(summary.find("\"slack_events\": 0,"), std::string::npos) << summary;
+  EXPECT_EQ(r.constraints.slack_events, 0);
+  EXPECT_EQ(r.constraints.slack_time_s, 0);
 }
 
 TEST(Runner, InterruptKeepsTheLogReadable) {
@@ -128,5 +142,7 @@ TEST(Runner, InterruptKeepsTheLogReadable) {
   EXPECT_EQ(r.status, sim::RunStatus::interrupted);
   const std::string log = slurp(dir / "log.csv");
   EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), 2);  // header and the first row, complete
-  EXPECT_NE(slurp(dir / "summary.json").find("interrupted"), std::string::npos);
+  EXPECT_EQ(r.reason, "interrupted at t = 0.000000 s");
+  EXPECT_EQ(slurp(dir / "summary.json"), sim::summary_json(r));
+  EXPECT_NE(sim::summary_json(r).find("\"status\": \"interrupted\""), std::string::npos);
 }

@@ -4,11 +4,17 @@
 // --wrap, operator new is counted, and Eigen's own check is armed too.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "bridge/bridge.h"
 #include "bridge/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/closed_loop.h"
+#include "sim/csv_observers.h"
 #include "sim/physics.h"
+#include "sim/run_loop.h"
+#include "sim/run_metrics.h"
+#include "sim/run_observers.h"
 #include "tests/alloc_counter.h"
 
 using cablesim::testing::g_allocations;
@@ -50,6 +56,47 @@ TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
 #endif
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
+}
+
+TEST(StepNoMalloc, TheRunLoopAndEveryObserverAllocateNothing) {
+  // a short run, so that the progress bar draws every few steps
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+                                     {"duration=1", "nmpc.integral.gain=0.5", "nmpc.integral.radius=100"});
+  const auto dir = std::filesystem::temp_directory_path() / "cablesim_test_step_nomalloc";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  sim::Physics phys(s);
+  sim::RunLoop loop(s, phys);
+  sim::RunMetrics metrics(s);
+  sim::LogCsv log(metrics);
+  sim::QposCsv qpos;
+  sim::NmpcCsv nmpc;
+  sim::PredictionCsv prediction;
+  sim::DisturbanceRecord disturbances;
+  sim::ProgressBar bar;
+  sim::SummaryWriter summary;
+  for (sim::RunObserver* o : std::initializer_list<sim::RunObserver*>{&metrics, &log, &qpos, &nmpc, &prediction,
+                                                                      &disturbances, &bar, &summary}) {
+    loop.add(*o);
+  }
+  loop.start(dir);
+  for (int k = 0; k < 30; ++k) ASSERT_TRUE(loop.step(nullptr));
+  g_allocations = 0;
+  g_counting = true;
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(false);
+#endif
+  // 25 physics steps: three NMPC solves with their predictions and log rows,
+  // the progress drawn five times
+  bool running = true;
+  for (int k = 0; k < 25; ++k) running &= loop.step(nullptr);
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+  Eigen::internal::set_is_malloc_allowed(true);
+#endif
+  g_counting = false;
+  EXPECT_TRUE(running);
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(metrics.solves(), 6);
 }
 
 TEST(StepNoMalloc, TheCounterSeesAnAllocation) {

@@ -1,0 +1,142 @@
+#include "sim/run_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cablesim::sim {
+
+namespace {
+
+// the load or a UAV touching the floor, or two UAVs touching
+bool crashed(const mjModel* m, const mjData* d, const models::ModelIndex& ix, std::string& why) {
+  for (int c = 0; c < d->ncon; ++c) {
+    const int g1 = d->contact[c].geom1, g2 = d->contact[c].geom2;
+    if (ix.floor_geom >= 0 && (g1 == ix.floor_geom || g2 == ix.floor_geom)) {
+      why = std::string("'") + mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g1 == ix.floor_geom ? g2 : g1]) + "' hit the floor";
+      return true;
+    }
+    const int b1 = m->geom_bodyid[g1], b2 = m->geom_bodyid[g2];
+    bool u1 = false, u2 = false;
+    for (int b : ix.uav_body) {
+      u1 |= b == b1;
+      u2 |= b == b2;
+    }
+    if (u1 && u2) {
+      why = std::string("'") + mj_id2name(m, mjOBJ_BODY, b1) + "' and '" + mj_id2name(m, mjOBJ_BODY, b2) + "' collided";
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics)
+    : s_(s),
+      phys_(physics),
+      wind_(s.disturbances.aerodynamics, s.seed, s.physics.timestep),
+      faults_(s.disturbances.actuators, physics.index()),
+      truth_bridge_(physics.model(), physics.index(), s),
+      truth_meas_(truth_bridge_.make_measurement()),
+      truth_metrics_(physics.index()),
+      truth_(truth_metrics_.make_truth()),
+      reference_(s.reference),
+      steps_(std::lround(s.duration / s.physics.timestep)),
+      log_every_(std::max(1L, std::lround(1.0 / (s.log.rate * s.physics.timestep)))) {
+  // how the UAVs fly: the closed loop, or the open-loop hover stand-in (its
+  // commands set once, before the first step)
+  if (s.controller == scenario::ControllerKind::nmpc) {
+    loop_ = std::make_unique<ClosedLoop>(s, physics);
+  } else {
+    const std::vector<double> thrust = scenario::hover_thrusts(s);
+    const auto& ix = physics.index();
+    for (int i = 0; i < ix.n_uavs(); ++i) {
+      for (int k = 0; k < 4; ++k) physics.data()->ctrl[ix.rotor[i][k]] = thrust[i] / 4;
+    }
+  }
+  view_.m = physics.model();
+  view_.d = physics.data();
+  view_.truth_meas = &truth_meas_;
+  view_.truth = &truth_;
+  view_.ref = reference_.at(physics.time());
+  observers_.reserve(16);
+}
+
+RunLoop::~RunLoop() = default;
+
+void RunLoop::start(const std::filesystem::path& dir) {
+  const RunContext c{s_, phys_, loop_.get(), dir, view_};
+  for (RunObserver* o : observers_) o->on_start(c);
+}
+
+StepStatus RunLoop::advance() {
+  mjData* d = phys_.data();
+  if (wind_.varies()) {
+    const Vec3& w = wind_.step(d->time);
+    phys_.set_wind(w[0], w[1], w[2]);
+  }
+  StepStatus st = phys_.forward();
+  if (st != StepStatus::ok) return st;
+  // new commands from the closed loop (the hover commands were set before
+  // the first step), then the actuator faults between them and the motors
+  const bool fresh = loop_ ? loop_->step(d) : k_ == 0;
+  const bool faulted = faults_.apply(d->time, fresh, d);
+  if ((loop_ && fresh) || faulted) st = phys_.refresh_acceleration();
+  return st;
+}
+
+void RunLoop::observe() {
+  const mjData* d = phys_.data();
+  truth_bridge_.measure(d, truth_meas_);
+  view_.k = k_;
+  view_.ref = reference_.at(d->time);
+  truth_metrics_.compute(d, truth_meas_, view_.ref.p, view_.ref.q, truth_);
+  view_.degraded_rotors = faults_.degraded_rotors();
+  if (const SolveRecord* sr = loop_ ? loop_->new_solve() : nullptr) {
+    for (RunObserver* o : observers_) o->on_solve(*sr);
+  }
+  for (RunObserver* o : observers_) o->on_step(view_);
+  if (k_ % log_every_ == 0) {
+    for (RunObserver* o : observers_) o->on_log(view_);
+  }
+}
+
+bool RunLoop::finish(RunStatus s, const char* what) {
+  status_ = s;
+  reason_ = std::string(what) + " at t = " + std::to_string(phys_.time()) + " s";
+  ended_ = true;
+  return false;
+}
+
+bool RunLoop::step(const std::atomic<bool>* stop) {
+  if (ended_) return false;
+  if (advance() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state or acceleration");
+  observe();
+  if (crashed(phys_.model(), phys_.data(), phys_.index(), reason_)) {
+    status_ = RunStatus::crashed;
+    ended_ = true;
+    return false;
+  }
+  if (k_ == steps_) {
+    ended_ = true;
+    return false;
+  }
+  if (stop && stop->load()) return finish(RunStatus::interrupted, "interrupted");
+  if (phys_.integrate() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state after integration");
+  ++k_;
+  return true;
+}
+
+void RunLoop::report(RunSummary& r) const {
+  r.status = status_;
+  r.reason = reason_;
+  r.simulated_time = phys_.time();
+  r.warnings = phys_.warnings();
+  for (const RunObserver* o : observers_) o->report(r);
+}
+
+void RunLoop::end(const RunSummary& r) {
+  for (RunObserver* o : observers_) o->on_end(r);
+}
+
+}  // namespace cablesim::sim

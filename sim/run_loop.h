@@ -1,0 +1,80 @@
+// the run loop: a step advances the physics, the flight controls (the closed
+// loop, or the open-loop hover stand-in) and the disturbances acting on the
+// truth (wind, actuator faults); then the loop measures the truth once and
+// shows the step to its observers, and ends the run on a divergence, a crash,
+// the end of the scenario or a stop request. everything is allocated at
+// construction and in start(); step() never allocates and never throws.
+#pragma once
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bridge/bridge.h"
+#include "bridge/metrics.h"
+#include "disturbances/actuators.h"
+#include "disturbances/wind.h"
+#include "sim/closed_loop.h"
+#include "sim/physics.h"
+#include "sim/reference.h"
+#include "sim/run_observer.h"
+#include "sim/run_summary.h"
+
+namespace cablesim::sim {
+
+class RunLoop {
+ public:
+  // configuration: the controls, the disturbances, the truth's measurement
+  // (throws on an invalid scenario)
+  RunLoop(const scenario::Scenario& s, Physics& physics);
+  ~RunLoop();
+  RunLoop(const RunLoop&) = delete;
+  RunLoop& operator=(const RunLoop&) = delete;
+
+  // observers are notified in the order they were added (before start)
+  void add(RunObserver& o) { observers_.push_back(&o); }
+  // every observer's on_start; dir is the run folder (throws if an observer cannot start)
+  void start(const std::filesystem::path& dir);
+  // one physics step and its notifications; stop (may be null) is polled
+  // once a step. false once the run has ended (status, reason)
+  bool step(const std::atomic<bool>* stop);
+  // the loop's figures (status, reason, simulated time, warnings) and every
+  // observer's into r
+  void report(RunSummary& r) const;
+  // every observer's on_end with the complete summary
+  void end(const RunSummary& r);
+
+  RunStatus status() const { return status_; }
+  const std::string& reason() const { return reason_; }
+  // null when the UAVs hover open-loop
+  const ClosedLoop* closed_loop() const { return loop_.get(); }
+
+ private:
+  // the step: wind, forward dynamics, new controls, actuator faults
+  StepStatus advance();
+  // the truth of this instant into view_, then the observers
+  void observe();
+  bool finish(RunStatus s, const char* what);
+
+  const scenario::Scenario& s_;
+  Physics& phys_;
+  std::unique_ptr<ClosedLoop> loop_;
+  disturbances::Wind wind_;
+  disturbances::ActuatorFaults faults_;
+  // the truth is measured apart from the controllers' view of it
+  const bridge::Bridge truth_bridge_;
+  bridge::Measurement truth_meas_;
+  const bridge::TruthMetrics truth_metrics_;
+  bridge::Truth truth_;
+  const ReferenceTrajectory reference_;
+  std::vector<RunObserver*> observers_;
+  StepView view_;
+  long k_ = 0, steps_, log_every_;
+  RunStatus status_ = RunStatus::ok;
+  std::string reason_;
+  bool ended_ = false;
+};
+
+}  // namespace cablesim::sim
