@@ -32,8 +32,6 @@ class CsvLog {
   CsvLog(const CsvLog&) = delete;
   CsvLog& operator=(const CsvLog&) = delete;
 
-  // values.size() must equal the number of columns
-  void row(const double* values, size_t count);
   // one row of the description the columns were made from
   template <class Describe>
   void write(const Describe& describe) {
@@ -45,9 +43,10 @@ class CsvLog {
     row(values_.data(), k);
   }
   void flush();
-  size_t columns() const { return n_; }
 
  private:
+  // the first count values (at most the number of columns) as a row
+  void row(const double* values, size_t count);
   FILE* f_ = nullptr;
   size_t n_ = 0;
   std::vector<char> buf_;

@@ -59,10 +59,7 @@ RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics)
   view_.truth_meas = &truth_meas_;
   view_.truth = &truth_;
   view_.ref = reference_.at(physics.time());
-  observers_.reserve(16);
 }
-
-RunLoop::~RunLoop() = default;
 
 void RunLoop::start(const std::filesystem::path& dir) {
   const RunContext c{s_, phys_, loop_.get(), dir, view_};

@@ -29,7 +29,6 @@ class RunLoop {
   // configuration: the controls, the disturbances, the truth's measurement
   // (throws on an invalid scenario)
   RunLoop(const scenario::Scenario& s, Physics& physics);
-  ~RunLoop();
   RunLoop(const RunLoop&) = delete;
   RunLoop& operator=(const RunLoop&) = delete;
 
