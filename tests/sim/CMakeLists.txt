@@ -1,5 +1,6 @@
 cablesim_test(test_physics SOURCES test_physics.cc LIBS cablesim_sim)
 cablesim_test(test_runner SOURCES test_runner.cc LIBS cablesim_sim)
+cablesim_test(test_run_loop SOURCES test_run_loop.cc LIBS cablesim_sim)
 cablesim_test(test_run_metrics SOURCES test_run_metrics.cc LIBS cablesim_sim)
 cablesim_test(test_model_vs_mujoco SOURCES test_model_vs_mujoco.cc LIBS cablesim_sim cablesim_nmpc)
 cablesim_test(test_step_nomalloc SOURCES test_step_nomalloc.cc LIBS cablesim_sim)
