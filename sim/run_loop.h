@@ -37,7 +37,7 @@ class RunLoop {
   // every observer's on_start; dir is the run folder (throws if an observer cannot start)
   void start(const std::filesystem::path& dir);
   // one physics step and its notifications; stop (may be null) is polled
-  // once a step. false once the run has ended (status, reason)
+  // once a step. false once the run has ended (its status and reason: report)
   bool step(const std::atomic<bool>* stop);
   // the loop's figures (status, reason, simulated time, warnings) and every
   // observer's into r
@@ -45,8 +45,6 @@ class RunLoop {
   // every observer's on_end with the complete summary
   void end(const RunSummary& r);
 
-  RunStatus status() const { return status_; }
-  const std::string& reason() const { return reason_; }
   // null when the UAVs hover open-loop
   const ClosedLoop* closed_loop() const { return loop_.get(); }
 
