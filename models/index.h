@@ -20,7 +20,7 @@ struct ModelIndex {
   std::vector<int> uav_body;               // per UAV
   std::vector<int> attach_site;            // per UAV, on the load
   std::vector<int> uav_site;               // per UAV, at its CoM
-  std::vector<std::array<int, 4>> rotor;   // actuator id per UAV and rotor
+  std::vector<std::array<int, 4>> rotor;   // actuator id per UAV and rotor (not 4 i + k: models/mjcf.h)
   std::vector<int> cable_tendon;           // tendon cables
   std::vector<int> cable_spring;           // elastic cables: spring actuator
   std::vector<int> cable_end;              // rope cables: equality at the load

@@ -71,6 +71,9 @@ void uav_body(std::ostringstream& x, int i, const UavSpec& u, const Arr3& pos, c
   x << children << "    </body>\n";
 }
 
+// a motor with a first-order lag (activation state "filter")
+bool lagged(const UavSpec& u) { return u.rotor_time_constant > 0; }
+
 // one motor per rotor; diagonal rotors spin the same way (see docs/conventions.md)
 void uav_actuators(std::ostringstream& x, int i, const UavSpec& u) {
   for (int k = 0; k < 4; ++k) {
@@ -78,7 +81,7 @@ void uav_actuators(std::ostringstream& x, int i, const UavSpec& u) {
     const std::string n = "uav" + std::to_string(i) + "_rotor" + std::to_string(k);
     x << "    <general name=\"" << n << "\" site=\"" << n << "\" gear=\"0 0 1 0 0 " << num(kappa)
       << "\" ctrllimited=\"true\" ctrlrange=\"0 " << num(u.rotor_max_thrust) << "\"";
-    if (u.rotor_time_constant > 0) x << " dyntype=\"filter\" dynprm=\"" << num(u.rotor_time_constant) << "\"";
+    if (lagged(u)) x << " dyntype=\"filter\" dynprm=\"" << num(u.rotor_time_constant) << "\"";
     x << " gainprm=\"1\"/>\n";
   }
 }
@@ -197,8 +200,13 @@ std::string build_mjcf(const scenario::Scenario& s) {
     }
     x << "  </tendon>\n";
   }
+  // mujoco wants every actuator without activation state before those with
+  // one: the ideal motors and the cable springs first, the lagged motors last
+  // (each group in UAV order; models::ModelIndex maps UAV and rotor to the id)
   x << "  <actuator>\n";
-  for (int i = 0; i < n; ++i) uav_actuators(x, i, s.uavs[i]);
+  for (int i = 0; i < n; ++i) {
+    if (!lagged(s.uavs[i])) uav_actuators(x, i, s.uavs[i]);
+  }
   if (s.cable.model == CableModel::elastic) {
     // tension-only spring-damper: force = k (L0 - L) - b Ldot, clipped to pull only
     for (int i = 0; i < n; ++i) {
@@ -207,6 +215,9 @@ std::string build_mjcf(const scenario::Scenario& s) {
         << "\" gainprm=\"0\" biastype=\"affine\" biasprm=\"" << num(k * L0) << " " << num(-k) << " "
         << num(-s.cable.damping) << "\" forcelimited=\"true\" forcerange=\"-1e9 0\"/>\n";
     }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (lagged(s.uavs[i])) uav_actuators(x, i, s.uavs[i]);
   }
   x << "  </actuator>\n</mujoco>\n";
   return x.str();

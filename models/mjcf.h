@@ -5,6 +5,10 @@
 // are spatial tendons "cable<i>" (elastic ones add a tension-only spring
 // actuator "cable<i>_spring"); rope cables are chains of bodies
 // "cable<i>_seg<k>" welded to the load by an equality "cable<i>_end".
+// actuator order (as MuJoCo requires, those without activation state first):
+// the rotors of the UAVs without motor lag, the cable springs, then the rotors
+// of the lagged UAVs, so a rotor's actuator id is not 4 i + k in general: it
+// is models::ModelIndex::rotor[i][k].
 #pragma once
 
 #include <string>
