@@ -1,5 +1,6 @@
 cablesim_test(test_physics SOURCES test_physics.cc LIBS cablesim_sim)
 cablesim_test(test_runner SOURCES test_runner.cc LIBS cablesim_sim)
+cablesim_test(test_runner_lag SOURCES test_runner_lag.cc LIBS cablesim_sim)
 cablesim_test(test_run_metrics SOURCES test_run_metrics.cc LIBS cablesim_sim cablesim_campaign)
 cablesim_test(test_adapters SOURCES test_adapters.cc LIBS cablesim_sim)
 cablesim_test(test_model_vs_mujoco SOURCES test_model_vs_mujoco.cc LIBS cablesim_sim cablesim_nmpc)
