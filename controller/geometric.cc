@@ -144,6 +144,107 @@ Tilt limit_tilt(const Vec3& b, const Vec3& b_dot, double max_tilt, Vec3& b_lim,
   return Tilt::limited;
 }
 
+namespace {
+
+// whether the state and the reference of the active mode are all finite
+bool valid_input(const State& x, const Reference& ref, bool position) {
+  bool ok = finite(x.p) && finite(x.v) && finite(x.q) && finite(x.omega) && x.q.norm() > 0.5;
+  if (position)
+    ok = ok && finite(ref.p) && finite(ref.v) && finite(ref.a) && finite(ref.j) &&
+         finite(ref.yaw) && finite(ref.yaw_rate) && finite(ref.heading) &&
+         finite(ref.cable_force);
+  else
+    ok = ok && finite(ref.thrust) && finite(ref.q_d) && ref.q_d.norm() > 0.5 &&
+         finite(ref.omega_d) && finite(ref.omega_dot_d);
+  return ok;
+}
+
+// desired force of position mode, limited to the tilt cone, with its rate; f is its
+// part along the body thrust axis
+Tilt desired_force(const Params& p, const Reference& ref, const Mat3& R, const Vec3& e_x,
+                   const Vec3& e_v, Vec3& b, Vec3& b_dot, double& f) {
+  const Gains& k = p.gains;
+  const double m = p.vehicle.mass;
+  // feedback, reference acceleration, gravity, cable force
+  const Vec3 b_raw = -k.kx * e_x - k.kv * e_v + m * (ref.a - kGravity) - ref.cable_force;
+  const Tilt tilt = limit_tilt(b_raw, Vec3::Zero(), p.max_tilt, b, b_dot);
+  f = b.dot(R.col(2));
+  // rate of the desired force along the model's acceleration (cable force assumed
+  // constant), then of its limited version
+  const Vec3 a_model = (f * R.col(2) + ref.cable_force) / m + kGravity;
+  Vec3 b_raw_dot = -k.kx * e_v - k.kv * (a_model - ref.a);
+  if (ref.j) b_raw_dot += m * *ref.j;
+  limit_tilt(b_raw, b_raw_dot, p.max_tilt, b, b_dot);
+  return tilt;
+}
+
+// heading direction and rate
+void heading(const Reference& ref, Vec3& h, Vec3& h_dot) {
+  if (ref.heading) {
+    h = *ref.heading;
+    h_dot.setZero();
+  } else {
+    h = Vec3(std::cos(ref.yaw), std::sin(ref.yaw), 0.0);
+    h_dot = ref.yaw_rate * Vec3(-h.y(), h.x(), 0.0);
+  }
+}
+
+// desired attitude of a force and heading; holds the last axes when the request has no
+// direction (then true)
+bool held_attitude(const Vec3& b, Vec3& b_dot, const Vec3& h, const Vec3& h_dot, const Mat3& R,
+                   Vec3& last_b3, Vec3& last_b1, Mat3& R_d, Vec3& omega_d) {
+  bool degenerate = false;
+  Vec3 b_use = b;
+  if (!(b.norm() > kMinForce)) {
+    b_use = last_b3;
+    b_dot.setZero();
+    degenerate = true;
+  }
+  R_d = R;
+  if (!desired_attitude(b_use, b_dot, h, h_dot, R_d, omega_d)) {
+    degenerate = true;
+    const Vec3 zero = Vec3::Zero();
+    if (!desired_attitude(b_use, b_dot, last_b1, zero, R_d, omega_d) &&
+        !desired_attitude(b_use, b_dot, R.col(0), zero, R_d, omega_d))
+      desired_attitude(b_use, b_dot, R.col(1), zero, R_d, omega_d);
+  }
+  last_b3 = R_d.col(2);
+  last_b1 = R_d.col(0);
+  return degenerate;
+}
+
+// position mode: thrust, desired attitude and rate from the errors in out; true when
+// the request had no direction
+bool position_target(const Params& p, const Reference& ref, const Mat3& R, const Output& out,
+                     Vec3& last_b3, Vec3& last_b1, std::uint64_t& tilt_limited, double& f,
+                     Vec4& q_d, Vec3& omega_d) {
+  Vec3 b, b_dot;
+  const Tilt tilt = desired_force(p, ref, R, out.e_x, out.e_v, b, b_dot, f);
+  tilt_limited += tilt != Tilt::inside;
+  Vec3 h, h_dot;
+  heading(ref, h, h_dot);
+  Mat3 R_d;
+  const bool degenerate = held_attitude(b, b_dot, h, h_dot, R, last_b3, last_b1, R_d, omega_d);
+  q_d = rot_to_quat(R_d);
+  return degenerate;
+}
+
+// errors on SO(3), and the moment with gyroscopic and reference-rate feedforward
+void attitude_moment(const Gains& k, const Mat3& J, const Vec4& q, const Vec4& q_d,
+                     const Vec3& omega_d, const Vec3& omega_dot_d, const Vec3& w, Output& out) {
+  const AttitudeError err = attitude_error(q, q_d);
+  const Mat3 Re = quat_to_rot(quat_mul(quat_conj(q_d), q));
+  const Vec3 wd_body = Re.transpose() * omega_d;  // R^T R_d omega_d
+  out.e_R = err.e_R;
+  out.psi = err.psi;
+  out.e_w = w - wd_body;
+  const Vec3 Jw = J * w;
+  out.moment_cmd = -k.kR * out.e_R - k.kw * out.e_w + w.cross(Jw) -
+                   J * (w.cross(wd_body) - Re.transpose() * omega_dot_d);
+}
+
+}  // namespace
+
 GeometricController::GeometricController(const Params& params)
     : params_(validated(params)),
       alloc_(params.vehicle.arm_length, params.vehicle.rotor_max_thrust,
@@ -163,22 +264,12 @@ Status GeometricController::step(const State& x, const Reference& ref, Output& o
   const bool position = params_.mode == Mode::position;
 
   // reject non-finite inputs of the active mode: rotors off
-  bool ok = finite(x.p) && finite(x.v) && finite(x.q) && finite(x.omega) && x.q.norm() > 0.5;
-  if (position)
-    ok = ok && finite(ref.p) && finite(ref.v) && finite(ref.a) && finite(ref.j) &&
-         finite(ref.yaw) && finite(ref.yaw_rate) && finite(ref.heading) &&
-         finite(ref.cable_force);
-  else
-    ok = ok && finite(ref.thrust) && finite(ref.q_d) && ref.q_d.norm() > 0.5 &&
-         finite(ref.omega_d) && finite(ref.omega_dot_d);
-  if (!ok) {
+  if (!valid_input(x, ref, position)) {
     out = Output();
     ++counters_.invalid_input;
     return Status::invalid_input;
   }
 
-  const Gains& k = params_.gains;
-  const double m = params_.vehicle.mass;
   const Vec4 q = x.q.normalized();
   const Mat3 R = quat_to_rot(q);
   out.e_x = x.p - ref.p;
@@ -189,46 +280,8 @@ Status GeometricController::step(const State& x, const Reference& ref, Output& o
   Vec3 omega_d = Vec3::Zero(), omega_dot_d = Vec3::Zero();
   double f;
   if (position) {
-    // desired force: feedback, reference acceleration, gravity, cable force
-    const Vec3 b_raw =
-        -k.kx * out.e_x - k.kv * out.e_v + m * (ref.a - kGravity) - ref.cable_force;
-    Vec3 b, b_dot;
-    const Tilt tilt = limit_tilt(b_raw, Vec3::Zero(), params_.max_tilt, b, b_dot);
-    f = b.dot(R.col(2));
-    // rate of the desired force along the model's acceleration (cable force assumed
-    // constant), then of its limited version
-    const Vec3 a_model = (f * R.col(2) + ref.cable_force) / m + kGravity;
-    Vec3 b_raw_dot = -k.kx * out.e_v - k.kv * (a_model - ref.a);
-    if (ref.j) b_raw_dot += m * *ref.j;
-    limit_tilt(b_raw, b_raw_dot, params_.max_tilt, b, b_dot);
-    counters_.tilt_limited += tilt != Tilt::inside;
-    // heading direction and rate
-    Vec3 h, h_dot;
-    if (ref.heading) {
-      h = *ref.heading;
-      h_dot.setZero();
-    } else {
-      h = Vec3(std::cos(ref.yaw), std::sin(ref.yaw), 0.0);
-      h_dot = ref.yaw_rate * Vec3(-h.y(), h.x(), 0.0);
-    }
-    // desired attitude; hold the last axes when the request has no direction
-    Vec3 b_use = b;
-    if (!(b.norm() > kMinForce)) {
-      b_use = last_b3_;
-      b_dot.setZero();
-      degenerate = true;
-    }
-    Mat3 R_d = R;
-    if (!desired_attitude(b_use, b_dot, h, h_dot, R_d, omega_d)) {
-      degenerate = true;
-      const Vec3 zero = Vec3::Zero();
-      if (!desired_attitude(b_use, b_dot, last_b1_, zero, R_d, omega_d) &&
-          !desired_attitude(b_use, b_dot, R.col(0), zero, R_d, omega_d))
-        desired_attitude(b_use, b_dot, R.col(1), zero, R_d, omega_d);
-    }
-    last_b3_ = R_d.col(2);
-    last_b1_ = R_d.col(0);
-    q_d = rot_to_quat(R_d);
+    degenerate = position_target(params_, ref, R, out, last_b3_, last_b1_,
+                                 counters_.tilt_limited, f, q_d, omega_d);
   } else {
     f = ref.thrust;
     q_d = ref.q_d.normalized();
@@ -236,19 +289,7 @@ Status GeometricController::step(const State& x, const Reference& ref, Output& o
     omega_dot_d = ref.omega_dot_d ? *ref.omega_dot_d : Vec3::Zero();
   }
 
-  // errors on SO(3)
-  const AttitudeError err = attitude_error(q, q_d);
-  const Mat3 Re = quat_to_rot(quat_mul(quat_conj(q_d), q));
-  const Vec3 wd_body = Re.transpose() * omega_d;  // R^T R_d omega_d
-  const Vec3& w = x.omega;
-  out.e_R = err.e_R;
-  out.psi = err.psi;
-  out.e_w = w - wd_body;
-
-  // moment with gyroscopic and reference-rate feedforward
-  const Vec3 Jw = J_ * w;
-  out.moment_cmd = -k.kR * out.e_R - k.kw * out.e_w + w.cross(Jw) -
-                   J_ * (w.cross(wd_body) - Re.transpose() * omega_dot_d);
+  attitude_moment(params_.gains, J_, q, q_d, omega_d, omega_dot_d, x.omega, out);
   out.thrust_cmd = f;
   out.q_d = q_d;
   out.omega_d = omega_d;
