@@ -11,7 +11,138 @@ using namespace layout;
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// the types of Constraints::G_ and F_
+using Mat6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Mat3X = Eigen::Matrix<double, 3, Eigen::Dynamic>;
+
+// G: the load accelerations' Jacobian in tangent coordinates; dtheta through
+// dq/dtheta, ds_j through the sphere basis
+void acceleration_jacobian(const CRef& x, const Vec4& q, const DynamicsJacobian& jac, int n,
+                           int ntx, Mat6X& G) {
+  G.setZero();
+  G.block<3, 3>(3, kTQ).noalias() = jac.dw_dq * quat_tangent(q);
+  G.block<3, 3>(3, kTW) = jac.dw_dw;
+  for (int j = 0; j < n; ++j) {
+    const Mat32 bj = sphere_basis(x.segment<3>(s(j)));
+    G.block<3, 2>(0, ts(j)).noalias() = jac.dv_ds.middleCols<3>(3 * j) * bj;
+    G.block<3, 2>(3, ts(j)).noalias() = jac.dw_ds.middleCols<3>(3 * j) * bj;
+    G.block<3, 1>(0, ntx + t(j)) = jac.dv_dt.col(j);
+    G.block<3, 1>(3, ntx + t(j)) = jac.dw_dt.col(j);
+  }
 }
+
+// F: the Jacobian of UAV i's thrust f_i from G, with s_i and its sphere basis b_i:
+// d f_i = m_i (d v_dot + R (d omega_dot x rho) + ...) - d(t_i s_i)
+void thrust_jacobian(const ModelParams& mp, const CRef& x, const CRef& u, const Mat3& R,
+                     const Vec3& w, const Vec3& wdot, const Vec3& si, const Mat32& bi, int i,
+                     int ntx, const Mat6X& G, Mat3X& F) {
+  const double mi = mp.uav_mass[i], l = mp.cable_length[i];
+  const Vec3& rho = mp.attach[i];
+  const Vec3 ri = x.segment<3>(r(i)), rdi = x.segment<3>(rdot(i));
+  const Mat3 M = -R * hat(rho);
+  F.noalias() = mi * G.topRows<3>();
+  F.noalias() += (mi * M) * G.bottomRows<3>();
+  const Vec3 wv = wdot.cross(rho) + w.cross(w.cross(rho));
+  F.block<3, 3>(0, kTQ) -= mi * R * hat(wv);
+  F.block<3, 3>(0, kTW) +=
+      mi * R * (w.dot(rho) * Mat3::Identity() + w * rho.transpose() - 2.0 * rho * w.transpose());
+  const Mat3 dsi = -mi * l * (hat(rdi) + hat(ri) * hat(ri)) - u[t(i)] * Mat3::Identity();
+  F.block<3, 2>(0, ts(i)) += dsi * bi;
+  F.block<3, 3>(0, tr(i)) -=
+      mi * l * (ri.dot(si) * Mat3::Identity() + ri * si.transpose() - 2.0 * si * ri.transpose());
+  F.block<3, 3>(0, trdot(i)) += mi * l * hat(si);
+  F.block<3, 1>(0, ntx + t(i)) -= si;
+}
+
+// thrust norm and sigma (thrust along the cable) rows of every UAV from the state
+// derivative xdot; their Jacobians through G and F when C is given
+void thrust_sigma_rows(const ConstraintParams& p, const ModelParams& mp, const CRef& x,
+                       const CRef& u, const Mat3& R, const Eigen::VectorXd& xdot, int n, int ntx,
+                       int nu, int thrust_row0, int sigma_row0, const Mat6X& G, Mat3X& F,
+                       VRef g, Eigen::MatrixXd* C, Eigen::MatrixXd* D) {
+  const Vec3 vdot = xdot.segment<3>(kV), wdot = xdot.segment<3>(kW);
+  const Vec3 w = x.segment<3>(kW);
+  for (int i = 0; i < n; ++i) {
+    const UavKinematics kin = uav_kinematics(mp, x, u, vdot, wdot, i);
+    const Vec3 si = x.segment<3>(s(i));
+    const double fn = kin.f.norm();
+    if (p.thrust.enabled) g[thrust_row0 + i] = fn;
+    if (p.sigma.enabled) g[sigma_row0 + i] = kin.f.dot(si);
+    if (C == nullptr) continue;
+    const Mat32 bi = sphere_basis(si);
+    thrust_jacobian(mp, x, u, R, w, wdot, si, bi, i, ntx, G, F);
+    if (p.thrust.enabled) {
+      const Vec3 fh = fn > 1e-12 ? Vec3(kin.f / fn) : Vec3::Zero();
+      C->row(thrust_row0 + i).noalias() = fh.transpose() * F.leftCols(ntx);
+      D->row(thrust_row0 + i).noalias() = fh.transpose() * F.rightCols(nu);
+    }
+    if (p.sigma.enabled) {
+      C->row(sigma_row0 + i).noalias() = si.transpose() * F.leftCols(ntx);
+      C->block<1, 2>(sigma_row0 + i, ts(i)) += kin.f.transpose() * bi;
+      D->row(sigma_row0 + i).noalias() = si.transpose() * F.rightCols(nu);
+    }
+  }
+}
+
+// cable direction in the load frame: d(R^T s)/dtheta = hat(R^T s)
+void cable_z_rows(const CRef& x, const Mat3& R, int n, int& row, VRef g, Eigen::MatrixXd* C) {
+  for (int i = 0; i < n; ++i, ++row) {
+    const Vec3 si = x.segment<3>(s(i));
+    const Vec3 sl = R.transpose() * si;
+    g[row] = sl.z();
+    if (C == nullptr) continue;
+    C->block<1, 3>(row, kTQ) = hat(sl).row(2);
+    C->block<1, 2>(row, ts(i)) = R.col(2).transpose() * sphere_basis(si);
+  }
+}
+
+// distance of UAV i from the line of cable j:
+// w = (p_i - p_j) x s_j = R (rho_i - rho_j) x s_j - l_i s_i x s_j
+void distance_rows(const ModelParams& mp, const CRef& x, const Mat3& R, int n, int& row, VRef g,
+                   Eigen::MatrixXd* C) {
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const Vec3 si = x.segment<3>(s(i)), sj = x.segment<3>(s(j));
+      const Vec3 rd = R * (mp.attach[i] - mp.attach[j]);
+      const double li = mp.cable_length[i];
+      const Vec3 wv = rd.cross(sj) - li * si.cross(sj);
+      const double d = wv.norm();
+      g[row] = d;
+      if (C != nullptr) {
+        // (no direction at d = 0: the row's entries are zero)
+        const Vec3 wh = d > 1e-12 ? Vec3(wv / d) : Vec3::Zero();
+        C->block<1, 3>(row, kTQ) =
+            wh.transpose() * hat(sj) * R * hat(mp.attach[i] - mp.attach[j]);
+        C->block<1, 2>(row, ts(i)) = (li * wh.transpose() * hat(sj)) * sphere_basis(si);
+        C->block<1, 2>(row, ts(j)) = (wh.transpose() * (hat(rd) - li * hat(si))) * sphere_basis(sj);
+      }
+      ++row;
+    }
+  }
+}
+
+// input rows: tensions and cable jerks, D an identity pick when jac
+void input_rows(const ConstraintParams& p, const CRef& u, int n, bool jac, int& row, VRef g,
+                Eigen::MatrixXd* D) {
+  if (p.tension.enabled) {
+    for (int i = 0; i < n; ++i, ++row) {
+      g[row] = u[t(i)];
+      if (jac) (*D)(row, t(i)) = 1.0;
+    }
+  }
+  if (p.cable_jerk.enabled) {
+    for (int i = 0; i < n; ++i) {
+      for (int a = 0; a < 3; ++a, ++row) {
+        g[row] = u[c(i) + a];
+        if (jac) (*D)(row, c(i) + a) = 1.0;
+      }
+    }
+  }
+}
+
+}  // namespace
 
 Constraints::Constraints(const LoadCableModel& model, const ConstraintParams& params)
     : model_(model),
@@ -85,117 +216,19 @@ void Constraints::evaluate(const CRef& x, const CRef& u, bool terminal, VRef g,
   const bool thrust_rows = !terminal && (p_.thrust.enabled || p_.sigma.enabled);
   if (thrust_rows) {
     model_.dynamics(x, u, xdot_, jac ? &jac_ : nullptr);
-    if (jac) {
-      // tangent columns: dtheta through dq/dtheta, ds_j through the sphere basis
-      G_.setZero();
-      G_.block<3, 3>(3, kTQ).noalias() = jac_.dw_dq * quat_tangent(q);
-      G_.block<3, 3>(3, kTW) = jac_.dw_dw;
-      for (int j = 0; j < n; ++j) {
-        const Mat32 bj = sphere_basis(x.segment<3>(s(j)));
-        G_.block<3, 2>(0, ts(j)).noalias() = jac_.dv_ds.middleCols<3>(3 * j) * bj;
-        G_.block<3, 2>(3, ts(j)).noalias() = jac_.dw_ds.middleCols<3>(3 * j) * bj;
-        G_.block<3, 1>(0, ntx + t(j)) = jac_.dv_dt.col(j);
-        G_.block<3, 1>(3, ntx + t(j)) = jac_.dw_dt.col(j);
-      }
-    }
+    if (jac) acceleration_jacobian(x, q, jac_, n, ntx, G_);
   }
   const int thrust_row0 = row;
   const int sigma_row0 = thrust_row0 + (!terminal && p_.thrust.enabled ? n : 0);
-  if (thrust_rows) {
-    const Vec3 vdot = xdot_.segment<3>(kV), wdot = xdot_.segment<3>(kW);
-    const Vec3 w = x.segment<3>(kW);
-    for (int i = 0; i < n; ++i) {
-      const UavKinematics kin = uav_kinematics(mp, x, u, vdot, wdot, i);
-      const Vec3 si = x.segment<3>(s(i));
-      const double fn = kin.f.norm();
-      if (p_.thrust.enabled) g[thrust_row0 + i] = fn;
-      if (p_.sigma.enabled) g[sigma_row0 + i] = kin.f.dot(si);
-      if (!jac) continue;
-      // d f_i = m_i (d v_dot + R (d omega_dot x rho) + ...) - d(t_i s_i)
-      const double mi = mp.uav_mass[i], l = mp.cable_length[i];
-      const Vec3& rho = mp.attach[i];
-      const Vec3 ri = x.segment<3>(r(i)), rdi = x.segment<3>(rdot(i));
-      const Mat32 bi = sphere_basis(si);
-      const Mat3 M = -R * hat(rho);
-      F_.noalias() = mi * G_.topRows<3>();
-      F_.noalias() += (mi * M) * G_.bottomRows<3>();
-      const Vec3 wv = wdot.cross(rho) + w.cross(w.cross(rho));
-      F_.block<3, 3>(0, kTQ) -= mi * R * hat(wv);
-      F_.block<3, 3>(0, kTW) +=
-          mi * R * (w.dot(rho) * Mat3::Identity() + w * rho.transpose() - 2.0 * rho * w.transpose());
-      const Mat3 dsi = -mi * l * (hat(rdi) + hat(ri) * hat(ri)) - u[t(i)] * Mat3::Identity();
-      F_.block<3, 2>(0, ts(i)) += dsi * bi;
-      F_.block<3, 3>(0, tr(i)) -=
-          mi * l * (ri.dot(si) * Mat3::Identity() + ri * si.transpose() - 2.0 * si * ri.transpose());
-      F_.block<3, 3>(0, trdot(i)) += mi * l * hat(si);
-      F_.block<3, 1>(0, ntx + t(i)) -= si;
-      if (p_.thrust.enabled) {
-        const Vec3 fh = fn > 1e-12 ? Vec3(kin.f / fn) : Vec3::Zero();
-        C->row(thrust_row0 + i).noalias() = fh.transpose() * F_.leftCols(ntx);
-        D->row(thrust_row0 + i).noalias() = fh.transpose() * F_.rightCols(model_.nu());
-      }
-      if (p_.sigma.enabled) {
-        C->row(sigma_row0 + i).noalias() = si.transpose() * F_.leftCols(ntx);
-        C->block<1, 2>(sigma_row0 + i, ts(i)) += kin.f.transpose() * bi;
-        D->row(sigma_row0 + i).noalias() = si.transpose() * F_.rightCols(model_.nu());
-      }
-    }
-  }
+  if (thrust_rows)
+    thrust_sigma_rows(p_, mp, x, u, R, xdot_, n, ntx, model_.nu(), thrust_row0, sigma_row0, G_,
+                      F_, g, C, D);
   if (!terminal) row = sigma_row0 + (p_.sigma.enabled ? n : 0);
 
-  // cable direction in the load frame: d(R^T s)/dtheta = hat(R^T s)
-  if (p_.cable_z.enabled) {
-    for (int i = 0; i < n; ++i, ++row) {
-      const Vec3 si = x.segment<3>(s(i));
-      const Vec3 sl = R.transpose() * si;
-      g[row] = sl.z();
-      if (!jac) continue;
-      C->block<1, 3>(row, kTQ) = hat(sl).row(2);
-      C->block<1, 2>(row, ts(i)) = R.col(2).transpose() * sphere_basis(si);
-    }
-  }
-
-  // distance of UAV i from the line of cable j:
-  // w = (p_i - p_j) x s_j = R (rho_i - rho_j) x s_j - l_i s_i x s_j
-  if (p_.distance.enabled) {
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        if (j == i) continue;
-        const Vec3 si = x.segment<3>(s(i)), sj = x.segment<3>(s(j));
-        const Vec3 rd = R * (mp.attach[i] - mp.attach[j]);
-        const double li = mp.cable_length[i];
-        const Vec3 wv = rd.cross(sj) - li * si.cross(sj);
-        const double d = wv.norm();
-        g[row] = d;
-        if (jac) {
-          // (no direction at d = 0: the row's entries are zero)
-          const Vec3 wh = d > 1e-12 ? Vec3(wv / d) : Vec3::Zero();
-          C->block<1, 3>(row, kTQ) =
-              wh.transpose() * hat(sj) * R * hat(mp.attach[i] - mp.attach[j]);
-          C->block<1, 2>(row, ts(i)) = (li * wh.transpose() * hat(sj)) * sphere_basis(si);
-          C->block<1, 2>(row, ts(j)) = (wh.transpose() * (hat(rd) - li * hat(si))) * sphere_basis(sj);
-        }
-        ++row;
-      }
-    }
-  }
+  if (p_.cable_z.enabled) cable_z_rows(x, R, n, row, g, C);
+  if (p_.distance.enabled) distance_rows(mp, x, R, n, row, g, C);
   if (terminal) return;
-
-  // input rows
-  if (p_.tension.enabled) {
-    for (int i = 0; i < n; ++i, ++row) {
-      g[row] = u[t(i)];
-      if (jac) (*D)(row, t(i)) = 1.0;
-    }
-  }
-  if (p_.cable_jerk.enabled) {
-    for (int i = 0; i < n; ++i) {
-      for (int a = 0; a < 3; ++a, ++row) {
-        g[row] = u[c(i) + a];
-        if (jac) (*D)(row, c(i) + a) = 1.0;
-      }
-    }
-  }
+  input_rows(p_, u, n, jac, row, g, D);
 }
 
 }  // namespace cablesim::nmpc
