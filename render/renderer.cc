@@ -121,6 +121,11 @@ struct Renderer::Impl {
   void scan_model();
   void place_camera();
   void decorate(const Overlay& ov);
+  void recolour_cables(const Overlay& ov, int nmodel);
+  void add_rotors(const Overlay& ov);
+  void add_ghost(const Overlay& ov, int nmodel);
+  void add_path(const double* pts, int nodes, const float rgba[4]);
+  void add_paths(const Overlay& ov);
   void draw_text(const Overlay& ov);
   mjvGeom* add_geom();
   const std::vector<std::uint8_t>& draw(const Overlay& ov);
@@ -245,11 +250,19 @@ mjvGeom* Renderer::Impl::add_geom() {
 
 // scene additions after mjv_updateScene: tension colours, rotors, ghost, predicted paths
 void Renderer::Impl::decorate(const Overlay& ov) {
-  // cables: recolour by tension, widen to stay at least ~2 px thick on screen
+  const int nmodel = scn.ngeom;
+  recolour_cables(ov, nmodel);
+  add_rotors(ov);
+  add_ghost(ov, nmodel);
+  add_paths(ov);
+}
+
+// cables among the first nmodel geoms: recolour by tension, widen to stay at least
+// ~2 px thick on screen
+void Renderer::Impl::recolour_cables(const Overlay& ov, int nmodel) {
   const double metres_per_px =
       2.0 * cam.distance * std::tan(0.5 * m->vis.global.fovy * kPi / 180.0) / opt.height;
   const float min_radius = static_cast<float>(1.1 * metres_per_px);
-  const int nmodel = scn.ngeom;
   for (int i = 0; i < nmodel; ++i) {
     mjvGeom& g = scn.geoms[i];
     int c = -1;
@@ -265,8 +278,10 @@ void Renderer::Impl::decorate(const Overlay& ov) {
       g.size[1] = std::max(g.size[1], min_radius);
     }
   }
+}
 
-  // rotors: a translucent disc and a two-blade propeller turning with time
+// rotors: a translucent disc and a two-blade propeller turning with time
+void Renderer::Impl::add_rotors(const Overlay& ov) {
   for (const Rotor& r : rotors) {
     const double f = r.actuator < static_cast<int>(ov.rotor_thrust.size())
                          ? ov.rotor_thrust[r.actuator] : 1.0;
@@ -296,58 +311,63 @@ void Renderer::Impl::decorate(const Overlay& ov) {
       mjv_initGeom(g, mjGEOM_BOX, size, p, rb, rgba);
     }
   }
+}
 
-  // reference pose: translucent copy of the load's geoms
-  if (ov.has_reference && load_body >= 0) {
-    double rref[9];
-    quat_mat(ov.ref_quaternion.data(), rref);
-    // body origin = CoM reference - R_ref * CoM offset (body_ipos)
-    double off[3], origin[3];
-    mju_mulMatVec(off, rref, m->body_ipos + 3 * load_body, 3, 3);
-    for (int k = 0; k < 3; ++k) origin[k] = ov.ref_position[k] - off[k];
-    for (int i = 0; i < nmodel; ++i) {
-      const mjvGeom src = scn.geoms[i];
-      if (src.objtype != mjOBJ_GEOM || src.objid < 0 || m->geom_bodyid[src.objid] != load_body)
-        continue;
-      mjvGeom* g = add_geom();
-      if (!g) break;
-      *g = src;
-      g->category = mjCAT_DECOR;
-      g->objtype = mjOBJ_UNKNOWN;
-      g->objid = -1;
-      g->segid = -1;
-      g->label[0] = '\0';
-      g->rgba[3] = kGhostAlpha;
-      double rg[9], rw[9], pg[3];
-      quat_mat(m->geom_quat + 4 * src.objid, rg);
-      mju_mulMatMat(rw, rref, rg, 3, 3, 3);
-      mju_mulMatVec(pg, rref, m->geom_pos + 3 * src.objid, 3, 3);
-      for (int k = 0; k < 3; ++k) g->pos[k] = static_cast<float>(origin[k] + pg[k]);
-      for (int k = 0; k < 9; ++k) g->mat[k] = static_cast<float>(rw[k]);
-    }
+// reference pose: translucent copy of the load's geoms among the first nmodel
+void Renderer::Impl::add_ghost(const Overlay& ov, int nmodel) {
+  if (!ov.has_reference || load_body < 0) return;
+  double rref[9];
+  quat_mat(ov.ref_quaternion.data(), rref);
+  // body origin = CoM reference - R_ref * CoM offset (body_ipos)
+  double off[3], origin[3];
+  mju_mulMatVec(off, rref, m->body_ipos + 3 * load_body, 3, 3);
+  for (int k = 0; k < 3; ++k) origin[k] = ov.ref_position[k] - off[k];
+  for (int i = 0; i < nmodel; ++i) {
+    const mjvGeom src = scn.geoms[i];
+    if (src.objtype != mjOBJ_GEOM || src.objid < 0 || m->geom_bodyid[src.objid] != load_body)
+      continue;
+    mjvGeom* g = add_geom();
+    if (!g) break;
+    *g = src;
+    g->category = mjCAT_DECOR;
+    g->objtype = mjOBJ_UNKNOWN;
+    g->objid = -1;
+    g->segid = -1;
+    g->label[0] = '\0';
+    g->rgba[3] = kGhostAlpha;
+    double rg[9], rw[9], pg[3];
+    quat_mat(m->geom_quat + 4 * src.objid, rg);
+    mju_mulMatMat(rw, rref, rg, 3, 3, 3);
+    mju_mulMatVec(pg, rref, m->geom_pos + 3 * src.objid, 3, 3);
+    for (int k = 0; k < 3; ++k) g->pos[k] = static_cast<float>(origin[k] + pg[k]);
+    for (int k = 0; k < 9; ++k) g->mat[k] = static_cast<float>(rw[k]);
   }
+}
 
-  // predicted paths: line segments between consecutive nodes
-  auto path = [&](const double* pts, int nodes, const float rgba[4]) {
-    for (int k = 0; k + 1 < nodes; ++k) {
-      mjvGeom* g = add_geom();
-      if (!g) return;
-      const mjtNum zero3[3] = {0, 0, 0};
-      mjv_initGeom(g, mjGEOM_LINE, zero3, zero3, nullptr, rgba);
-      const double* a = pts + 3 * k;
-      const double* b = pts + 3 * (k + 1);
-      mjv_makeConnector(g, mjGEOM_LINE, 3.0, a[0], a[1], a[2], b[0], b[1], b[2]);
-    }
-  };
+// a predicted path: line segments between consecutive nodes
+void Renderer::Impl::add_path(const double* pts, int nodes, const float rgba[4]) {
+  for (int k = 0; k + 1 < nodes; ++k) {
+    mjvGeom* g = add_geom();
+    if (!g) return;
+    const mjtNum zero3[3] = {0, 0, 0};
+    mjv_initGeom(g, mjGEOM_LINE, zero3, zero3, nullptr, rgba);
+    const double* a = pts + 3 * k;
+    const double* b = pts + 3 * (k + 1);
+    mjv_makeConnector(g, mjGEOM_LINE, 3.0, a[0], a[1], a[2], b[0], b[1], b[2]);
+  }
+}
+
+// predicted paths of the load and of every UAV
+void Renderer::Impl::add_paths(const Overlay& ov) {
   const int nodes = ov.path_nodes;
   if (nodes > 1 && static_cast<int>(ov.load_path.size()) >= 3 * nodes)
-    path(ov.load_path.data(), nodes, kLoadPathRgba);
+    add_path(ov.load_path.data(), nodes, kLoadPathRgba);
   if (nodes > 1) {
     const int nuav = static_cast<int>(ov.uav_path.size()) / (3 * nodes);
     for (int i = 0; i < nuav; ++i) {
       const float* c = kUavRgb[i % kUavPalette];
       const float rgba[4] = {c[0], c[1], c[2], 1.0f};
-      path(ov.uav_path.data() + 3 * nodes * i, nodes, rgba);
+      add_path(ov.uav_path.data() + 3 * nodes * i, nodes, rgba);
     }
   }
 }
