@@ -102,6 +102,85 @@ struct Nodes {
   std::vector<YAML::Node> set_keys, parameter_keys;
 };
 
+// a distribution's keys: only known ones, and exactly one kind
+void check_distribution_keys(const Source& src, const YAML::Node& spec, const MapReader& r) {
+  for (const auto& kv : spec) {
+    const std::string k = kv.first.Scalar();
+    if (k != "uniform" && k != "normal" && k != "choice" && k != "grid" && k != "relative" && k != "within" &&
+        k != "weights") {
+      fail(src, kv.first, r.path_of(k),
+           "unknown key (a distribution takes uniform, normal, choice or grid, and relative, within, weights)");
+    }
+  }
+  int kinds = 0;
+  for (const char* k : {"uniform", "normal", "choice", "grid"}) kinds += r.has(k) ? 1 : 0;
+  if (kinds != 1) r.fail_at("uniform", "needs exactly one of uniform, normal, choice, grid");
+}
+
+// uniform: [lo, hi]
+void read_uniform(const Source& src, MapReader& r, Parameter& p) {
+  p.dist = Distribution::uniform;
+  const auto b = scenario::as_numbers(src, r.take("uniform"), r.path_of("uniform"), 2, -kBig, kBig);
+  if (!(b[0] <= b[1])) r.fail_at("uniform", "needs [lo, hi] with lo <= hi");
+  p.lo = b[0];
+  p.hi = b[1];
+}
+
+// normal: [mean, sd], optionally cut to within: [lo, hi]
+void read_normal(const Source& src, MapReader& r, Parameter& p) {
+  p.dist = Distribution::normal;
+  const auto b = scenario::as_numbers(src, r.take("normal"), r.path_of("normal"), 2, -kBig, kBig);
+  if (!(b[1] > 0)) r.fail_at("normal", "needs [mean, standard deviation] with a positive deviation");
+  p.mean = b[0];
+  p.stddev = b[1];
+  p.lo = -kInf;
+  p.hi = kInf;
+  if (r.has("within")) {
+    const auto w = scenario::as_numbers(src, r.take("within"), r.path_of("within"), 2, -kBig, kBig);
+    if (!(w[0] < w[1])) r.fail_at("within", "needs [lo, hi] with lo < hi");
+    // rejection sampling must end quickly
+    const double mass = normal_cdf((w[1] - p.mean) / p.stddev) - normal_cdf((w[0] - p.mean) / p.stddev);
+    if (!(mass >= 1e-3)) r.fail_at("within", "holds less than 0.1 % of the distribution");
+    p.lo = w[0];
+    p.hi = w[1];
+  }
+}
+
+// choice or grid: a list of values (a grid also {from, to, count}); a choice may be weighted
+void read_listed(const Source& src, MapReader& r, Parameter& p) {
+  const bool choice = r.has("choice");
+  p.dist = choice ? Distribution::choice : Distribution::grid;
+  const std::string k = choice ? "choice" : "grid";
+  const YAML::Node list = r.take(k);
+  if (!choice && list.IsMap()) {
+    MapReader g(src, list, r.path_of(k));
+    const double from = g.required_number("from", -kBig, kBig), to = g.required_number("to", -kBig, kBig);
+    const int count = g.integer("count", 2, 2, 100000);
+    g.finish();
+    for (int i = 0; i < count; ++i) p.values.push_back(format_number(from + (to - from) * i / (count - 1)));
+  } else {
+    if (!list.IsSequence() || list.size() == 0) {
+      fail(src, list, r.path_of(k),
+           choice ? "expected a non-empty list of values" : "expected a non-empty list of values or {from, to, count}");
+    }
+    for (size_t i = 0; i < list.size(); ++i) p.values.push_back(value_text(list[i]));
+  }
+  // relative values are fractions of the base value: checked here, scaled once the base is known
+  if (p.relative && list.IsSequence()) {
+    for (size_t i = 0; i < list.size(); ++i) {
+      scenario::as_number(src, list[i], r.path_of(k) + "[" + std::to_string(i) + "]", -kBig, kBig);
+    }
+  }
+  if (choice && r.has("weights")) {
+    const YAML::Node w = r.take("weights");
+    p.weights = scenario::as_numbers(src, w, r.path_of("weights"), p.values.size(), 0, kBig);
+    double sum = 0;
+    for (double v : p.weights) sum += v;
+    if (!(sum > 0)) r.fail_at("weights", "needs a positive sum");
+  }
+}
+
+// one campaign parameter: its key, where the file names it, and its distribution
 Parameter read_parameter(const Source& src, const YAML::Node& key_node, const YAML::Node& spec,
                          const std::string& path) {
   Parameter p;
@@ -114,73 +193,11 @@ Parameter read_parameter(const Source& src, const YAML::Node& key_node, const YA
          "expected a distribution: {uniform: [lo, hi]}, {normal: [mean, sd]}, {choice: [...]} or {grid: [...]}");
   }
   MapReader r(src, spec, path);
-  for (const auto& kv : spec) {
-    const std::string k = kv.first.Scalar();
-    if (k != "uniform" && k != "normal" && k != "choice" && k != "grid" && k != "relative" && k != "within" &&
-        k != "weights") {
-      fail(src, kv.first, r.path_of(k),
-           "unknown key (a distribution takes uniform, normal, choice or grid, and relative, within, weights)");
-    }
-  }
-  int kinds = 0;
-  for (const char* k : {"uniform", "normal", "choice", "grid"}) kinds += r.has(k) ? 1 : 0;
-  if (kinds != 1) r.fail_at("uniform", "needs exactly one of uniform, normal, choice, grid");
+  check_distribution_keys(src, spec, r);
   p.relative = r.boolean("relative", false);
-  if (r.has("uniform")) {
-    p.dist = Distribution::uniform;
-    const auto b = scenario::as_numbers(src, r.take("uniform"), r.path_of("uniform"), 2, -kBig, kBig);
-    if (!(b[0] <= b[1])) r.fail_at("uniform", "needs [lo, hi] with lo <= hi");
-    p.lo = b[0];
-    p.hi = b[1];
-  } else if (r.has("normal")) {
-    p.dist = Distribution::normal;
-    const auto b = scenario::as_numbers(src, r.take("normal"), r.path_of("normal"), 2, -kBig, kBig);
-    if (!(b[1] > 0)) r.fail_at("normal", "needs [mean, standard deviation] with a positive deviation");
-    p.mean = b[0];
-    p.stddev = b[1];
-    p.lo = -kInf;
-    p.hi = kInf;
-    if (r.has("within")) {
-      const auto w = scenario::as_numbers(src, r.take("within"), r.path_of("within"), 2, -kBig, kBig);
-      if (!(w[0] < w[1])) r.fail_at("within", "needs [lo, hi] with lo < hi");
-      // rejection sampling must end quickly
-      const double mass = normal_cdf((w[1] - p.mean) / p.stddev) - normal_cdf((w[0] - p.mean) / p.stddev);
-      if (!(mass >= 1e-3)) r.fail_at("within", "holds less than 0.1 % of the distribution");
-      p.lo = w[0];
-      p.hi = w[1];
-    }
-  } else {
-    const bool choice = r.has("choice");
-    p.dist = choice ? Distribution::choice : Distribution::grid;
-    const std::string k = choice ? "choice" : "grid";
-    const YAML::Node list = r.take(k);
-    if (!choice && list.IsMap()) {
-      MapReader g(src, list, r.path_of(k));
-      const double from = g.required_number("from", -kBig, kBig), to = g.required_number("to", -kBig, kBig);
-      const int count = g.integer("count", 2, 2, 100000);
-      g.finish();
-      for (int i = 0; i < count; ++i) p.values.push_back(format_number(from + (to - from) * i / (count - 1)));
-    } else {
-      if (!list.IsSequence() || list.size() == 0) {
-        fail(src, list, r.path_of(k),
-             choice ? "expected a non-empty list of values" : "expected a non-empty list of values or {from, to, count}");
-      }
-      for (size_t i = 0; i < list.size(); ++i) p.values.push_back(value_text(list[i]));
-    }
-    // relative values are fractions of the base value: checked here, scaled once the base is known
-    if (p.relative && list.IsSequence()) {
-      for (size_t i = 0; i < list.size(); ++i) {
-        scenario::as_number(src, list[i], r.path_of(k) + "[" + std::to_string(i) + "]", -kBig, kBig);
-      }
-    }
-    if (choice && r.has("weights")) {
-      const YAML::Node w = r.take("weights");
-      p.weights = scenario::as_numbers(src, w, r.path_of("weights"), p.values.size(), 0, kBig);
-      double sum = 0;
-      for (double v : p.weights) sum += v;
-      if (!(sum > 0)) r.fail_at("weights", "needs a positive sum");
-    }
-  }
+  if (r.has("uniform")) read_uniform(src, r, p);
+  else if (r.has("normal")) read_normal(src, r, p);
+  else read_listed(src, r, p);
   if (p.dist != Distribution::normal && r.has("within")) r.fail_at("within", "only normal distributions take within");
   if (p.dist != Distribution::choice && r.has("weights")) r.fail_at("weights", "only choice distributions take weights");
   return p;
