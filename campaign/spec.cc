@@ -252,6 +252,166 @@ void read_falsify(MapReader& f, Campaign& c) {
   f.finish();
 }
 
+// the campaign file's tree: a map
+YAML::Node read_tree(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError(path, 0, 0, "", "cannot open file");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  YAML::Node root;
+  try {
+    root = YAML::Load(buf.str());
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) throw ScenarioError(path, 1, 1, "", "a campaign must be a map of keys");
+  return root;
+}
+
+// name, base scenario path (relative to the campaign file), runs and seed
+void read_header(MapReader& top, const std::string& path, Campaign& c) {
+  namespace fs = std::filesystem;
+  c.name = top.text("name", fs::path(path).stem().string());
+  if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos) {
+    top.fail_at("name", "must be a non-empty word without slashes or spaces");
+  }
+  if (!top.has("scenario")) top.fail_at("scenario", "required key is missing (the base scenario file)");
+  const std::string given = top.text("scenario", "");
+  const fs::path base(given);
+  c.scenario = base.is_absolute() ? given : (fs::path(path).parent_path() / base).lexically_normal().string();
+  if (!top.has("runs")) top.fail_at("runs", "required key is missing");
+  c.runs = top.integer("runs", 1, 1, 1000000);
+  c.seed = static_cast<unsigned>(top.integer("seed", 1, 0, 2147483647));
+}
+
+// set: scenario values every run shares
+void read_sets(const Source& src, MapReader& top, Campaign& c, Nodes& nodes) {
+  MapReader r(src, top.take("set"), "set");  // a map, without duplicate keys
+  // nested maps mean their leaves (set: {nmpc: {delay: 0}} is set: {nmpc.delay: 0}):
+  // a map value would otherwise replace the base scenario's whole section
+  const std::function<void(const YAML::Node&, const std::string&)> add = [&](const YAML::Node& map,
+                                                                             const std::string& prefix) {
+    for (const auto& kv : map) {
+      const std::string leaf = kv.first.Scalar();
+      if (leaf.empty()) fail(src, kv.first, "set" + prefix, "expected scenario key paths as keys");
+      const std::string key = prefix.empty() ? leaf : prefix.substr(1) + "." + leaf;
+      if (key == "seed") fail(src, kv.first, "set.seed", "the campaign derives each run's seed from its own seed");
+      if (kv.second.IsMap() && kv.second.size() > 0) {
+        add(kv.second, "." + key);
+        continue;
+      }
+      c.sets.emplace_back(key, value_text(kv.second));
+      nodes.set_keys.push_back(kv.first);
+    }
+  };
+  add(r.node(), "");
+  for (const auto& kv : r.node()) r.take(kv.first.Scalar());
+}
+
+// parameters: the scenario keys each run draws, none of them also in set
+void read_parameters(const Source& src, MapReader& top, Campaign& c, Nodes& nodes) {
+  MapReader r(src, top.take("parameters"), "parameters");
+  for (const auto& kv : r.node()) {
+    const std::string key = kv.first.Scalar();
+    const std::string p = "parameters." + key;
+    if (key.empty()) fail(src, kv.first, "parameters", "expected scenario key paths as keys");
+    if (key == "seed") fail(src, kv.first, p, "the campaign derives each run's seed from its own seed");
+    for (const auto& [k, v] : c.sets) {
+      if (k == key) fail(src, kv.first, p, "is also fixed in set");
+    }
+    c.parameters.push_back(read_parameter(src, kv.first, kv.second, p));
+    nodes.parameter_keys.push_back(kv.first);
+    r.take(key);
+  }
+}
+
+// the base scenario, read once (its text is part of the fingerprint)
+void read_base_scenario(const MapReader& top, Campaign& c) {
+  std::ifstream sin(c.scenario);
+  if (!sin) top.fail_at("scenario", "cannot open the base scenario '" + c.scenario + "'");
+  std::stringstream sbuf;
+  sbuf << sin.rdbuf();
+  c.scenario_text = sbuf.str();
+}
+
+// an error loading a run's scenario, blamed on the campaign key that caused it
+[[noreturn]] void blame(const MapReader& top, const Campaign& c, const Nodes& nodes, const ScenarioError& e,
+                        const std::string& with) {
+  const Source& src = top.source();
+  for (size_t j = 0; j < c.parameters.size(); ++j) {
+    if (covers(c.parameters[j].key, e.key) || covers(e.key, c.parameters[j].key)) {
+      fail(src, nodes.parameter_keys[j], "parameters." + c.parameters[j].key, with + "the scenario is invalid: " + e.what());
+    }
+  }
+  for (size_t j = 0; j < c.sets.size(); ++j) {
+    if (covers(c.sets[j].first, e.key) || covers(e.key, c.sets[j].first)) {
+      fail(src, nodes.set_keys[j], "set." + c.sets[j].first, std::string("the scenario is invalid: ") + e.what());
+    }
+  }
+  top.fail_at("scenario", std::string("the scenario is invalid: ") + e.what());
+}
+
+// relative parameters scale the key's value in the base scenario with the fixed values
+void scale_relative(const Source& src, Campaign& c, const Nodes& nodes, const std::vector<std::string>& fixed) {
+  for (size_t j = 0; j < c.parameters.size(); ++j) {
+    Parameter& p = c.parameters[j];
+    if (!p.relative) continue;
+    YAML::Node tree = YAML::Load(c.scenario_text);
+    Source quiet{c.scenario, {}};
+    for (const auto& o : fixed) scenario::apply_override(tree, o, quiet);
+    double base = 0;
+    if (!numeric(lookup(tree, p.key), base)) {
+      // a default: read it from the resolved scenario
+      const YAML::Node resolved = YAML::Load(scenario::to_yaml(scenario::load_string(c.scenario_text, c.scenario, fixed)));
+      if (!numeric(lookup(resolved, p.key), base)) {
+        fail(src, nodes.parameter_keys[j], "parameters." + p.key,
+             "relative needs a number at '" + p.key + "' in the base scenario");
+      }
+    }
+    p.base = base;
+    if (p.dist == Distribution::choice || p.dist == Distribution::grid) {
+      for (auto& v : p.values) v = format_number(base * (1 + std::stod(v)));
+    }
+  }
+}
+
+// a parameter's typical value: the centre of its range, or its first listed value
+std::string centre(const Parameter& p) {
+  switch (p.dist) {
+    case Distribution::uniform: return number_text(p, 0.5 * (p.lo + p.hi));
+    case Distribution::normal: return number_text(p, std::isfinite(p.lo) ? 0.5 * (p.lo + p.hi) : p.mean);
+    default: return p.values.front();
+  }
+}
+
+// a typical run must load (every parameter at its centre), and so must each
+// parameter at its bounds or every listed value
+void check_runs_load(const MapReader& top, const Campaign& c, const Nodes& nodes) {
+  RunPlan typical = plan_run(c, 0);
+  for (size_t j = 0; j < c.parameters.size(); ++j) typical.values[j] = centre(c.parameters[j]);
+  try {
+    load_run(c, typical);
+  } catch (const ScenarioError& e) {
+    blame(top, c, nodes, e, "");
+  }
+  for (size_t j = 0; j < c.parameters.size(); ++j) {
+    const Parameter& p = c.parameters[j];
+    std::vector<std::string> tries = p.values;
+    if (p.dist != Distribution::choice && p.dist != Distribution::grid && std::isfinite(p.lo)) {
+      tries = {number_text(p, p.lo), number_text(p, p.hi)};
+    }
+    for (const auto& v : tries) {
+      RunPlan t = typical;
+      t.values[j] = v;
+      try {
+        load_run(c, t);
+      } catch (const ScenarioError& e) {
+        blame(top, c, nodes, e, "at " + p.key + " = " + v + " ");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::string format_number(double v) {
@@ -284,72 +444,17 @@ std::string Campaign::fingerprint() const {
 }
 
 Campaign load_campaign(const std::string& path, const std::vector<std::string>& overrides) {
-  namespace fs = std::filesystem;
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(path, 0, 0, "", "cannot open file");
-  std::stringstream buf;
-  buf << in.rdbuf();
   Nodes nodes;
-  try {
-    nodes.root = YAML::Load(buf.str());
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
-  }
-  if (!nodes.root.IsMap()) throw ScenarioError(path, 1, 1, "", "a campaign must be a map of keys");
+  nodes.root = read_tree(path);
   Source src{path, {}};
   for (const auto& o : overrides) scenario::apply_override(nodes.root, o, src);
 
   Campaign c;
   c.file = path;
   MapReader top(src, nodes.root, "");
-  c.name = top.text("name", fs::path(path).stem().string());
-  if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos) {
-    top.fail_at("name", "must be a non-empty word without slashes or spaces");
-  }
-  if (!top.has("scenario")) top.fail_at("scenario", "required key is missing (the base scenario file)");
-  const std::string given = top.text("scenario", "");
-  const fs::path base(given);
-  c.scenario = base.is_absolute() ? given : (fs::path(path).parent_path() / base).lexically_normal().string();
-  if (!top.has("runs")) top.fail_at("runs", "required key is missing");
-  c.runs = top.integer("runs", 1, 1, 1000000);
-  c.seed = static_cast<unsigned>(top.integer("seed", 1, 0, 2147483647));
-  {
-    MapReader r(src, top.take("set"), "set");  // a map, without duplicate keys
-    // nested maps mean their leaves (set: {nmpc: {delay: 0}} is set: {nmpc.delay: 0}):
-    // a map value would otherwise replace the base scenario's whole section
-    const std::function<void(const YAML::Node&, const std::string&)> add = [&](const YAML::Node& map,
-                                                                               const std::string& prefix) {
-      for (const auto& kv : map) {
-        const std::string leaf = kv.first.Scalar();
-        if (leaf.empty()) fail(src, kv.first, "set" + prefix, "expected scenario key paths as keys");
-        const std::string key = prefix.empty() ? leaf : prefix.substr(1) + "." + leaf;
-        if (key == "seed") fail(src, kv.first, "set.seed", "the campaign derives each run's seed from its own seed");
-        if (kv.second.IsMap() && kv.second.size() > 0) {
-          add(kv.second, "." + key);
-          continue;
-        }
-        c.sets.emplace_back(key, value_text(kv.second));
-        nodes.set_keys.push_back(kv.first);
-      }
-    };
-    add(r.node(), "");
-    for (const auto& kv : r.node()) r.take(kv.first.Scalar());
-  }
-  {
-    MapReader r(src, top.take("parameters"), "parameters");
-    for (const auto& kv : r.node()) {
-      const std::string key = kv.first.Scalar();
-      const std::string p = "parameters." + key;
-      if (key.empty()) fail(src, kv.first, "parameters", "expected scenario key paths as keys");
-      if (key == "seed") fail(src, kv.first, p, "the campaign derives each run's seed from its own seed");
-      for (const auto& [k, v] : c.sets) {
-        if (k == key) fail(src, kv.first, p, "is also fixed in set");
-      }
-      c.parameters.push_back(read_parameter(src, kv.first, kv.second, p));
-      nodes.parameter_keys.push_back(kv.first);
-      r.take(key);
-    }
-  }
+  read_header(top, path, c);
+  read_sets(src, top, c, nodes);
+  read_parameters(src, top, c, nodes);
   {
     MapReader f(src, top.take("falsify"), "falsify");
     read_falsify(f, c);
@@ -358,90 +463,18 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
   if (c.runs % c.grid_points() != 0) {
     top.fail_at("runs", "must be a multiple of the number of grid points (" + std::to_string(c.grid_points()) + ")");
   }
+  read_base_scenario(top, c);
 
-  // the base scenario, read once (its text is part of the fingerprint)
-  std::ifstream sin(c.scenario);
-  if (!sin) top.fail_at("scenario", "cannot open the base scenario '" + c.scenario + "'");
-  std::stringstream sbuf;
-  sbuf << sin.rdbuf();
-  c.scenario_text = sbuf.str();
-
-  // an error loading a run's scenario, blamed on the campaign key that caused it
-  auto blame = [&](const ScenarioError& e, const std::string& with) {
-    for (size_t j = 0; j < c.parameters.size(); ++j) {
-      if (covers(c.parameters[j].key, e.key) || covers(e.key, c.parameters[j].key)) {
-        fail(src, nodes.parameter_keys[j], "parameters." + c.parameters[j].key, with + "the scenario is invalid: " + e.what());
-      }
-    }
-    for (size_t j = 0; j < c.sets.size(); ++j) {
-      if (covers(c.sets[j].first, e.key) || covers(e.key, c.sets[j].first)) {
-        fail(src, nodes.set_keys[j], "set." + c.sets[j].first, std::string("the scenario is invalid: ") + e.what());
-      }
-    }
-    top.fail_at("scenario", std::string("the scenario is invalid: ") + e.what());
-  };
+  // the base scenario with the fixed values must load
   std::vector<std::string> fixed;
   for (const auto& [k, v] : c.sets) fixed.push_back(k + "=" + v);
   try {
     sim::check(scenario::load_string(c.scenario_text, c.scenario, fixed));
   } catch (const ScenarioError& e) {
-    blame(e, "");
+    blame(top, c, nodes, e, "");
   }
-
-  // relative parameters scale the key's value in the base scenario
-  for (size_t j = 0; j < c.parameters.size(); ++j) {
-    Parameter& p = c.parameters[j];
-    if (!p.relative) continue;
-    YAML::Node tree = YAML::Load(c.scenario_text);
-    Source quiet{c.scenario, {}};
-    for (const auto& o : fixed) scenario::apply_override(tree, o, quiet);
-    double base = 0;
-    if (!numeric(lookup(tree, p.key), base)) {
-      // a default: read it from the resolved scenario
-      const YAML::Node resolved = YAML::Load(scenario::to_yaml(scenario::load_string(c.scenario_text, c.scenario, fixed)));
-      if (!numeric(lookup(resolved, p.key), base)) {
-        fail(src, nodes.parameter_keys[j], "parameters." + p.key,
-             "relative needs a number at '" + p.key + "' in the base scenario");
-      }
-    }
-    p.base = base;
-    if (p.dist == Distribution::choice || p.dist == Distribution::grid) {
-      for (auto& v : p.values) v = format_number(base * (1 + std::stod(v)));
-    }
-  }
-
-  // a typical run must load (every parameter at its centre, or first listed
-  // value), and so must each parameter at its bounds or every listed value
-  auto centre = [&](const Parameter& p) {
-    switch (p.dist) {
-      case Distribution::uniform: return number_text(p, 0.5 * (p.lo + p.hi));
-      case Distribution::normal: return number_text(p, std::isfinite(p.lo) ? 0.5 * (p.lo + p.hi) : p.mean);
-      default: return p.values.front();
-    }
-  };
-  RunPlan typical = plan_run(c, 0);
-  for (size_t j = 0; j < c.parameters.size(); ++j) typical.values[j] = centre(c.parameters[j]);
-  try {
-    load_run(c, typical);
-  } catch (const ScenarioError& e) {
-    blame(e, "");
-  }
-  for (size_t j = 0; j < c.parameters.size(); ++j) {
-    const Parameter& p = c.parameters[j];
-    std::vector<std::string> tries = p.values;
-    if (p.dist != Distribution::choice && p.dist != Distribution::grid && std::isfinite(p.lo)) {
-      tries = {number_text(p, p.lo), number_text(p, p.hi)};
-    }
-    for (const auto& v : tries) {
-      RunPlan t = typical;
-      t.values[j] = v;
-      try {
-        load_run(c, t);
-      } catch (const ScenarioError& e) {
-        blame(e, "at " + p.key + " = " + v + " ");
-      }
-    }
-  }
+  scale_relative(src, c, nodes, fixed);
+  check_runs_load(top, c, nodes);
   return c;
 }
 
