@@ -37,27 +37,11 @@ void worst_json(sim::Json& j, const std::string& key, const RunRecord* r, double
   j.end();
 }
 
-}  // namespace
-
-double run_margin(const MarginSpec& m, const RunRecord& r) {
-  if (r.status == "error") throw std::runtime_error("run " + std::to_string(r.run) + ": " + r.reason);
-  const double v = r.metric(m.metric);
-  const double margin = m.form == MarginSpec::Form::margin     ? v
-                        : m.form == MarginSpec::Form::at_least ? (v - m.bound) / m.scale
-                                                               : (m.bound - v) / m.scale;
-  if (r.status != "ok") return std::isfinite(margin) ? std::min(margin, m.failure) : m.failure;
-  if (!std::isfinite(margin)) {
-    throw std::runtime_error("run " + std::to_string(r.run) + " ended ok but its summary has no value of '" +
-                             m.metric + "'");
-  }
-  return margin;
-}
-
-FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
+// the search box: every parameter uniform with lo < hi
+void search_bounds(const Campaign& c, std::vector<double>& lo, std::vector<double>& hi) {
   if (c.parameters.empty()) {
     throw scenario::ScenarioError(c.file, 1, 1, "parameters", "falsify needs at least one uniform parameter");
   }
-  std::vector<double> lo, hi;
   for (const auto& p : c.parameters) {
     if (p.dist != Distribution::uniform || !(p.lo < p.hi)) {
       throw scenario::ScenarioError(c.file, p.line, p.column, "parameters." + p.key,
@@ -66,22 +50,11 @@ FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
     lo.push_back(p.lo);
     hi.push_back(p.hi);
   }
-  // one fixed scenario seed: the margin depends on the parameters only
-  Campaign fixed = c;
-  fixed.seed_per_run = false;
-  const fs::path out(opt.out_dir);
-  ExecOptions eo;  // the random sample's campaign, checked before any simulation
-  eo.out_dir = (out / "random").string();
-  eo.exe = opt.exe;
-  eo.jobs = opt.jobs;
-  eo.stop = opt.stop;
-  eo.validate();
-  fs::remove_all(out / "search");
-  fs::remove_all(out / "random");
-  fs::create_directories(out);
+}
 
-  FalsifyReport rep;
-  const std::string search_dir = (out / "search").string();
+// the search for the smallest margin, each simulation a run in search_dir
+void search(const Campaign& c, const Campaign& fixed, const FalsifyOptions& opt, const std::string& search_dir,
+            const std::vector<double>& lo, const std::vector<double>& hi, FalsifyReport& rep) {
   std::vector<std::vector<double>> points;  // of the search runs
   const Objective objective = [&](const std::vector<double>& x) {
     const RunPlan plan = plan_at(fixed, static_cast<int>(rep.search_runs.size()), x);
@@ -111,36 +84,36 @@ FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
     }
     rep.search.stopped = true;
   }
-  const int n = rep.search.evaluations();
+}
 
-  // plain random sampling with as many simulations
-  if (n > 0 && !rep.interrupted) {
-    Campaign rnd = fixed;
-    rnd.runs = n;
-    const auto outcome = run_campaign(rnd, eo);
-    rep.interrupted = outcome.interrupted;
-    rep.random_runs = read_records(eo.out_dir, rnd.fingerprint());
-    for (size_t k = 0; k < rep.random_runs.size(); ++k) {
-      const double m = run_margin(c.margin, rep.random_runs[k]);
-      rep.random_margins.push_back(m);
-      if (rep.random_worst < 0 || m < rep.random_margins[rep.random_worst]) rep.random_worst = static_cast<int>(k);
-      if (opt.on_run) opt.on_run("random", rep.random_runs[k], m);
-    }
+// n runs of the campaign drawn at random, their margins and the worst of them
+void sample_randomly(const Campaign& c, const Campaign& fixed, const ExecOptions& eo, int n,
+                     const FalsifyOptions& opt, FalsifyReport& rep) {
+  Campaign rnd = fixed;
+  rnd.runs = n;
+  const auto outcome = run_campaign(rnd, eo);
+  rep.interrupted = outcome.interrupted;
+  rep.random_runs = read_records(eo.out_dir, rnd.fingerprint());
+  for (size_t k = 0; k < rep.random_runs.size(); ++k) {
+    const double m = run_margin(c.margin, rep.random_runs[k]);
+    rep.random_margins.push_back(m);
+    if (rep.random_worst < 0 || m < rep.random_margins[rep.random_worst]) rep.random_worst = static_cast<int>(k);
+    if (opt.on_run) opt.on_run("random", rep.random_runs[k], m);
   }
+}
 
-  // the worst cases as standalone scenarios, and the report
-  const RunRecord* sw = rep.search.best >= 0 ? &rep.search_runs[rep.search.best] : nullptr;
-  const RunRecord* rw = rep.random_worst >= 0 ? &rep.random_runs[rep.random_worst] : nullptr;
-  auto replay = [&](const RunRecord* r, const std::string& file) {
-    if (!r) return;
-    RunPlan p;
-    p.index = r->run;
-    for (const auto& kv : r->parameters) p.values.push_back(kv.second);
-    sim::write_file_atomic((out / file).string(), run_yaml(fixed, p));
-  };
-  replay(sw, "worst_case.yaml");
-  replay(rw, "random_worst_case.yaml");
-  sim::write_file_atomic((out / "search.csv").string(), results_csv(rep.search_runs));
+// a run as a standalone scenario file (none without a run)
+void write_replay(const Campaign& fixed, const RunRecord* r, const std::string& file) {
+  if (!r) return;
+  RunPlan p;
+  p.index = r->run;
+  for (const auto& kv : r->parameters) p.values.push_back(kv.second);
+  sim::write_file_atomic(file, run_yaml(fixed, p));
+}
+
+// falsify.json: the margin, the search and the random sample with their worst runs sw and rw
+std::string report_json(const Campaign& c, const Campaign& fixed, const FalsifyReport& rep, const RunRecord* sw,
+                        const RunRecord* rw, int n) {
   int violating = 0;
   for (double m : rep.random_margins) violating += m < 0;
   int search_violating = 0;
@@ -158,7 +131,55 @@ FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
   worst_json(j, "random", rw, rw ? rep.random_margins[rep.random_worst] : NAN,
              static_cast<int>(rep.random_runs.size()), "random_worst_case.yaml");
   j.num("violating", violating).end().end();
-  sim::write_file_atomic((out / "falsify.json").string(), j.text());
+  return j.text();
+}
+
+}  // namespace
+
+double run_margin(const MarginSpec& m, const RunRecord& r) {
+  if (r.status == "error") throw std::runtime_error("run " + std::to_string(r.run) + ": " + r.reason);
+  const double v = r.metric(m.metric);
+  const double margin = m.form == MarginSpec::Form::margin     ? v
+                        : m.form == MarginSpec::Form::at_least ? (v - m.bound) / m.scale
+                                                               : (m.bound - v) / m.scale;
+  if (r.status != "ok") return std::isfinite(margin) ? std::min(margin, m.failure) : m.failure;
+  if (!std::isfinite(margin)) {
+    throw std::runtime_error("run " + std::to_string(r.run) + " ended ok but its summary has no value of '" +
+                             m.metric + "'");
+  }
+  return margin;
+}
+
+FalsifyReport falsify(const Campaign& c, const FalsifyOptions& opt) {
+  std::vector<double> lo, hi;
+  search_bounds(c, lo, hi);
+  // one fixed scenario seed: the margin depends on the parameters only
+  Campaign fixed = c;
+  fixed.seed_per_run = false;
+  const fs::path out(opt.out_dir);
+  ExecOptions eo;  // the random sample's campaign, checked before any simulation
+  eo.out_dir = (out / "random").string();
+  eo.exe = opt.exe;
+  eo.jobs = opt.jobs;
+  eo.stop = opt.stop;
+  eo.validate();
+  fs::remove_all(out / "search");
+  fs::remove_all(out / "random");
+  fs::create_directories(out);
+
+  FalsifyReport rep;
+  search(c, fixed, opt, (out / "search").string(), lo, hi, rep);
+  const int n = rep.search.evaluations();
+  // plain random sampling with as many simulations
+  if (n > 0 && !rep.interrupted) sample_randomly(c, fixed, eo, n, opt, rep);
+
+  // the worst cases as standalone scenarios, and the report
+  const RunRecord* sw = rep.search.best >= 0 ? &rep.search_runs[rep.search.best] : nullptr;
+  const RunRecord* rw = rep.random_worst >= 0 ? &rep.random_runs[rep.random_worst] : nullptr;
+  write_replay(fixed, sw, (out / "worst_case.yaml").string());
+  write_replay(fixed, rw, (out / "random_worst_case.yaml").string());
+  sim::write_file_atomic((out / "search.csv").string(), results_csv(rep.search_runs));
+  sim::write_file_atomic((out / "falsify.json").string(), report_json(c, fixed, rep, sw, rw, n));
   return rep;
 }
 
