@@ -138,6 +138,124 @@ std::string comparable(RunRecord r) {
   return record_json(r);
 }
 
+// runs per status, and the rates of success (the run ended ok and violated no
+// constraint) and of ending ok
+void status_json(sim::Json& j, const std::vector<RunRecord>& rs) {
+  const int n = static_cast<int>(rs.size());
+  j.begin("status");
+  for (const char* s : kStatuses) {
+    j.num(s, static_cast<double>(std::count_if(rs.begin(), rs.end(), [&](const RunRecord& r) { return r.status == s; })));
+  }
+  j.end();
+  int ok = 0, success = 0;
+  for (const auto& r : rs) {
+    ok += r.status == "ok";
+    success += r.status == "ok" && !violated_any(r);
+  }
+  rate(j, "success", success, n);
+  rate(j, "ended_ok", ok, n);
+}
+
+// one constraint: how often it was violated, and its worst values
+void constraint_json(sim::Json& j, const std::vector<RunRecord>& rs, const char* name) {
+  const std::string flag = std::string("constraints.violated.") + name;
+  int k = 0, m = 0;
+  for (const auto& r : rs) {
+    const double v = r.metric(flag);
+    if (!std::isfinite(v)) continue;
+    ++m;
+    k += v != 0;
+  }
+  j.begin(name);
+  rate(j, "violated", k, m);
+  const std::string s(name);
+  if (s == "tension" || s == "thrust") {
+    worst(j, "worst_low", rs, "constraints." + s + "_min_N", true);
+    worst(j, "worst_high", rs, "constraints." + s + "_max_N", false);
+  } else if (s == "s_z") {
+    worst(j, "worst_high", rs, "constraints.s_z_max", false);
+  } else if (s == "sigma") {
+    worst(j, "worst_high", rs, "constraints.sigma_max_N", false);
+  } else {
+    worst(j, "worst_low", rs, "constraints.distance_min_m", true);
+  }
+  j.end();
+}
+
+// violations of any and of each constraint, margins and slack cables
+void constraints_json(sim::Json& j, const std::vector<RunRecord>& rs) {
+  j.begin("constraints");
+  int any_k = 0, any_n = 0;
+  for (const auto& r : rs) {
+    bool seen = false;
+    for (const char* c2 : kConstraints) seen |= std::isfinite(r.metric(std::string("constraints.violated.") + c2));
+    any_n += seen;
+    any_k += violated_any(r);
+  }
+  rate(j, "any_violated", any_k, any_n);
+  for (const char* name : kConstraints) constraint_json(j, rs, name);
+  distribution(j, "margin_min", rs, "constraints.margin_min");
+  distribution(j, "violation_fraction", rs, "constraints.violation_fraction");
+  distribution(j, "slack_events", rs, "constraints.slack_events");
+  distribution(j, "slack_time_s", rs, "constraints.slack_time_s");
+  distribution(j, "slack_longest_s", rs, "constraints.slack_longest_s");
+  distribution(j, "slack_depth_max_m", rs, "constraints.slack_depth_max_m");
+  j.end();
+}
+
+// every metric name with this prefix that any run reported, sorted
+std::set<std::string> reported(const std::vector<RunRecord>& rs, const std::string& prefix) {
+  std::set<std::string> names;
+  for (const auto& r : rs) {
+    for (const auto& [k, v] : r.metrics) {
+      if (k.rfind(prefix, 0) == 0) names.insert(k);
+    }
+  }
+  return names;
+}
+
+// every tracking field any run reported
+void tracking_json(sim::Json& j, const std::vector<RunRecord>& rs) {
+  j.begin("tracking");
+  for (const auto& k : reported(rs, "tracking.")) distribution(j, k.substr(9), rs, k);
+  j.end();
+}
+
+// a metric summed over the runs that have it
+double total(const std::vector<RunRecord>& rs, const std::string& k) {
+  double s = 0;
+  for (const auto& r : rs) {
+    if (std::isfinite(r.metric(k))) s += r.metric(k);
+  }
+  return s;
+}
+
+// NMPC solves, fallbacks and status counts over all runs
+void nmpc_json(sim::Json& j, const std::vector<RunRecord>& rs) {
+  j.begin("nmpc");
+  j.num("solves", total(rs, "nmpc.solves"));
+  j.begin("fallbacks").num("total", total(rs, "nmpc.fallbacks"));
+  const auto with_fallbacks =
+      std::count_if(rs.begin(), rs.end(), [](const RunRecord& r) { return r.metric("nmpc.fallbacks") > 0; });
+  j.num("runs_with_fallbacks", static_cast<double>(with_fallbacks));
+  j.end();
+  distribution(j, "fallbacks_per_run", rs, "nmpc.fallbacks");
+  j.begin("status_counts");
+  for (const auto& k : reported(rs, "nmpc.status_counts.")) j.num(k.substr(19), total(rs, k));
+  j.end().end();
+}
+
+// machine-dependent: last, and the only part that differs between reruns
+void timing_json(sim::Json& j, const std::vector<RunRecord>& rs) {
+  j.begin("timing");
+  distribution(j, "solve_time_ms_median", rs, "nmpc.time_ms.median");
+  distribution(j, "solve_time_ms_p99", rs, "nmpc.time_ms.p99");
+  distribution(j, "solve_time_ms_max", rs, "nmpc.time_ms.max");
+  distribution(j, "wall_time", rs, "wall_time");
+  distribution(j, "real_time_factor", rs, "real_time_factor");
+  j.end();
+}
+
 }  // namespace
 
 double RunRecord::metric(const std::string& name) const {
@@ -280,100 +398,12 @@ std::string campaign_json(const Campaign& c, const std::vector<RunRecord>& rs) {
   sim::Json j;
   j.begin().str("campaign", c.name).str("fingerprint", c.fingerprint());
   j.num("runs", c.runs).num("finished", n).num("missing", c.runs - n);
-  j.begin("status");
-  for (const char* s : kStatuses) {
-    j.num(s, static_cast<double>(std::count_if(rs.begin(), rs.end(), [&](const RunRecord& r) { return r.status == s; })));
-  }
+  status_json(j, rs);
+  constraints_json(j, rs);
+  tracking_json(j, rs);
+  nmpc_json(j, rs);
+  timing_json(j, rs);
   j.end();
-  // success: the run ended ok and violated no constraint
-  int ok = 0, success = 0;
-  for (const auto& r : rs) {
-    ok += r.status == "ok";
-    success += r.status == "ok" && !violated_any(r);
-  }
-  rate(j, "success", success, n);
-  rate(j, "ended_ok", ok, n);
-
-  j.begin("constraints");
-  int any_k = 0, any_n = 0;
-  for (const auto& r : rs) {
-    bool seen = false;
-    for (const char* c2 : kConstraints) seen |= std::isfinite(r.metric(std::string("constraints.violated.") + c2));
-    any_n += seen;
-    any_k += violated_any(r);
-  }
-  rate(j, "any_violated", any_k, any_n);
-  for (const char* name : kConstraints) {
-    const std::string flag = std::string("constraints.violated.") + name;
-    int k = 0, m = 0;
-    for (const auto& r : rs) {
-      const double v = r.metric(flag);
-      if (!std::isfinite(v)) continue;
-      ++m;
-      k += v != 0;
-    }
-    j.begin(name);
-    rate(j, "violated", k, m);
-    const std::string s(name);
-    if (s == "tension" || s == "thrust") {
-      worst(j, "worst_low", rs, "constraints." + s + "_min_N", true);
-      worst(j, "worst_high", rs, "constraints." + s + "_max_N", false);
-    } else if (s == "s_z") {
-      worst(j, "worst_high", rs, "constraints.s_z_max", false);
-    } else if (s == "sigma") {
-      worst(j, "worst_high", rs, "constraints.sigma_max_N", false);
-    } else {
-      worst(j, "worst_low", rs, "constraints.distance_min_m", true);
-    }
-    j.end();
-  }
-  distribution(j, "margin_min", rs, "constraints.margin_min");
-  distribution(j, "violation_fraction", rs, "constraints.violation_fraction");
-  distribution(j, "slack_events", rs, "constraints.slack_events");
-  distribution(j, "slack_time_s", rs, "constraints.slack_time_s");
-  distribution(j, "slack_longest_s", rs, "constraints.slack_longest_s");
-  distribution(j, "slack_depth_max_m", rs, "constraints.slack_depth_max_m");
-  j.end();
-
-  // every tracking field any run reported
-  std::set<std::string> tracking, counts;
-  for (const auto& r : rs) {
-    for (const auto& [k, v] : r.metrics) {
-      if (k.rfind("tracking.", 0) == 0) tracking.insert(k);
-      if (k.rfind("nmpc.status_counts.", 0) == 0) counts.insert(k);
-    }
-  }
-  j.begin("tracking");
-  for (const auto& k : tracking) distribution(j, k.substr(9), rs, k);
-  j.end();
-
-  j.begin("nmpc");
-  auto total = [&](const std::string& k) {
-    double s = 0;
-    for (const auto& r : rs) {
-      if (std::isfinite(r.metric(k))) s += r.metric(k);
-    }
-    return s;
-  };
-  j.num("solves", total("nmpc.solves"));
-  j.begin("fallbacks").num("total", total("nmpc.fallbacks"));
-  const auto with_fallbacks =
-      std::count_if(rs.begin(), rs.end(), [](const RunRecord& r) { return r.metric("nmpc.fallbacks") > 0; });
-  j.num("runs_with_fallbacks", static_cast<double>(with_fallbacks));
-  j.end();
-  distribution(j, "fallbacks_per_run", rs, "nmpc.fallbacks");
-  j.begin("status_counts");
-  for (const auto& k : counts) j.num(k.substr(19), total(k));
-  j.end().end();
-
-  // machine-dependent: last, and the only part that differs between reruns
-  j.begin("timing");
-  distribution(j, "solve_time_ms_median", rs, "nmpc.time_ms.median");
-  distribution(j, "solve_time_ms_p99", rs, "nmpc.time_ms.p99");
-  distribution(j, "solve_time_ms_max", rs, "nmpc.time_ms.max");
-  distribution(j, "wall_time", rs, "wall_time");
-  distribution(j, "real_time_factor", rs, "real_time_factor");
-  j.end().end();
   return j.text();
 }
 
