@@ -48,69 +48,15 @@ class Parser {
     return true;
   }
 
+  // one value at i_, nested at most 64 deep
   JsonValue value(int depth) {
     if (depth > 64) fail("nested too deeply");
     space();
     if (i_ >= t_.size()) fail("unexpected end of text");
     JsonValue v;
     const char c = t_[i_];
-    if (c == '{') {
-      v.type = JsonValue::Type::object;
-      ++i_;
-      space();
-      if (i_ < t_.size() && t_[i_] == '}') {
-        ++i_;
-        return v;
-      }
-      std::set<std::string> seen;
-      while (true) {
-        space();
-        if (i_ >= t_.size() || t_[i_] != '"') fail("expected a key in quotes");
-        const size_t at = i_;
-        std::string k = string();
-        if (!seen.insert(k).second) {
-          i_ = at;
-          fail("duplicate key '" + k + "'");
-        }
-        space();
-        if (i_ >= t_.size() || t_[i_] != ':') fail("expected ':'");
-        ++i_;
-        v.keys.push_back(std::move(k));
-        v.items.push_back(value(depth + 1));
-        space();
-        if (i_ < t_.size() && t_[i_] == ',') {
-          ++i_;
-          continue;
-        }
-        if (i_ < t_.size() && t_[i_] == '}') {
-          ++i_;
-          return v;
-        }
-        fail("expected ',' or '}'");
-      }
-    }
-    if (c == '[') {
-      v.type = JsonValue::Type::array;
-      ++i_;
-      space();
-      if (i_ < t_.size() && t_[i_] == ']') {
-        ++i_;
-        return v;
-      }
-      while (true) {
-        v.items.push_back(value(depth + 1));
-        space();
-        if (i_ < t_.size() && t_[i_] == ',') {
-          ++i_;
-          continue;
-        }
-        if (i_ < t_.size() && t_[i_] == ']') {
-          ++i_;
-          return v;
-        }
-        fail("expected ',' or ']'");
-      }
-    }
+    if (c == '{') return object(depth);
+    if (c == '[') return array(depth);
     if (c == '"') {
       v.type = JsonValue::Type::string;
       v.string = string();
@@ -128,6 +74,69 @@ class Parser {
       return v;
     }
     fail(std::string("unexpected character '") + c + "'");
+  }
+
+  // {"key": value, ...} at i_, without duplicate keys
+  JsonValue object(int depth) {
+    JsonValue v;
+    v.type = JsonValue::Type::object;
+    ++i_;
+    space();
+    if (i_ < t_.size() && t_[i_] == '}') {
+      ++i_;
+      return v;
+    }
+    std::set<std::string> seen;
+    while (true) {
+      space();
+      if (i_ >= t_.size() || t_[i_] != '"') fail("expected a key in quotes");
+      const size_t at = i_;
+      std::string k = string();
+      if (!seen.insert(k).second) {
+        i_ = at;
+        fail("duplicate key '" + k + "'");
+      }
+      space();
+      if (i_ >= t_.size() || t_[i_] != ':') fail("expected ':'");
+      ++i_;
+      v.keys.push_back(std::move(k));
+      v.items.push_back(value(depth + 1));
+      space();
+      if (i_ < t_.size() && t_[i_] == ',') {
+        ++i_;
+        continue;
+      }
+      if (i_ < t_.size() && t_[i_] == '}') {
+        ++i_;
+        return v;
+      }
+      fail("expected ',' or '}'");
+    }
+  }
+
+  // [value, ...] at i_
+  JsonValue array(int depth) {
+    JsonValue v;
+    v.type = JsonValue::Type::array;
+    ++i_;
+    space();
+    if (i_ < t_.size() && t_[i_] == ']') {
+      ++i_;
+      return v;
+    }
+    while (true) {
+      v.items.push_back(value(depth + 1));
+      space();
+      if (i_ < t_.size() && t_[i_] == ',') {
+        ++i_;
+        continue;
+      }
+      if (i_ < t_.size() && t_[i_] == ']') {
+        ++i_;
+        return v;
+      }
+      fail("expected ',' or ']'");
+    }
   }
 
   // -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?
