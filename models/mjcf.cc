@@ -138,22 +138,9 @@ std::string rope_chain(int i, const scenario::Scenario& s) {
   return x.str();
 }
 
-}  // namespace
-
-std::string build_mjcf(const scenario::Scenario& s) {
-  // the scenario's words for integrators and shapes are MJCF's own
-  std::ostringstream x;
-  header(x, s.name, s.physics.timestep, scenario::kIntegrators(s.physics.integrator));
+// the load: free body with its CoM offset and attach sites (load frame)
+void load_body(std::ostringstream& x, const scenario::Scenario& s) {
   const auto& l = s.load;
-  const int n = static_cast<int>(s.uavs.size());
-  const auto uav_pos = scenario::initial_uav_positions(s);
-  x << "  <worldbody>\n"
-    << "    <light name=\"sun\" pos=\"0 0 40\" dir=\"0 0 -1\" directional=\"true\" diffuse=\"0.8 0.8 0.8\"/>\n";
-  if (s.ground_height) {
-    x << "    <geom name=\"floor\" type=\"plane\" pos=\"0 0 " << num(*s.ground_height)
-      << "\" size=\"0 0 1\" material=\"grid\"/>\n";
-  }
-  // the load: free body with its CoM offset and attach sites (load frame)
   x << "    <body name=\"load\" pos=\"" << v3(l.position) << "\" quat=\"" << l.quaternion[0] << " " << l.quaternion[1]
     << " " << l.quaternion[2] << " " << l.quaternion[3] << "\">\n"
     << "      <freejoint name=\"load_joint\"/>\n"
@@ -165,15 +152,15 @@ std::string build_mjcf(const scenario::Scenario& s) {
   else if (l.shape == scenario::LoadShape::cylinder) x << num(l.size[0] / 2) << " " << num(l.size[2] / 2);
   else x << num(l.size[0] / 2);
   x << "\" rgba=\"0.8 0.3 0.2 1\" mass=\"0\"/>\n";
-  for (int i = 0; i < n; ++i) {
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
     x << "      <site name=\"attach" << i << "\" pos=\"" << v3(s.uavs[i].attach) << "\" size=\"0.02\"/>\n";
   }
   x << "    </body>\n";
-  for (int i = 0; i < n; ++i) {
-    const std::string rope = s.cable.model == CableModel::rope ? rope_chain(i, s) : "";
-    uav_body(x, i, s.uavs[i], uav_pos[i], rope);
-  }
-  x << "  </worldbody>\n";
+}
+
+// the cables: rope chains held at the load by equalities, or spatial tendons
+void cables(std::ostringstream& x, const scenario::Scenario& s) {
+  const int n = static_cast<int>(s.uavs.size());
   if (s.cable.model == CableModel::rope) {
     // the last segment's free end is held at the attach point on the load, by
     // a hard equality (impedance 0.99: it carries 99 % of its force from the
@@ -200,6 +187,10 @@ std::string build_mjcf(const scenario::Scenario& s) {
     }
     x << "  </tendon>\n";
   }
+}
+
+void actuators(std::ostringstream& x, const scenario::Scenario& s) {
+  const int n = static_cast<int>(s.uavs.size());
   // mujoco wants every actuator without activation state before those with
   // one: the ideal motors and the cable springs first, the lagged motors last
   // (each group in UAV order; models::ModelIndex maps UAV and rotor to the id)
@@ -219,7 +210,32 @@ std::string build_mjcf(const scenario::Scenario& s) {
   for (int i = 0; i < n; ++i) {
     if (lagged(s.uavs[i])) uav_actuators(x, i, s.uavs[i]);
   }
-  x << "  </actuator>\n</mujoco>\n";
+  x << "  </actuator>\n";
+}
+
+}  // namespace
+
+std::string build_mjcf(const scenario::Scenario& s) {
+  // the scenario's words for integrators and shapes are MJCF's own
+  std::ostringstream x;
+  header(x, s.name, s.physics.timestep, scenario::kIntegrators(s.physics.integrator));
+  const int n = static_cast<int>(s.uavs.size());
+  const auto uav_pos = scenario::initial_uav_positions(s);
+  x << "  <worldbody>\n"
+    << "    <light name=\"sun\" pos=\"0 0 40\" dir=\"0 0 -1\" directional=\"true\" diffuse=\"0.8 0.8 0.8\"/>\n";
+  if (s.ground_height) {
+    x << "    <geom name=\"floor\" type=\"plane\" pos=\"0 0 " << num(*s.ground_height)
+      << "\" size=\"0 0 1\" material=\"grid\"/>\n";
+  }
+  load_body(x, s);
+  for (int i = 0; i < n; ++i) {
+    const std::string rope = s.cable.model == CableModel::rope ? rope_chain(i, s) : "";
+    uav_body(x, i, s.uavs[i], uav_pos[i], rope);
+  }
+  x << "  </worldbody>\n";
+  cables(x, s);
+  actuators(x, s);
+  x << "</mujoco>\n";
   return x.str();
 }
 

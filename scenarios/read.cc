@@ -402,7 +402,7 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
 }
 
 Scenario load_node(YAML::Node root, const std::string& file, const std::vector<std::string>& overrides) {
-  Source src{file, {}, {}};
+  Source src{file, {}};
   if (!root.IsMap()) throw ScenarioError(file, 1, 1, "", "a scenario must be a map of keys");
   for (const auto& o : overrides) apply_override(root, o, src);
   return parse(root, src);

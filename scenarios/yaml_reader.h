@@ -20,7 +20,7 @@ struct Source {
   std::string file;
   std::map<std::string, std::string> overridden;  // key path -> "--set k=v"
   // the position of every section read (the readers record them)
-  mutable std::map<std::string, Locations::Mark> sections;
+  mutable std::map<std::string, Locations::Mark> sections = {};
 };
 
 [[noreturn]] void fail(const Source& src, const YAML::Node& node, const std::string& path,
