@@ -83,7 +83,7 @@ void describe(V& v, UavSection s) {
            u.arm_length);
   v.number({"rotor_max_thrust", "N", {0.1, 1e4}, "per rotor; 4 rotors in X layout"}, u.rotor_max_thrust);
   v.number({"rotor_time_constant", "s", {0, 1}, "first-order motor lag; 0 = ideal"}, u.rotor_time_constant);
-  v.number({"yaw_moment_coefficient", "N m/N", {0, 1}, "reaction yaw torque per N of thrust"},
+  v.number({"yaw_moment_coefficient", "N m/N", {0, 1, true}, "reaction yaw torque per N of thrust"},
            u.yaw_moment_coefficient);
   v.number({"heading", "rad", {-2 * kPi, 2 * kPi}, "reference yaw of the UAV"}, u.heading);
   v.vec3({"attach", "m", {-100, 100}, "attach point of its cable, load frame (uavs entries only)", kRequired},
@@ -148,14 +148,14 @@ struct ConstraintsSection {
 template <class V>
 void describe(V& v, ConstraintsSection s) {
   ConstraintsSpec& k = s.k;
-  v.bounds({"tension", "N", {-1e5, 1e5}, "cable tension [min, max], or false"}, k.tension);
-  v.bounds({"thrust", "N", {-1e5, 1e5}, "collective thrust of each UAV [min, max], or false"}, k.thrust);
-  v.bound({"s_z_max", "", {-1, 1}, "z of each cable direction in the load frame, in (-1, 0), or false"}, k.s_z_max);
-  v.bound({"sigma_max", "N", {-1e5, 1e5}, "thrust along the cable f_i · s_i, < 0, or false"}, k.sigma_max);
-  v.bound({"min_distance", "m", {0, 100}, "distance of each UAV from every other cable, > 0, or false"},
+  v.bounds({"tension", "N", {0, 1e5, true}, "cable tension [min, max], min < max, or false"}, k.tension);
+  v.bounds({"thrust", "N", {0, 1e5}, "collective thrust of each UAV [min, max], min < max, or false"}, k.thrust);
+  v.bound({"s_z_max", "", {-1, 0, true, true}, "z of each cable direction in the load frame, or false"}, k.s_z_max);
+  v.bound({"sigma_max", "N", {-1e5, 0, false, true}, "thrust along the cable f_i · s_i, or false"}, k.sigma_max);
+  v.bound({"min_distance", "m", {0, 100, true}, "distance of each UAV from every other cable, or false"},
           k.min_distance);
   if (!s.planning) return;
-  v.bound({"cable_jerk_max", "rad/s³", {0, 1e6}, "every component of the cable angular jerk, or false"},
+  v.bound({"cable_jerk_max", "rad/s³", {0, 1e6, true}, "every component of the cable angular jerk, or false"},
           k.cable_jerk_max);
   v.number({"state_free_time", "s", {0, 100}, "the state-only rows are free on the nodes before it"},
            k.state_free_time);
@@ -164,7 +164,7 @@ void describe(V& v, ConstraintsSection s) {
 template <class V>
 void describe(V& v, SlackSpec& s) {
   v.number({"l1", "", {0, 1e9}, "linear penalty of every soft constraint's slack"}, s.l1);
-  v.number({"quadratic", "", {0, 1e9}, "quadratic penalty of every slack"}, s.quadratic);
+  v.number({"quadratic", "", {0, 1e9, true}, "quadratic penalty of every slack"}, s.quadratic);
 }
 
 template <class V>
@@ -195,10 +195,10 @@ void describe(V& v, IntegralAction& ia) {
 
 template <class V>
 void describe(V& v, InnerLoopGains& g) {
-  v.number({"kx", "N/m", {0, 1e6}, "position"}, g.kx);
-  v.number({"kv", "N s/m", {0, 1e6}, "velocity"}, g.kv);
-  v.number({"kR", "N m", {0, 1e6}, "attitude"}, g.kR);
-  v.number({"kw", "N m s/rad", {0, 1e6}, "angular rate"}, g.kw);
+  v.number({"kx", "N/m", {0, 1e6, true}, "position"}, g.kx);
+  v.number({"kv", "N s/m", {0, 1e6, true}, "velocity"}, g.kv);
+  v.number({"kR", "N m", {0, 1e6, true}, "attitude"}, g.kR);
+  v.number({"kw", "N m s/rad", {0, 1e6, true}, "angular rate"}, g.kw);
 }
 
 template <class V>
@@ -349,7 +349,7 @@ void describe(V& v, SensingDisturbances& sn) {
 
 template <class V>
 void describe(V& v, ComputationDisturbances& c) {
-  v.number({"skip_probability", "", {0, 1}, "chance that a due NMPC update is skipped, below 1"},
+  v.number({"skip_probability", "", {0, 1, false, true}, "chance that a due NMPC update is skipped"},
            c.skip_probability);
 }
 

@@ -47,7 +47,9 @@ std::string listed(const A& a) {
   return s + "]";
 }
 
-std::string range(const Range& r) { return "[" + num(r.lo) + ", " + num(r.hi) + "]"; }
+std::string range(const Range& r) {
+  return (r.lo_open ? "(" : "[") + num(r.lo) + ", " + num(r.hi) + (r.hi_open ? ")" : "]");
+}
 
 // a row per key: key | unit | default | range | meaning
 class DocTable {

@@ -9,9 +9,13 @@
 
 namespace cablesim::scenario {
 
-// a closed range [lo, hi] of a number (of every component of a vector)
+// the range of a number (of every component of a vector): [lo, hi], or
+// open at an end that the flag says so of, as the libraries that take the
+// value require ((0, 1e6] for a gain that must be positive)
 struct Range {
   double lo = 0, hi = 0;
+  bool lo_open = false, hi_open = false;
+  bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
 };
 
 // one key of a section: name, unit ("" for none), range and the line of the

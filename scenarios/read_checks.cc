@@ -173,6 +173,13 @@ void check_read(MapReader& r, const UavSection& u) {
   if (j[0] + j[1] < j[2] || j[1] + j[2] < j[0] || j[0] + j[2] < j[1]) {
     r.fail_at("inertia", "principal moments violate the triangle inequality");
   }
+  // the rotors must at least carry the vehicle
+  if (4.0 * u.u.rotor_max_thrust <= u.u.mass * kGravity) {
+    std::ostringstream o;
+    o << "4 rotors (" << 4.0 * u.u.rotor_max_thrust << " N) cannot carry the UAV's weight (" << u.u.mass * kGravity
+      << " N)";
+    r.fail_at("rotor_max_thrust", o.str());
+  }
 }
 
 void check_read(MapReader& r, const CableSpec& c) {
@@ -270,7 +277,6 @@ void check_read(MapReader& r, const InScenario<SensingDisturbances>& in) {
 void check_read(MapReader& r, const InScenario<ComputationDisturbances>& in) {
   const Scenario& s = in.s;
   const ComputationDisturbances& c = in.x;
-  if (c.skip_probability >= 1) r.fail_at("skip_probability", "must be below 1 (1 would never update the plan)");
   if (s.controller == ControllerKind::hover && c.skip_probability > 0) {
     r.fail_at("skip_probability", "the hover controller has no NMPC updates to skip");
   }

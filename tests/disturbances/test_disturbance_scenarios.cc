@@ -232,7 +232,7 @@ TEST(DisturbanceScenarioErrors, NothingForTheHoverController) {
 
 TEST(DisturbanceScenarioErrors, Computation) {
   rejected("disturbances: {computation: {skip_probability: 1}}\n", "disturbances.computation.skip_probability",
-           "must be below 1");
+           "out of range [0, 1)");
   rejected("disturbances: {computation: {skip_probability: -0.1}}\n", "disturbances.computation.skip_probability",
            "out of range");
 }

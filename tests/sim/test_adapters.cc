@@ -102,20 +102,44 @@ TEST(Adapters, SettingsReachTheParameters) {
   EXPECT_EQ(il.gains.kx, 10);
 }
 
-TEST(Adapters, TheLibrariesChecksAreLocatedInTheScenario) {
-  // s_z_max must be in (-1, 0) for the NMPC: the scenario's range is wider
+TEST(Adapters, TheLoaderRefusesWhatTheLibrariesWouldAtTheKey) {
+  // s_z_max must be in (-1, 0) for the NMPC: the scenario's range says so
   const scenario::ScenarioError e = check_error(std::string(kBase) + "nmpc:\n  constraints: {s_z_max: 0.5}\n");
-  EXPECT_EQ(e.key, "nmpc");
+  EXPECT_EQ(e.key, "nmpc.constraints.s_z_max");
   EXPECT_EQ(e.line, 5);
-  EXPECT_NE(std::string(e.what()).find("s_z_max"), std::string::npos);
-  // the limits by the same rules
-  EXPECT_EQ(check_error(std::string(kBase) + "limits: {sigma_max: 3}\n").key, "limits");
-  // the inner loop's gains must be positive
-  const scenario::ScenarioError g = check_error(std::string(kBase) + "inner_loop:\n  gains: {kR: 0}\n");
-  EXPECT_EQ(g.key, "inner_loop");
-  EXPECT_EQ(g.line, 5);
-  // a --set is named as the source
-  const scenario::ScenarioError o = check_error(kBase, {"nmpc.constraints.sigma_max=2"});
-  EXPECT_NE(o.file.find("--set nmpc.constraints.sigma_max=2"), std::string::npos) << o.what();
+  EXPECT_EQ(check_error(std::string(kBase) + "limits: {sigma_max: 3}\n").key, "limits.sigma_max");
+  EXPECT_EQ(check_error(std::string(kBase) + "inner_loop:\n  gains: {kR: 0}\n").key, "inner_loop.gains.kR");
   EXPECT_NO_THROW(sim::check(scenario::load_string(kBase, "s.yaml")));
+}
+
+TEST(Adapters, TheLibrariesChecksAreLocatedAtTheirSection) {
+  // a scenario changed in code after loading: the libraries' own checks still
+  // hold, reported at the section the value belongs to
+  scenario::Scenario s = scenario::load_string(std::string(kBase) + "log: {rate: 50}\nnmpc:\n  rate: 50\n", "s.yaml");
+  s.nmpc.constraints.s_z_max.value = 0.5;
+  try {
+    sim::check(s);
+    ADD_FAILURE() << "the NMPC took s_z_max 0.5";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_EQ(e.key, "nmpc");
+    EXPECT_EQ(e.line, 6);  // the section's first key
+    EXPECT_NE(std::string(e.what()).find("s_z_max"), std::string::npos) << e.what();
+  }
+  s = scenario::load_string(kBase, "s.yaml", {"nmpc.rate=50"});
+  s.inner_loop.gains.kR = 0;
+  try {
+    sim::check(s);
+    ADD_FAILURE() << "the inner loop took kR 0";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_EQ(e.key, "inner_loop");
+  }
+  // a section given only by --set names it
+  s.inner_loop.gains.kR = 2.5;
+  s.nmpc.weights.c = 0;
+  try {
+    sim::check(s);
+    ADD_FAILURE() << "the NMPC took a zero jerk weight";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(e.file.find("--set nmpc.rate=50"), std::string::npos) << e.what();
+  }
 }
