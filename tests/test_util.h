@@ -26,6 +26,35 @@ inline std::string slurp(const std::filesystem::path& p) {
   return b.str();
 }
 
+// a CSV log as rows of numbers, and the index of a column
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+inline Csv read_csv(const std::filesystem::path& p) {
+  Csv c;
+  std::ifstream f(p);
+  std::string line;
+  std::getline(f, line);
+  std::stringstream h(line);
+  for (std::string cell; std::getline(h, cell, ',');) c.header.push_back(cell);
+  while (std::getline(f, line)) {
+    std::stringstream r(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(r, cell, ',');) row.push_back(std::stod(cell));
+    c.rows.push_back(row);
+  }
+  return c;
+}
+
 // the member at path ("tracking.position_error_m.t5": object keys separated by
 // dots) of a parsed JSON value, or nullptr
 inline const campaign::JsonValue* json_at(const campaign::JsonValue& root, const std::string& path) {
@@ -41,17 +70,23 @@ inline const campaign::JsonValue* json_at(const campaign::JsonValue& root, const
   return v;
 }
 
+// a summary.json text parsed into root; fails the test when it is not JSON
+inline bool parse_summary(const std::string& json, campaign::JsonValue& root) {
+  try {
+    root = campaign::parse_json(json, "summary.json");
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "summary.json does not parse: " << e.what();
+    return false;
+  }
+  return true;
+}
+
 // the number at path in a summary.json text (see json_at; null is NaN, a boolean 1
 // or 0). fails the test, naming the path, when the text is not JSON or the path is
 // missing or not a number, and returns NaN then
 inline double summary_number(const std::string& json, const std::string& path) {
   campaign::JsonValue root;
-  try {
-    root = campaign::parse_json(json, "summary.json");
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "summary.json does not parse: " << e.what();
-    return std::nan("");
-  }
+  if (!parse_summary(json, root)) return std::nan("");
   const campaign::JsonValue* v = json_at(root, path);
   if (!v) {
     ADD_FAILURE() << "summary.json has no key " << path;
@@ -89,12 +124,7 @@ inline std::string json_section_path(const campaign::JsonValue& v, const std::st
 // several objects are named section
 inline double summary_number(const std::string& json, const std::string& section, const std::string& key) {
   campaign::JsonValue root;
-  try {
-    root = campaign::parse_json(json, "summary.json");
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "summary.json does not parse: " << e.what();
-    return std::nan("");
-  }
+  if (!parse_summary(json, root)) return std::nan("");
   const std::string path = json_section_path(root, section);
   if (path.empty() || path == "?") {
     ADD_FAILURE() << "summary.json has " << (path.empty() ? "no" : "more than one") << " object " << section;

@@ -25,33 +25,8 @@ const std::string kScenarios = std::string(CABLESIM_SOURCE_DIR) + "/scenarios/";
 
 using cablesim::testing::slurp;
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int col(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-Csv read_csv(const std::filesystem::path& p) {
-  Csv c;
-  std::ifstream f(p);
-  std::string line;
-  std::getline(f, line);
-  std::stringstream h(line);
-  for (std::string cell; std::getline(h, cell, ',');) c.header.push_back(cell);
-  while (std::getline(f, line)) {
-    std::stringstream r(line);
-    std::vector<double> row;
-    for (std::string cell; std::getline(r, cell, ',');) row.push_back(std::stod(cell));
-    c.rows.push_back(row);
-  }
-  return c;
-}
+using cablesim::testing::Csv;
+using cablesim::testing::read_csv;
 
 // runs s into a fresh directory under the temporary one; the run ends ok and
 // writes its summary
