@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "scenarios/describe.h"
 #include "scenarios/geometry.h"
@@ -409,8 +410,52 @@ Scenario parse(const YAML::Node& root, Source& src) {
   return s;
 }
 
+// what the YAML parser takes without a clear word: a quote never closed (it
+// would swallow the rest of the file) and flow collections nested so deeply
+// that its recursion limit speaks of a "bad file"
+void check_text(const std::string& text, const std::string& file) {
+  constexpr int kMaxDepth = 64;
+  int line = 1, column = 0, depth = 0, quote_line = 0, quote_column = 0;
+  char quote = 0, prev = '\n';  // the last character outside a quote that is not a blank
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+    }
+    if (quote) {
+      if (quote == '"' && c == '\\') ++i;  // an escape: skip the escaped character
+      else if (c == quote && quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') ++i;  // '' in '...'
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\n')) {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;  // a comment
+      continue;
+    }
+    // a quote opens a quoted scalar where a scalar starts
+    if ((c == '\'' || c == '"') && std::string_view(":-[{,\n").find(prev) != std::string_view::npos) {
+      quote = c;
+      quote_line = line;
+      quote_column = column;
+      continue;
+    }
+    if (c == '[' || c == '{') {
+      if (++depth > kMaxDepth) {
+        throw ScenarioError(file, line, column, "", "lists and maps nested deeper than " + std::to_string(kMaxDepth));
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+    if (c != ' ' && c != '\t') prev = c;
+  }
+  if (quote) throw ScenarioError(file, quote_line, quote_column, "", "a quote that is never closed");
+}
+
 // one YAML document (a second one, even after ---, is an error)
 YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  check_text(text, file);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
