@@ -1,20 +1,16 @@
 #include "sim/csv_log.h"
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace cablesim::sim {
 
 CsvLog::CsvLog(const std::string& path, const std::vector<std::string>& columns)
-    : n_(columns.size()), buf_(32 * columns.size() + 64), values_(columns.size()) {
-  f_ = std::fopen(path.c_str(), "w");
-  if (!f_) throw std::runtime_error("cannot create " + path);
-  for (size_t i = 0; i < columns.size(); ++i) std::fprintf(f_, i ? ",%s" : "%s", columns[i].c_str());
-  std::fputc('\n', f_);
-  std::fflush(f_);
-}
-
-CsvLog::~CsvLog() {
-  if (f_) std::fclose(f_);
+    : file_(path), n_(columns.size()), buf_(32 * columns.size() + 64), values_(columns.size()) {
+  std::string header;
+  for (size_t i = 0; i < columns.size(); ++i) header += (i ? "," : "") + columns[i];
+  header += '\n';
+  if (!file_.append(header.data(), header.size())) throw std::runtime_error(file_.message());
 }
 
 void CsvLog::row(const double* values, size_t count) {
@@ -25,9 +21,7 @@ void CsvLog::row(const double* values, size_t count) {
     if (w > 0) pos += static_cast<size_t>(w);
   }
   buf_[pos++] = '\n';
-  std::fwrite(buf_.data(), 1, pos, f_);
+  file_.append(buf_.data(), pos);
 }
-
-void CsvLog::flush() { std::fflush(f_); }
 
 }  // namespace cablesim::sim

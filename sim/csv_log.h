@@ -1,6 +1,8 @@
 // an append-only CSV time series: the header is written once, every row is
-// formatted into a preallocated buffer (no allocation per row) and flushed so
-// that an interrupted run leaves a readable file.
+// formatted into a preallocated buffer (no allocation per row) and written
+// whole with one checked write, so that an interrupted run leaves a readable
+// file and a failed write (full disk, file size limit) leaves no partial row:
+// the first failure is kept (failed(), file()) and the rows after it dropped.
 //
 // a row description names and fills the columns together: describe(out)
 // calls out(name, value) once per column, in order, where name is a callable
@@ -9,9 +11,10 @@
 // never built), so the columns and the values cannot disagree.
 #pragma once
 
-#include <cstdio>
 #include <string>
 #include <vector>
+
+#include "sim/output_file.h"
 
 namespace cablesim::sim {
 
@@ -26,11 +29,9 @@ std::vector<std::string> csv_columns(const Describe& describe) {
 
 class CsvLog {
  public:
-  // throws std::runtime_error if the file cannot be created
+  // creates the file (output_file.h) with its header; throws
+  // std::runtime_error if it cannot be created or written
   CsvLog(const std::string& path, const std::vector<std::string>& columns);
-  ~CsvLog();
-  CsvLog(const CsvLog&) = delete;
-  CsvLog& operator=(const CsvLog&) = delete;
 
   // one row of the description the columns were made from
   template <class Describe>
@@ -42,12 +43,15 @@ class CsvLog {
     describe(out);
     row(values_.data(), k);
   }
-  void flush();
+  // closes the file (at the end of the run); false after any failure
+  bool close() { return file_.close(); }
+  bool failed() const { return file_.failed(); }
+  const OutputFile& file() const { return file_; }
 
  private:
   // the first count values (at most the number of columns) as a row
   void row(const double* values, size_t count);
-  FILE* f_ = nullptr;
+  OutputFile file_;
   size_t n_ = 0;
   std::vector<char> buf_;
   std::vector<double> values_;  // the row write() fills

@@ -85,7 +85,6 @@ void LogCsv::on_start(const RunContext& c) {
 
 void LogCsv::on_log(const StepView& v) {
   log_->write([&](auto& out) { describe(v, out); });
-  log_->flush();
 }
 
 template <class Out>
@@ -102,7 +101,6 @@ void QposCsv::on_start(const RunContext& c) {
 
 void QposCsv::on_log(const StepView& v) {
   log_->write([&](auto& out) { describe(v.d, out); });
-  log_->flush();
 }
 
 template <class Out>

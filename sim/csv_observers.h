@@ -1,6 +1,6 @@
 // the run's time series, each written by one observer that owns its columns
 // (csv_log.h: the header and the rows come from one row description). every
-// file is flushed at the log rate and at the end.
+// row is written whole as it is made; the first failed write ends the run.
 #pragma once
 
 #include <memory>
@@ -11,6 +11,18 @@
 
 namespace cablesim::sim {
 
+// an observer writing one CSV file: its failure and its closing
+class CsvObserver : public RunObserver {
+ public:
+  const OutputFile* failed_file() const override { return log_ && log_->failed() ? &log_->file() : nullptr; }
+  void on_close() override {
+    if (log_) log_->close();
+  }
+
+ protected:
+  std::unique_ptr<CsvLog> log_;
+};
+
 // log.csv at the log rate: time (s); per body but the world its position (m),
 // attitude (w x y z), linear and angular velocity (m/s, rad/s; world frame);
 // per cable its length (m) and tension (N); every rotor's force (N); the
@@ -18,62 +30,53 @@ namespace cablesim::sim {
 // of every UAV to every other's cable and their minimum; the position (m) and
 // attitude (deg) errors; the smallest constraint margin (the metrics' of the
 // step); the wind (m/s, world) of MuJoCo's fluid forces
-class LogCsv : public RunObserver {
+class LogCsv : public CsvObserver {
  public:
   explicit LogCsv(const RunMetrics& metrics) : metrics_(metrics) {}
   void on_start(const RunContext& c) override;
   void on_log(const StepView& v) override;
-  void on_end(const RunSummary&) override { log_->flush(); }
 
  private:
   template <class Out>
   void describe(const StepView& v, Out& out) const;
   const RunMetrics& metrics_;
   const models::ModelIndex* ix_ = nullptr;
-  std::unique_ptr<CsvLog> log_;
 };
 
 // qpos.csv at the log rate: time (s) and MuJoCo's generalised positions
-class QposCsv : public RunObserver {
+class QposCsv : public CsvObserver {
  public:
   void on_start(const RunContext& c) override;
   void on_log(const StepView& v) override;
-  void on_end(const RunSummary&) override { log_->flush(); }
 
  private:
   template <class Out>
   void describe(const mjData* d, Out& out) const;
   int nq_ = 0;
-  std::unique_ptr<CsvLog> log_;
 };
 
 // nmpc.csv, a row per NMPC solve: measurement and application times (s), the
 // status and fallback (enum values), iterations, KKT residual, constraint
 // violation, cost, wall times of prepare, feedback and the QP (ms), the step
 // length and whether the QP was restarted
-class NmpcCsv : public RunObserver {
+class NmpcCsv : public CsvObserver {
  public:
   void on_start(const RunContext& c) override;
   void on_solve(const SolveRecord& r) override;
-  void on_log(const StepView&) override { log_->flush(); }
-  void on_end(const RunSummary&) override { log_->flush(); }
 
  private:
   template <class Out>
   static void describe(const SolveRecord& r, Out& out);
-  std::unique_ptr<CsvLog> log_;
 };
 
 // prediction.csv, the predicted paths of every NMPC solve at the log rate (the
 // first solve and every solves-per-log-period after it): per horizon node the
 // solve's time (s), the node, the load's position and every UAV's reference
 // position (m, world)
-class PredictionCsv : public RunObserver {
+class PredictionCsv : public CsvObserver {
  public:
   void on_start(const RunContext& c) override;
   void on_solve(const SolveRecord& r) override;
-  void on_log(const StepView&) override { log_->flush(); }
-  void on_end(const RunSummary&) override { log_->flush(); }
 
  private:
   template <class Out>
@@ -81,7 +84,6 @@ class PredictionCsv : public RunObserver {
   const ClosedLoop* loop_ = nullptr;
   int n_uavs_ = 0;
   long every_ = 1, solves_ = 0;
-  std::unique_ptr<CsvLog> log_;
 };
 
 }  // namespace cablesim::sim

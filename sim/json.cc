@@ -1,9 +1,12 @@
 #include "sim/json.h"
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstring>
 #include <stdexcept>
+
+#include "sim/output_file.h"
 
 namespace cablesim::sim {
 
@@ -73,14 +76,17 @@ Json& Json::boolean(const std::string& k, bool v) {
 
 void write_file_atomic(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    f << content;
-    f.flush();
-    if (!f) throw std::runtime_error("cannot write " + tmp);
+  OutputFile f(tmp);
+  if (!f.append(content.data(), content.size()) || !f.close()) {
+    const std::string why = f.message();
+    std::remove(tmp.c_str());
+    throw std::runtime_error(why);
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path + ": " + why);
+  }
 }
 
 }  // namespace cablesim::sim

@@ -21,7 +21,9 @@ class Json {
   int depth_ = 0;
 };
 
-// write a file atomically (temporary file, then rename); throws on failure
+// write a file atomically (PATH.tmp created as output_file.h does, every
+// write checked, then renamed over path, a symlink there replaced, not
+// followed); throws std::runtime_error naming the file and the reason
 void write_file_atomic(const std::string& path, const std::string& content);
 
 }  // namespace cablesim::sim

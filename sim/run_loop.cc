@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace cablesim::sim {
 
@@ -109,6 +110,7 @@ bool RunLoop::step(const std::atomic<bool>* stop) {
   if (ended_) return false;
   if (advance() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state or acceleration");
   observe();
+  if (write_failed()) return false;
   if (crashed(phys_.model(), phys_.data(), phys_.index(), reason_)) {
     status_ = RunStatus::crashed;
     ended_ = true;
@@ -122,6 +124,25 @@ bool RunLoop::step(const std::atomic<bool>* stop) {
   if (phys_.integrate() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state after integration");
   ++k_;
   return true;
+}
+
+bool RunLoop::write_failed() {
+  for (const RunObserver* o : observers_) {
+    if (const OutputFile* f = o->failed_file()) {
+      status_ = RunStatus::io_error;
+      // the file by its name in the run folder (the run writes into a temporary one)
+      const std::string name = std::filesystem::path(f->path()).filename().string();
+      reason_ = "cannot write " + name + ": " + std::strerror(f->error()) + " at t = " + std::to_string(phys_.time()) + " s";
+      ended_ = true;
+      return true;
+    }
+  }
+  return false;
+}
+
+void RunLoop::close() {
+  for (RunObserver* o : observers_) o->on_close();
+  if (status_ != RunStatus::io_error) write_failed();
 }
 
 void RunLoop::report(RunSummary& r) const {

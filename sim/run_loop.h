@@ -39,6 +39,9 @@ class RunLoop {
   // one physics step and its notifications; stop (may be null) is polled
   // once a step. false once the run has ended (its status and reason: report)
   bool step(const std::atomic<bool>* stop);
+  // after the last step: every observer's on_close (its files closed; a
+  // failure there makes the run's status io_error)
+  void close();
   // the loop's figures (status, reason, simulated time, warnings) and every
   // observer's into r
   void report(RunSummary& r) const;
@@ -54,6 +57,8 @@ class RunLoop {
   // the truth of this instant into view_, then the observers
   void observe();
   bool finish(RunStatus s, const char* what);
+  // true (and the run ended, status io_error) if an observer's write failed
+  bool write_failed();
 
   const scenario::Scenario& s_;
   Physics& phys_;

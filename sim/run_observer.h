@@ -11,6 +11,7 @@
 #include "bridge/metrics.h"
 #include "scenarios/scenario.h"
 #include "sim/closed_loop.h"
+#include "sim/output_file.h"
 #include "sim/physics.h"
 #include "sim/reference.h"
 #include "sim/run_summary.h"
@@ -51,7 +52,12 @@ class RunObserver {
   virtual void on_log(const StepView&) {}
   // an NMPC solve of this step, before the step's on_step; likewise
   virtual void on_solve(const SolveRecord&) {}
-  // after the loop: add this observer's figures to the summary
+  // the observer's file whose write failed, or null: polled after every step
+  // (a failure ends the run, status io_error); never allocates
+  virtual const OutputFile* failed_file() const { return nullptr; }
+  // after the last step: close files (a failure shows in failed_file)
+  virtual void on_close() {}
+  // then: add this observer's figures to the summary
   virtual void report(RunSummary&) const {}
   // then, with the complete summary: flush, write (may throw)
   virtual void on_end(const RunSummary&) {}

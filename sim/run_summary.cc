@@ -77,6 +77,7 @@ const char* status_name(RunStatus s) {
     case RunStatus::crashed: return "crashed";
     case RunStatus::diverged: return "diverged";
     case RunStatus::interrupted: return "interrupted";
+    case RunStatus::io_error: return "io_error";
   }
   return "error";
 }

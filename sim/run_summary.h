@@ -14,8 +14,10 @@
 namespace cablesim::sim {
 
 // ok: ran to the end; crashed: the load or a UAV hit the floor or UAVs collided;
-// diverged: NaN or MuJoCo instability; interrupted: stopped by the user
-enum class RunStatus { ok, crashed, diverged, interrupted };
+// diverged: NaN or MuJoCo instability; interrupted: stopped by the user;
+// io_error: a file of the run could not be written (the reason names it and
+// why; the files keep their whole rows up to the failure)
+enum class RunStatus { ok, crashed, diverged, interrupted, io_error };
 const char* status_name(RunStatus s);
 
 // which constraint a normalised margin belongs to

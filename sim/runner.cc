@@ -8,17 +8,18 @@
 #include "platform/huge_pages.h"
 #include "sim/csv_observers.h"
 #include "sim/json.h"
+#include "sim/run_folder.h"
 #include "sim/run_loop.h"
 #include "sim/run_metrics.h"
 #include "sim/run_observers.h"
 
 namespace cablesim::sim {
 
-RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
-  namespace fs = std::filesystem;
+namespace {
+
+// the run itself, its files written into dir
+RunResult run_in(const scenario::Scenario& s, const RunOptions& opt, const std::filesystem::path& dir) {
   const auto wall0 = std::chrono::steady_clock::now();
-  fs::create_directories(opt.out_dir);
-  const fs::path dir(opt.out_dir);
   write_file_atomic((dir / "scenario.yaml").string(), scenario::to_yaml(s));
   Physics phys(s);
   write_file_atomic((dir / "model.xml").string(), phys.xml());
@@ -54,9 +55,30 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   if (opt.huge_pages) r.pages = platform::use_huge_pages();
   while (loop.step(opt.stop)) {
   }
+  loop.close();
   loop.report(r);
   r.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   loop.end(r);
+  return r;
+}
+
+}  // namespace
+
+RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
+  // a fresh folder, moved into place at the end; a run that fails on the way
+  // still replaces the older run's files with what it wrote
+  RunFolder folder(opt.out_dir);
+  RunResult r;
+  try {
+    r = run_in(s, opt, folder.dir());
+  } catch (...) {
+    try {
+      folder.publish();
+    } catch (const std::exception&) {
+    }
+    throw;
+  }
+  folder.publish();
   return r;
 }
 
