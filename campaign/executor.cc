@@ -1,6 +1,7 @@
 #include "campaign/executor.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,6 +32,40 @@ struct Worker {
   RunPlan plan;
   std::string dir;
   unsigned seed;
+  int attempts = 1;  // a worker stopped by a signal is started once more
+};
+
+// a worker that a signal ended while the campaign went on: killed, or its
+// run interrupted by SIGINT or SIGTERM (cablesim run's exit status 130)
+bool stopped_by_signal(int status) {
+  return WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 130);
+}
+
+// the campaign folder's lock: OUT/.lock held with flock while a campaign
+// process works in it (workers do not inherit it)
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir) {
+    fs::create_directories(dir);
+    const std::string path = (fs::path(dir) / ".lock").string();
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("campaign: cannot open " + path + ": " + std::strerror(errno));
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int e = errno;
+      close(fd_);
+      if (e == EWOULDBLOCK) {
+        throw std::runtime_error("campaign: the folder " + dir + " is in use by another campaign process (" + path +
+                                 " is locked); wait for it to end or use another --out");
+      }
+      throw std::runtime_error("campaign: cannot lock " + path + ": " + std::strerror(e));
+    }
+  }
+  ~FolderLock() { close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
 };
 
 RunRecord skeleton(const Campaign& c, const RunPlan& p) {
@@ -104,10 +139,14 @@ std::optional<RunRecord> collect(const Campaign& c, const Worker& w, int status,
   RunRecord r = skeleton(c, w.plan);
   r.seed = w.seed;
   const fs::path dir(w.dir), summary = dir / "summary.json";
+  const std::string tries = w.attempts > 1 ? ", twice" : "";
   if (WIFSIGNALED(status)) {
     if (stopping) return std::nullopt;
     r.status = "crashed";
-    r.reason = "worker killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+    r.reason = "worker killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")" + tries;
+  } else if (stopped_by_signal(status) && !stopping) {
+    r.status = "crashed";
+    r.reason = "worker stopped by a signal (its run interrupted)" + tries;
   } else if (!fs::exists(summary)) {
     if (stopping) return std::nullopt;
     r.status = "crashed";
@@ -123,7 +162,13 @@ std::optional<RunRecord> collect(const Campaign& c, const Worker& w, int status,
       const std::set<std::string> known = {"ok", "crashed", "diverged", "error"};
       r.status = known.count(st->string) ? st->string : "crashed";
       if (const JsonValue* why = s.find("reason"); why && why->type == JsonValue::Type::string) r.reason = why->string;
-      if (!known.count(st->string)) r.reason = "unknown status '" + st->string + "': " + r.reason;
+      // a run whose files could not be written: an error of the campaign's machine
+      if (st->string == "io_error") {
+        r.status = "error";
+        r.reason = "io_error: " + r.reason;
+      } else if (!known.count(st->string)) {
+        r.reason = "unknown status '" + st->string + "': " + r.reason;
+      }
       flatten_numbers(s, "", r.metrics);
     } catch (const std::runtime_error& e) {
       r.status = "crashed";
@@ -139,6 +184,37 @@ std::optional<RunRecord> collect(const Campaign& c, const Worker& w, int status,
 }
 
 void nap() { std::this_thread::sleep_for(std::chrono::milliseconds(10)); }
+
+// starts w's run once more in a fresh folder
+void restart(const Campaign& c, Worker& w, const std::string& exe) {
+  unsigned seed = 0;
+  prepare(c, w.plan, w.dir, seed);
+  w.pid = spawn(exe, w.dir);
+  ++w.attempts;
+}
+
+// the workers of running that ended: started once more if a signal stopped
+// them (the campaign going on), else collected and recorded; true if any ended
+template <class Record>
+bool reap(const Campaign& c, std::vector<Worker>& running, bool stopping, const ExecOptions& opt, Record& record) {
+  bool any = false;
+  for (auto it = running.begin(); it != running.end();) {
+    int status = 0;
+    if (waitpid(it->pid, &status, WNOHANG) != it->pid) {
+      ++it;
+      continue;
+    }
+    any = true;
+    if (!stopping && it->attempts == 1 && stopped_by_signal(status)) {
+      restart(c, *it, opt.exe);
+      ++it;
+      continue;
+    }
+    if (const auto r = collect(c, *it, status, stopping, opt.keep_logs)) record(*r);
+    it = running.erase(it);
+  }
+  return any;
+}
 
 }  // namespace
 
@@ -161,6 +237,7 @@ std::string self_executable() { return fs::read_symlink("/proc/self/exe").string
 
 CampaignOutcome run_campaign(const Campaign& c, const ExecOptions& opt) {
   opt.validate();
+  const FolderLock lock(opt.out_dir);
   CampaignOutcome out;
   std::set<int> done;
   for (const auto& r : read_records(opt.out_dir, c.fingerprint())) done.insert(r.run);
@@ -196,18 +273,7 @@ CampaignOutcome run_campaign(const Campaign& c, const ExecOptions& opt) {
         running.push_back({spawn(opt.exe, dir), plan, dir, seed});
       }
       if (running.empty() && (stopping || next >= todo.size())) break;
-      bool any = false;
-      for (auto it = running.begin(); it != running.end();) {
-        int status = 0;
-        if (waitpid(it->pid, &status, WNOHANG) == it->pid) {
-          any = true;
-          if (const auto r = collect(c, *it, status, stopping, opt.keep_logs)) record(*r);
-          it = running.erase(it);
-        } else {
-          ++it;
-        }
-      }
-      if (!any) nap();
+      if (!reap(c, running, stopping, opt, record)) nap();
     }
   } catch (...) {
     // never leave workers behind
@@ -217,7 +283,8 @@ CampaignOutcome run_campaign(const Campaign& c, const ExecOptions& opt) {
     }
     throw;
   }
-  out.interrupted = stopping && out.skipped + out.recorded < out.planned;
+  out.missing = out.planned - out.skipped - out.recorded;
+  out.interrupted = stopping && out.missing > 0;
   write_tables(c, opt.out_dir);
   return out;
 }
@@ -229,7 +296,12 @@ std::optional<RunRecord> execute_run(const Campaign& c, const RunPlan& p, const 
   w.pid = spawn(exe, dir);
   bool stopping = false;
   int status = 0;
-  while (waitpid(w.pid, &status, WNOHANG) != w.pid) {
+  while (true) {
+    if (waitpid(w.pid, &status, WNOHANG) == w.pid) {
+      // a worker stopped by a signal (the caller going on) runs once more
+      if (stopping || w.attempts > 1 || !stopped_by_signal(status)) break;
+      restart(c, w, exe);
+    }
     if (!stopping && stop && stop->load()) {
       stopping = true;
       kill(w.pid, SIGTERM);

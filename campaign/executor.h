@@ -1,7 +1,10 @@
 // campaign runs in worker processes: each run is
 //   cablesim run OUT/runs/run-NNNNNN/run.yaml --out OUT/runs/run-NNNNNN --no-video
-// in its own process, so a crash ends only that run. a worker killed
-// by a signal, or ending without a summary, is recorded as crashed; a run
+// in its own process, so a crash ends only that run. a worker stopped by a
+// signal (killed, or its run interrupted while the campaign goes on) is
+// started once more, then recorded as crashed with the signal; a worker
+// ending without a summary is recorded as crashed; a run whose files cannot
+// be written (status io_error) is recorded as error; a run
 // whose scenario does not load is recorded as error without a worker; an
 // interrupted run is never recorded (a restart runs it again).
 #pragma once
@@ -30,11 +33,13 @@ struct CampaignOutcome {
   int planned = 0;                          // runs of this shard
   int skipped = 0;                          // recorded before this call
   int recorded = 0;                         // recorded by this call
+  int missing = 0;                          // planned and still without a record
   bool interrupted = false;                 // stopped with runs left
 };
 
 // run every planned run that has no record yet, then rebuild the tables;
-// throws std::runtime_error if out_dir holds another campaign's results
+// holds OUT/.lock (flock) meanwhile; throws std::runtime_error if out_dir
+// holds another campaign's results or another process holds its lock
 CampaignOutcome run_campaign(const Campaign& c, const ExecOptions& opt);
 
 // one run in a worker process in run_dir, waiting for it; nullopt when interrupted

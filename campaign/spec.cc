@@ -254,13 +254,11 @@ void read_falsify(MapReader& f, Campaign& c) {
 
 // the campaign file's tree: a map
 YAML::Node read_tree(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError(path, 0, 0, "", "cannot open file");
-  std::stringstream buf;
-  buf << in.rdbuf();
+  // a regular file within the scenarios' size limit (throws ScenarioError why not)
+  const std::string text = scenario::read_scenario_file(path);
   YAML::Node root;
   try {
-    root = YAML::Load(buf.str());
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(path, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
   }
@@ -272,8 +270,12 @@ YAML::Node read_tree(const std::string& path) {
 void read_header(MapReader& top, const std::string& path, Campaign& c) {
   namespace fs = std::filesystem;
   c.name = top.text("name", fs::path(path).stem().string());
-  if (c.name.empty() || c.name.find_first_of("/\\ ") != std::string::npos) {
-    top.fail_at("name", "must be a non-empty word without slashes or spaces");
+  // a folder of out/, as a scenario's name: letters, digits, _, - and ., not . or .. alone
+  const bool word = !c.name.empty() && c.name.size() <= 128 &&
+                    c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") ==
+                        std::string::npos;
+  if (!word || c.name == "." || c.name == "..") {
+    top.fail_at("name", "must be a word of letters, digits, _, - and . (not . or .. alone), at most 128 characters");
   }
   if (!top.has("scenario")) top.fail_at("scenario", "required key is missing (the base scenario file)");
   const std::string given = top.text("scenario", "");
@@ -327,11 +329,14 @@ void read_parameters(const Source& src, MapReader& top, Campaign& c, Nodes& node
 
 // the base scenario, read once (its text is part of the fingerprint)
 void read_base_scenario(const MapReader& top, Campaign& c) {
-  std::ifstream sin(c.scenario);
-  if (!sin) top.fail_at("scenario", "cannot open the base scenario '" + c.scenario + "'");
-  std::stringstream sbuf;
-  sbuf << sin.rdbuf();
-  c.scenario_text = sbuf.str();
+  try {
+    c.scenario_text = scenario::read_scenario_file(c.scenario);
+  } catch (const ScenarioError& e) {
+    // the reason without the file's name, given here
+    std::string why = e.what();
+    if (why.rfind(c.scenario + ":0:0: ", 0) == 0) why = why.substr(c.scenario.size() + 6);
+    top.fail_at("scenario", "cannot open the base scenario '" + c.scenario + "': " + why);
+  }
 }
 
 // an error loading a run's scenario, blamed on the campaign key that caused it

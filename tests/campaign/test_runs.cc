@@ -4,6 +4,8 @@
 // exactly; the falsifier finds the known falling region of the hover scenario
 // and the load the closed-loop NMPC drops.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -321,6 +323,71 @@ TEST(CampaignFalsify, FindsTheLoadTheNmpcDropsOntoTheFloor) {
   EXPECT_EQ(s.find("constraints")->find("margin_min")->number, w.metric("constraints.margin_min"));
   EXPECT_EQ(s.find("constraints")->find("tension_max_N")->number, w.metric("constraints.tension_max_N"));
   EXPECT_EQ(s.find("nmpc")->find("solves")->number, w.metric("nmpc.solves"));
+}
+
+}  // namespace
+}  // namespace cablesim::campaign
+
+namespace cablesim::campaign {
+namespace {
+
+// a worker script: a line in COUNT per start, then the body
+std::string fake_worker(const fs::path& dir, const std::string& body) {
+  const fs::path f = dir / "worker.sh";
+  std::ofstream(f) << "#!/bin/sh\necho start >> " << (dir / "count").string() << "\n" << body << "\n";
+  fs::permissions(f, fs::perms::owner_all);
+  return f.string();
+}
+
+long starts(const fs::path& dir) {
+  const std::string t = text(dir / "count");
+  return std::count(t.begin(), t.end(), '\n');
+}
+
+TEST(CampaignRuns, AWorkerStoppedByASignalRunsOnceMoreThenIsRecordedCrashed) {
+  const Campaign c = load_campaign(kDir + "small.yaml");
+  // every first start is killed by SIGTERM (as a worker stopped from outside): the second runs
+  const fs::path d = scratch("signal_once");
+  ExecOptions once = options(d / "out", 2);
+  once.exe = fake_worker(d, "mark=\"$4.first\"\nif mkdir \"$mark\" 2>/dev/null; then kill -TERM $$; fi\nexec " +
+                                std::string(CABLESIM_BINARY) + " \"$@\"");
+  const CampaignOutcome o = run_campaign(c, once);
+  EXPECT_EQ(o.recorded, 8);
+  EXPECT_EQ(o.missing, 0);
+  EXPECT_EQ(starts(d), 16);
+  for (const auto& r : read_records((d / "out").string(), c.fingerprint())) EXPECT_EQ(r.status, "ok") << r.reason;
+
+  // a worker killed at every start: twice, then recorded with its signal
+  const fs::path k = scratch("signal_always");
+  ExecOptions always = options(k / "out", 2);
+  always.exe = fake_worker(k, "kill -KILL $$");
+  EXPECT_EQ(run_campaign(c, always).recorded, 8);
+  EXPECT_EQ(starts(k), 16);
+  for (const auto& r : read_records((k / "out").string(), c.fingerprint())) {
+    EXPECT_EQ(r.status, "crashed");
+    EXPECT_EQ(r.reason, "worker killed by signal 9 (Killed), twice");
+  }
+}
+
+TEST(CampaignRuns, ASecondProcessOnTheFolderIsRefused) {
+  const fs::path d = scratch("lock");
+  const Campaign c = load_campaign(kDir + "small.yaml");
+  // another process's lock (flock locks of two open files conflict, also within one process)
+  const int fd = open((d / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);
+  try {
+    run_campaign(c, options(d, 2));
+    ADD_FAILURE() << "a locked folder was used";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the folder " + d.string() + " is in use by another campaign process"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "runs"));
+  close(fd);
+  // free again: the campaign runs
+  EXPECT_EQ(run_campaign(c, options(d, 2)).recorded, 8);
 }
 
 }  // namespace

@@ -415,3 +415,31 @@ TEST(CampaignResults, MergeChecksFingerprintsAndConflicts) {
 
 }  // namespace
 }  // namespace cablesim::campaign
+
+namespace cablesim::campaign {
+namespace {
+
+TEST(CampaignSpec, FilesHaveTheScenariosSizeLimitAndNames) {
+  const fs::path d = scratch("limits");
+  // a campaign file, and a base scenario, past the limit: refused before parsing
+  const std::string big(scenario::kMaxFileBytes + 16, '#');
+  const std::string f = (d / "big.yaml").string();
+  std::ofstream(f) << "scenario: " << kDir << "hover_base.yaml\nruns: 1\n" << big << "\n";
+  EXPECT_NE(load_error(f).find("big.yaml:0:0: larger than the limit of 1048576 bytes"), std::string::npos)
+      << load_error(f);
+  const std::string base = (d / "base.yaml").string();
+  std::ofstream(base) << "name: base\n" << big << "\n";
+  const std::string c = (d / "c2.yaml").string();
+  std::ofstream(c) << "scenario: " << base << "\nruns: 1\n";
+  EXPECT_NE(load_error(c).find("scenario: cannot open the base scenario '" + base + "': larger than the limit"),
+            std::string::npos)
+      << load_error(c);
+  // a name is a folder of out/: .. and control characters are refused
+  for (const char* name : {"..", "a\tb", "a\nb"}) {
+    const std::string n = write_campaign(d, "runs: 1\nname: \"" + std::string(name) + "\"\n");
+    EXPECT_NE(load_error(n).find("name: must be a word"), std::string::npos) << name << ": " << load_error(n);
+  }
+}
+
+}  // namespace
+}  // namespace cablesim::campaign
