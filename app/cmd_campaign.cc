@@ -173,7 +173,14 @@ int cmd_campaign(const std::vector<std::string>& args_in) {
                res.skipped + res.recorded, res.planned, res.recorded, res.skipped,
                res.interrupted ? ", interrupted: the same command resumes" : "", o.out_dir.c_str());
   print_success(o.out_dir);
-  return res.interrupted ? 130 : 0;
+  if (res.interrupted) return 130;
+  // runs without a record (none should be: a worker stopped by a signal is recorded)
+  if (res.missing > 0) {
+    std::fprintf(stderr, "campaign %s: %d runs have no record; the same command runs them again\n", c.name.c_str(),
+                 res.missing);
+    return 1;
+  }
+  return 0;
 }
 
 int cmd_falsify(const std::vector<std::string>& args_in) {
