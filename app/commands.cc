@@ -78,6 +78,10 @@ bool parse_common(const std::vector<std::string>& args, const std::vector<std::s
     const std::string& s = args[i];
     if ((s == "--out" || s == "--set") && i + 1 < args.size()) {
       (s == "--out" ? a.out : a.sets.emplace_back()) = args[++i];
+    } else if (s == "--set" || s == "--out") {
+      // the option is last, its value missing
+      std::fprintf(stderr, "cablesim: %s\n", s == "--set" ? "--set needs key.path=value" : "--out needs a folder");
+      return false;
     } else if (s.rfind("--set=", 0) == 0) {
       a.sets.push_back(s.substr(6));
     } else if (s.rfind("--out=", 0) == 0) {

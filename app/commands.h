@@ -1,6 +1,7 @@
 // the subcommands of cablesim; each returns the process exit status.
-// exit codes: 0 ok, 1 the run did not end ok, 2 bad usage, 3 bad scenario,
-// 4 other error, 130 interrupted.
+// exit codes: 0 ok, 1 the run did not end ok (io_error included; a campaign:
+// runs without a record), 2 bad usage, 3 bad scenario, 4 other error (e.g. a
+// file that cannot be written before or after the run), 130 interrupted.
 #pragma once
 
 #include <string>

@@ -50,3 +50,11 @@ cablesim_cli_test(app_version EXIT 0
 
 # the summary.json lookups of tests/test_util.h
 cablesim_test(test_summary_lookup SOURCES test_summary_lookup.cc LIBS cablesim_campaign)
+
+# a trailing --set or --out without its value says what it needs
+cablesim_cli_test(app_run_trailing_set EXIT 2
+  COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --set"
+  REGEX "--set needs key.path=value")
+cablesim_cli_test(app_run_trailing_out EXIT 2
+  COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --out"
+  REGEX "--out needs a folder")
