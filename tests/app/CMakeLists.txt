@@ -58,3 +58,8 @@ cablesim_cli_test(app_run_trailing_set EXIT 2
 cablesim_cli_test(app_run_trailing_out EXIT 2
   COMMAND "$<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --out"
   REGEX "--out needs a folder")
+
+# a file size limit (SIGXFSZ ignored: writes past it fail) ends the run with io_error, exit status 1
+cablesim_cli_test(app_run_io_error EXIT 1
+  COMMAND "(ulimit -f 100 && trap '' XFSZ && $<TARGET_FILE:cablesim> run ${CABLESIM_ROOT}/scenarios/paper_4uav.yaml --no-video --set duration=2 --out ${CMAKE_CURRENT_BINARY_DIR}/io_error)"
+  REGEX "paper_4uav: io_error \\(cannot write [a-z]+\\.csv: File too large")
