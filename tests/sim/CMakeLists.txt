@@ -14,3 +14,4 @@ cablesim_test(test_integral_action SOURCES test_integral_action.cc LIBS cablesim
 cablesim_test(test_replay SOURCES test_replay.cc LIBS cablesim_sim LABELS mujoco)
 cablesim_test(test_documented_ranges SOURCES test_documented_ranges.cc LIBS cablesim_sim)
 cablesim_test(test_fuzz_input SOURCES test_fuzz_input.cc LIBS cablesim_sim)
+cablesim_test(test_run_output SOURCES test_run_output.cc LIBS cablesim_sim)
