@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "app/commands.h"
+#include "app/report.h"
 #include "campaign/executor.h"
 #include "campaign/falsify.h"
 #include "campaign/json_value.h"
@@ -111,7 +112,9 @@ int campaign_merge(std::vector<std::string> args) {
   const Campaign c = load_campaign(positional[0], sets);
   const int n = merge_shards(c, {positional.begin() + 1, positional.end()}, *out);
   std::fprintf(stderr, "campaign %s: %d of %d runs merged into %s\n", c.name.c_str(), n, c.runs, out->c_str());
+  write_campaign_source(*out, positional[0], sets);
   print_success(*out);
+  print_report_hint(*out);
   return 0;
 }
 
@@ -168,11 +171,13 @@ int cmd_campaign(const std::vector<std::string>& args_in) {
     std::fprintf(stderr, "[%d/%d] run %d: %s\n", done, total, r.run, outcome_of(r).c_str());
   };
   catch_signals();
+  write_campaign_source(o.out_dir, a.file, a.sets);
   const CampaignOutcome res = run_campaign(c, o);
   std::fprintf(stderr, "campaign %s: %d of %d runs recorded (%d now, %d before)%s; results in %s\n", c.name.c_str(),
                res.skipped + res.recorded, res.planned, res.recorded, res.skipped,
                res.interrupted ? ", interrupted: the same command resumes" : "", o.out_dir.c_str());
   print_success(o.out_dir);
+  print_report_hint(o.out_dir);
   return res.interrupted ? 130 : 0;
 }
 
@@ -193,6 +198,7 @@ int cmd_falsify(const std::vector<std::string>& args_in) {
                  values_of(r).c_str());
   };
   catch_signals();
+  write_campaign_source(o.out_dir, a.file, a.sets);
   const FalsifyReport rep = falsify(c, o);
   if (rep.search.best >= 0) {
     const RunRecord& w = rep.search_runs[rep.search.best];

@@ -1,4 +1,5 @@
 #include "app/commands.h"
+#include "app/report.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -60,6 +61,7 @@ const std::vector<Command>& commands() {
        "  --update FILE.md       rewrites the tables between <!-- keys SECTION --> and <!-- /keys -->\n"
        "                         in FILE.md (docs/scenario.md)\n",
        cmd_keys},
+      {"report", kReportUsage, kReportHelp, cmd_report},
   };
   return all;
 }

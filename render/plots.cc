@@ -42,4 +42,15 @@ int plot_bench(const std::string& bench_csv, const std::string& png) {
   return run({plots_python(), plots_script(), "--bench", bench_csv, png});
 }
 
+int campaign_report(const std::string& folder, const std::string& out_html, const std::string& extra_json) {
+  std::string script = plots_script();
+  script = script.substr(0, script.find_last_of('/') + 1) + "report.py";
+  std::vector<std::string> args = {plots_python(), script, folder, out_html};
+  if (!extra_json.empty()) {
+    args.push_back("--extra");
+    args.push_back(extra_json);
+  }
+  return run(args);
+}
+
 }  // namespace cablesim::render

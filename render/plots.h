@@ -18,6 +18,10 @@ int plot_runs(const std::vector<std::string>& run_dirs, const std::string& solve
 // returns the script's exit status (1: unreadable or incomplete CSV).
 int plot_bench(const std::string& bench_csv, const std::string& png);
 
+// the campaign report (report.py beside plots.py): one HTML file out_html from the campaign
+// folder, with the extras of extra_json (empty: none). returns the script's exit status.
+int campaign_report(const std::string& folder, const std::string& out_html, const std::string& extra_json);
+
 // the interpreter and script used (compiled in from CMake: CABLESIM_PYTHON)
 const char* plots_python();
 const char* plots_script();

@@ -26,7 +26,7 @@ cablesim_cli_test(app_run_small_pages EXIT 0
   REGEX "paper_4uav: ok.*paper_4uav: memory in the kernel's default pages")
 
 # every subcommand prints its usage and options with --help and -h, on stdout, and exits 0
-foreach(cmd run check render plot campaign falsify)
+foreach(cmd run check render plot campaign falsify report)
   cablesim_cli_test(app_help_${cmd} EXIT 0
     COMMAND "($<TARGET_FILE:cablesim> ${cmd} --help 2>/dev/null)"
     REGEX "^usage: cablesim ${cmd} .*  --[a-z]")
