@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "app/cluster.h"
 #include "app/commands.h"
 #include "app/report.h"
 #include "campaign/executor.h"
@@ -145,6 +146,8 @@ int campaign_replay(std::vector<std::string> args) {
 int cmd_campaign(const std::vector<std::string>& args_in) {
   if (!args_in.empty() && args_in[0] == "merge") return campaign_merge({args_in.begin() + 1, args_in.end()});
   if (!args_in.empty() && args_in[0] == "replay") return campaign_replay({args_in.begin() + 1, args_in.end()});
+  if (!args_in.empty() && args_in[0] == "submit") return campaign_submit({args_in.begin() + 1, args_in.end()});
+  if (!args_in.empty() && args_in[0] == "status") return campaign_status({args_in.begin() + 1, args_in.end()});
   std::vector<std::string> args = args_in;
   std::optional<std::string> jobs, shard;
   if (!take_value(args, "--jobs", jobs) || !take_value(args, "--shard", shard)) return 2;

@@ -284,6 +284,18 @@ void write_campaign_source(const std::string& dir, const std::string& file, cons
                          "{\"file\": " + quote(fs::absolute(file).lexically_normal().string()) + ", \"sets\": " + list(q) + "}\n");
 }
 
+Campaign campaign_from_source(const std::string& dir) {
+  const fs::path f = fs::path(dir) / "source.json";
+  if (!fs::exists(f)) throw std::runtime_error(dir + ": no source.json (not a folder cablesim campaign made)");
+  const JsonValue j = read_json_file(f.string());
+  const JsonValue* file = j.find("file");
+  const JsonValue* sets = j.find("sets");
+  if (!file || file->type != JsonValue::Type::string) throw std::runtime_error(f.string() + ": no campaign file");
+  std::vector<std::string> s;
+  for (const auto& v : sets ? sets->items : std::vector<JsonValue>{}) s.push_back(v.string);
+  return load_campaign(file->string, s);
+}
+
 void print_report_hint(const std::string& dir) {
   const fs::path html = fs::path(dir) / "report.html";
   if (fs::exists(html)) {

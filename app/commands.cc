@@ -35,7 +35,9 @@ const std::vector<Command>& commands() {
        "                         box plots of step times from the csv of bench_nmpc --csv\n",
        cmd_plot},
       {"campaign", "FILE [--out DIR] [--jobs N] [--shard K/N] [--keep-logs] [--set key.path=value ...]"
-                   " | merge FILE --out DIR SHARD_DIR... | replay FILE --run K [--out DIR] [--no-video]",
+                   " | merge FILE --out DIR SHARD_DIR... | replay FILE --run K [--out DIR] [--no-video]"
+                   " | submit FILE --slurm [--tasks N] [--partition P] [--time T] [--jobs-per-task J] [--dry-run]"
+                   " | status DIR",
        "Runs the Monte Carlo campaign FILE in worker processes (docs/campaign.md); an interrupted\n"
        "campaign resumes with the same command.\n"
        "  --out DIR              the campaign folder (default out/NAME)\n"
@@ -46,7 +48,10 @@ const std::vector<Command>& commands() {
        "merge FILE --out DIR SHARD_DIR...\n"
        "                         merges the folders of the shards of one campaign\n"
        "replay FILE --run K [--out DIR] [--no-video]\n"
-       "                         writes run K's scenario (run.yaml) and runs it with cablesim run\n",
+       "                         writes run K's scenario (run.yaml) and runs it with cablesim run\n"
+       "submit FILE --slurm [--tasks N] [--partition P] [--time T] [--jobs-per-task J] [--dry-run]\n"
+       "                         writes sbatch files (a job array of N shards, a merge job) and submits them\n"
+       "status DIR               counts the done, failed and missing runs of a campaign folder\n",
        cmd_campaign},
       {"falsify", "FILE [--out DIR] [--jobs N] [--set key.path=value ...]",
        "Searches the campaign FILE's parameters for the worst constraint margin (NLopt), against\n"

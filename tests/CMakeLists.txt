@@ -26,7 +26,7 @@ function(cablesim_cli_test name)
   set_tests_properties(${name} PROPERTIES PASS_REGULAR_EXPRESSION "${T_REGEX}.*exit=${T_EXIT} \\(end\\)")
 endfunction()
 
-foreach(dir common platform scenarios models controller bridge disturbances sim render campaign app report tools)
+foreach(dir common platform scenarios models controller bridge disturbances sim render campaign app report slurm tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

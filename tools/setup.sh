@@ -7,7 +7,7 @@ packages=(
   libmujoco-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev
   libosmesa6-dev ffmpeg libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml
-  chromium
+  chromium slurmctld slurmd slurm-client munge
 )
 missing=()
 for p in "${packages[@]}"; do
