@@ -174,8 +174,8 @@ int cmd_campaign(const std::vector<std::string>& args_in) {
     std::fprintf(stderr, "[%d/%d] run %d: %s\n", done, total, r.run, outcome_of(r).c_str());
   };
   catch_signals();
-  write_campaign_source(o.out_dir, a.file, a.sets);
   const CampaignOutcome res = run_campaign(c, o);
+  write_campaign_source(o.out_dir, a.file, a.sets);
   std::fprintf(stderr, "campaign %s: %d of %d runs recorded (%d now, %d before)%s; results in %s\n", c.name.c_str(),
                res.skipped + res.recorded, res.planned, res.recorded, res.skipped,
                res.interrupted ? ", interrupted: the same command resumes" : "", o.out_dir.c_str());
@@ -201,8 +201,8 @@ int cmd_falsify(const std::vector<std::string>& args_in) {
                  values_of(r).c_str());
   };
   catch_signals();
-  write_campaign_source(o.out_dir, a.file, a.sets);
   const FalsifyReport rep = falsify(c, o);
+  write_campaign_source(o.out_dir, a.file, a.sets);
   if (rep.search.best >= 0) {
     const RunRecord& w = rep.search_runs[rep.search.best];
     std::fprintf(stderr, "search (%s + %s): worst margin %.6g after %d simulations, at %s\n", c.search.global.c_str(),
