@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <optional>
 
+#include "app/cluster.h"
 #include "app/commands.h"
+#include "app/report.h"
 #include "campaign/executor.h"
 #include "campaign/falsify.h"
 #include "campaign/json_value.h"
@@ -111,7 +113,9 @@ int campaign_merge(std::vector<std::string> args) {
   const Campaign c = load_campaign(positional[0], sets);
   const int n = merge_shards(c, {positional.begin() + 1, positional.end()}, *out);
   std::fprintf(stderr, "campaign %s: %d of %d runs merged into %s\n", c.name.c_str(), n, c.runs, out->c_str());
+  write_campaign_source(*out, positional[0], sets);
   print_success(*out);
+  print_report_hint(*out);
   return 0;
 }
 
@@ -142,6 +146,8 @@ int campaign_replay(std::vector<std::string> args) {
 int cmd_campaign(const std::vector<std::string>& args_in) {
   if (!args_in.empty() && args_in[0] == "merge") return campaign_merge({args_in.begin() + 1, args_in.end()});
   if (!args_in.empty() && args_in[0] == "replay") return campaign_replay({args_in.begin() + 1, args_in.end()});
+  if (!args_in.empty() && args_in[0] == "submit") return campaign_submit({args_in.begin() + 1, args_in.end()});
+  if (!args_in.empty() && args_in[0] == "status") return campaign_status({args_in.begin() + 1, args_in.end()});
   std::vector<std::string> args = args_in;
   std::optional<std::string> jobs, shard;
   if (!take_value(args, "--jobs", jobs) || !take_value(args, "--shard", shard)) return 2;
@@ -169,6 +175,7 @@ int cmd_campaign(const std::vector<std::string>& args_in) {
   };
   catch_signals();
   const CampaignOutcome res = run_campaign(c, o);
+  write_campaign_source(o.out_dir, a.file, a.sets);
   std::fprintf(stderr, "campaign %s: %d of %d runs recorded (%d now, %d before)%s; results in %s\n", c.name.c_str(),
                res.skipped + res.recorded, res.planned, res.recorded, res.skipped,
                res.interrupted ? ", interrupted: the same command resumes" : "", o.out_dir.c_str());
@@ -180,6 +187,7 @@ int cmd_campaign(const std::vector<std::string>& args_in) {
                  res.missing);
     return 1;
   }
+  print_report_hint(o.out_dir);
   return 0;
 }
 
@@ -201,6 +209,7 @@ int cmd_falsify(const std::vector<std::string>& args_in) {
   };
   catch_signals();
   const FalsifyReport rep = falsify(c, o);
+  write_campaign_source(o.out_dir, a.file, a.sets);
   if (rep.search.best >= 0) {
     const RunRecord& w = rep.search_runs[rep.search.best];
     std::fprintf(stderr, "search (%s + %s): worst margin %.6g after %d simulations, at %s\n", c.search.global.c_str(),
