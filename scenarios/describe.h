@@ -423,7 +423,7 @@ void describe(V& v, Scenario& s) {
   v.section("log", "", s.log);
   v.choice({"controller", "", {}, "the closed loop (NMPC and inner loops), or every UAV holding its hover thrust"},
            s.controller, kControllers);
-  v.custom({"reference", "", {}, "the load's set point or waypoints, see below", "hold the initial pose"},
+  v.custom({"reference", "", {}, "the load's set point, waypoints, CSV file or shape, see below", "hold the initial pose"},
            ReferenceField{s});
   v.section("nmpc", "", InScenario<NmpcSpec>{s.nmpc, s});
   v.section("limits", "", ConstraintsSection{s.limits, false});

@@ -15,28 +15,12 @@
 #include "scenarios/describe.h"
 #include "scenarios/geometry.h"
 #include "scenarios/read_checks.h"
+#include "scenarios/read_reference.h"
 #include "scenarios/yaml_reader.h"
 
 namespace cablesim::scenario {
 
 namespace {
-
-// a unit quaternion check with a tolerance for hand-typed digits; returns it normalised
-Arr4 unit_quaternion(MapReader& r, const std::string& key, const Arr4& def) {
-  Arr4 q = r.vec4(key, def, -1.5, 1.5);
-  const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (std::abs(n - 1.0) > 1e-3) {
-    std::ostringstream o;
-    o << "quaternion must have unit norm (w x y z), its norm is " << n;
-    r.fail_at(key, o.str());
-  }
-  // a quaternion already unit to rounding (as a run's scenario.yaml writes
-  // it) is kept as it is, so that it reads back to the same numbers
-  if (std::abs(n - 1.0) > 4e-16) {
-    for (double& c : q) c /= n;
-  }
-  return q;
-}
 
 // a soft constraint given as a value, a [min, max] pair, or off
 bool constraint_on(MapReader& r, const std::string& key) {
@@ -344,44 +328,6 @@ void read_initial_directions(MapReader& top, Scenario& s) {
     fail(src, d, "initial_cable_directions", "expected 'vertical' or a list of unit vectors");
   }
   s.initial_cable_directions.assign(n, Arr3{0, 0, -1});
-}
-
-void read_reference(MapReader& r, Scenario& s) {
-  ReferenceSpec& ref = s.reference;
-  // defaults: hold the initial pose with every cable carrying an equal share
-  const Arr3 c = rotate(s.load.quaternion, s.load.com_offset);
-  const Arr3 com{s.load.position[0] + c[0], s.load.position[1] + c[1], s.load.position[2] + c[2]};
-  ref.tension = r.number("tension", s.load.mass * kGravity / s.uavs.size(), 0, 1e4);
-  const bool constant = r.has("position") || r.has("quaternion");
-  if (constant && r.has("waypoints")) {
-    r.fail_at("waypoints", "give either position/quaternion or waypoints, not both");
-  }
-  if (!r.has("waypoints")) {
-    r.take("waypoints");
-    Waypoint w;
-    w.position = r.vec3("position", com, -1e4, 1e4);
-    w.quaternion = unit_quaternion(r, "quaternion", s.load.quaternion);
-    ref.waypoints.push_back(w);
-    r.finish();
-    return;
-  }
-  r.take("position");
-  r.take("quaternion");
-  const YAML::Node list = r.take("waypoints");
-  const std::string path = r.path_of("waypoints");
-  if (!list.IsSequence() || list.size() == 0) fail(r.source(), list, path, "expected a non-empty list");
-  for (size_t i = 0; i < list.size(); ++i) {
-    MapReader w(r.source(), list[i], path + "[" + std::to_string(i) + "]");
-    Waypoint p;
-    p.t = w.required_number("t", 0, 3600);
-    if (!ref.waypoints.empty() && p.t <= ref.waypoints.back().t) w.fail_at("t", "waypoint times must increase");
-    if (!w.has("position")) w.fail_at("position", "required key is missing");
-    p.position = w.vec3("position", com, -1e4, 1e4);
-    p.quaternion = unit_quaternion(w, "quaternion", ref.waypoints.empty() ? s.load.quaternion : ref.waypoints.back().quaternion);
-    w.finish();
-    ref.waypoints.push_back(p);
-  }
-  r.finish();
 }
 
 void read_field(MapReader& r, const Key& k, SeedField f) {

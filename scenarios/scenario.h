@@ -64,15 +64,45 @@ struct LogSpec {
 // the open-loop hover stand-in (each UAV holds its static hover thrust)
 enum class ControllerKind { nmpc, hover };
 
-// a pose of the load's centre of mass to reach at time t (world)
+// a pose of the load's centre of mass to reach at time t (world), with the
+// optional velocities there (unset: zero; min_jerk and hermite only)
 struct Waypoint {
   double t = 0;                       // s
   Arr3 position{0, 0, 0};             // m, world, load CoM
   Arr4 quaternion{1, 0, 0, 0};        // w x y z, load to world
+  std::optional<Arr3> velocity;       // m/s, world
+  std::optional<Arr3> angular_velocity;  // rad/s, load frame
+};
+
+// how waypoints are joined: min_jerk: quintic blends with the waypoints'
+// velocities and zero acceleration there; hermite: cubic blends through the
+// waypoints' velocities (C1); spline: the C2 cubic spline with zero velocity
+// at the ends (attitude: the spline of the rotation vectors from the first
+// attitude, continuous angular velocity)
+enum class Interpolation { min_jerk, hermite, spline };
+
+// an analytic path at constant height center[2] (world), started from rest by
+// a smooth ramp of its speed: circle of `radius` about center, starting at
+// center + [radius, 0, 0]; figure_eight: Gerono's lemniscate x = a/2 sin(th),
+// y = b/2 sin(2 th) about center, size [a, b]. th advances 2 pi per period.
+enum class ShapeKind { none, circle, figure_eight };
+struct ShapeSpec {
+  ShapeKind kind = ShapeKind::none;
+  Arr3 center{0, 0, 0};               // m, world
+  double radius = 1;                  // m (circle)
+  std::array<double, 2> size{2, 1};   // m, full extents in x and y (figure_eight)
+  double period = 10;                 // s, one lap at full speed
+  double start = 0;                   // s, time the ramp starts
+  double ramp = 0;                    // s, smooth speed ramp from rest to full
+  bool tangent = false;               // attitude: yaw along the path (else fixed)
+  Arr4 quaternion{1, 0, 0, 0};        // w x y z, the fixed attitude, or the one yawed along the path
 };
 
 struct ReferenceSpec {
   std::vector<Waypoint> waypoints;    // one entry: a constant set point
+  Interpolation interpolation = Interpolation::min_jerk;
+  std::string file;                   // the CSV the waypoints were read from (absolute), or empty
+  ShapeSpec shape;                    // a shape in place of the waypoints
   double tension = 0;                 // N, reference of every cable's tension
 };
 

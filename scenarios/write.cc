@@ -170,20 +170,61 @@ void write_field(YAML::Emitter& e, const Key& k, DirectionsField f) {
   e << YAML::EndSeq;
 }
 
-// a set point is the first waypoint, written as one
-void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
-  const ReferenceSpec& r = f.s.reference;
-  e << YAML::Key << k.name << YAML::Value << YAML::BeginMap << YAML::Key << "tension" << YAML::Value << Num{r.tension}
-    << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
+void write_shape(YAML::Emitter& e, const ShapeSpec& sh) {
+  e << YAML::Key << (sh.kind == ShapeKind::circle ? "circle" : "figure_eight") << YAML::Value << YAML::Flow
+    << YAML::BeginMap << YAML::Key << "center" << YAML::Value;
+  emit_seq(e, sh.center);
+  if (sh.kind == ShapeKind::circle) {
+    e << YAML::Key << "radius" << YAML::Value << Num{sh.radius};
+  } else {
+    e << YAML::Key << "size" << YAML::Value;
+    emit_seq(e, sh.size);
+  }
+  e << YAML::Key << "period" << YAML::Value << Num{sh.period} << YAML::Key << "start" << YAML::Value << Num{sh.start}
+    << YAML::Key << "ramp" << YAML::Value << Num{sh.ramp} << YAML::Key << "attitude" << YAML::Value
+    << (sh.tangent ? "tangent" : "fixed") << YAML::Key << "quaternion" << YAML::Value;
+  emit_seq(e, sh.quaternion);
+  e << YAML::EndMap;
+}
+
+void write_waypoints(YAML::Emitter& e, const ReferenceSpec& r) {
+  e << YAML::Key << "waypoints" << YAML::Value << YAML::BeginSeq;
   for (const auto& w : r.waypoints) {
     e << YAML::Flow << YAML::BeginMap << YAML::Key << "t" << YAML::Value << Num{w.t} << YAML::Key << "position"
       << YAML::Value;
     emit_seq(e, w.position);
     e << YAML::Key << "quaternion" << YAML::Value;
     emit_seq(e, w.quaternion);
+    if (w.velocity) {
+      e << YAML::Key << "velocity" << YAML::Value;
+      emit_seq(e, *w.velocity);
+    }
+    if (w.angular_velocity) {
+      e << YAML::Key << "angular_velocity" << YAML::Value;
+      emit_seq(e, *w.angular_velocity);
+    }
     e << YAML::EndMap;
   }
-  e << YAML::EndSeq << YAML::EndMap;
+  e << YAML::EndSeq;
+}
+
+// a set point is the first waypoint, written as one; a file by its absolute
+// path (read again on loading), a shape by its keys
+void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
+  const ReferenceSpec& r = f.s.reference;
+  static const char* interpolations[] = {"min_jerk", "hermite", "spline"};
+  e << YAML::Key << k.name << YAML::Value << YAML::BeginMap << YAML::Key << "tension" << YAML::Value << Num{r.tension};
+  if (r.shape.kind != ShapeKind::none) {
+    write_shape(e, r.shape);
+  } else if (!r.file.empty()) {
+    e << YAML::Key << "file" << YAML::Value << r.file;
+  } else {
+    write_waypoints(e, r);
+  }
+  if (r.shape.kind == ShapeKind::none && (!r.file.empty() || r.interpolation != Interpolation::min_jerk)) {
+    e << YAML::Key << "interpolation" << YAML::Value << interpolations[static_cast<int>(r.interpolation)];
+  }
+  e << YAML::EndMap;
 }
 
 }  // namespace

@@ -1,2 +1,3 @@
 cablesim_test(test_scenario SOURCES test_scenario.cc LIBS cablesim_scenarios)
 cablesim_test(test_description SOURCES test_description.cc LIBS cablesim_scenarios)
+cablesim_test(test_reference_sources SOURCES test_reference_sources.cc LIBS cablesim_scenarios)
