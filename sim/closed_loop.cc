@@ -23,6 +23,27 @@ scenario::Scenario nominal(const scenario::Scenario& s) {
   return v;
 }
 
+// the forces of the cables on the load at rest (N, load frame): the static
+// tensions along the initial directions (the internal forces the team starts with)
+std::vector<Vec3> rest_forces(const scenario::Scenario& s) {
+  const std::vector<double> t = scenario::static_cable_tensions(s);
+  const auto& q = s.load.quaternion;
+  const Mat3 R = quat_to_rot(Vec4(q[0], q[1], q[2], q[3]).normalized());
+  std::vector<Vec3> f;
+  for (size_t i = 0; i < s.uavs.size(); ++i) {
+    Vec3 d(0, 0, -1);
+    if (!s.initial_cable_directions.empty()) {
+      const auto& a = s.initial_cable_directions[i];
+      d = Vec3(a[0], a[1], a[2]).normalized();
+    }
+    f.push_back(-t[i] * (R.transpose() * d));
+  }
+  return f;
+}
+
+// s: the time step of the central differences along the trajectory
+constexpr double kDifferenceStep = 0.01;
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
@@ -36,6 +57,7 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
       nmpc_(std::make_unique<nmpc::Nmpc>(nmpc_params(s))),
       nref_(nmpc_->params()),
       ref_traj_(s.reference),
+      consistent_(nmpc_->params().model, rest_forces(s)),
       measured_(static_cast<int>(s.uavs.size())),
       x_(Eigen::VectorXd::Zero(nmpc::layout::nx(static_cast<int>(s.uavs.size())))),
       nmpc_every_(every(s.nmpc.rate, s.physics.timestep)),
@@ -88,16 +110,32 @@ void ClosedLoop::update_target_shift(double t, double since) {
   }
 }
 
+void ClosedLoop::fill_reference(double t) {
+  const double h = nmpc_->dt(), e = kDifferenceStep;
+  const int N = nmpc_->nodes();
+  // shifted by the integral action
+  if (!ref_traj_.moves(t - 2 * e, t + N * h + 2 * e)) {
+    for (int k = 0; k <= N; ++k) {
+      const PoseRef pr = ref_traj_.at(t + k * h);
+      nref_.set_pose(k, pr.p + target_shift_, pr.q);
+    }
+    for (int k = 0; k < N; ++k) nref_.set_tensions(k, ref_traj_.tension());
+    return;
+  }
+  for (int k = 0; k <= N; ++k) {
+    for (int j = 0; j < 5; ++j) {
+      const PoseRef pr = ref_traj_.at(t + k * h + (j - 2) * e);
+      motion_[j] = {pr.p + target_shift_, pr.v, pr.a, pr.q, pr.w, pr.wdot};
+    }
+    consistent_.node(motion_, e, nref_.x[k], k < N ? &nref_.u[k] : nullptr);
+  }
+}
+
 void ClosedLoop::solve(const mjData* d) {
-  const double t = d->time, h = nmpc_->dt();
+  const double t = d->time;
   const double since = periods_since_solve_ / s_.nmpc.rate;
   if (step_ > 0) update_target_shift(t, since);
-  // reference over the horizon from the current time, shifted by the integral action
-  for (int k = 0; k <= nmpc_->nodes(); ++k) {
-    const PoseRef pr = ref_traj_.at(t + k * h);
-    nref_.set_pose(k, pr.p + target_shift_, pr.q);
-  }
-  for (int k = 0; k < nmpc_->nodes(); ++k) nref_.set_tensions(k, ref_traj_.tension());
+  fill_reference(t);
   // real-time iteration: shift the previous solution by the control periods
   // since it was made, linearise, then embed the measurement and solve
   if (step_ > 0) nmpc_->shift(since);

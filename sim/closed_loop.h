@@ -13,6 +13,7 @@
 
 #include "bridge/bridge.h"
 #include "controller/geometric.h"
+#include "controller/nmpc/consistent_reference.h"
 #include "controller/nmpc/measured_state.h"
 #include "controller/nmpc/nmpc.h"
 #include "disturbances/computation.h"
@@ -59,6 +60,10 @@ class ClosedLoop {
     std::vector<std::vector<nmpc::UavReference>> uav;  // [uav][node]
   };
   void solve(const mjData* d);
+  // the NMPC's reference over the horizon from time t (s): the pose and the
+  // static tension where the trajectory rests over it, else the consistent
+  // reference of every node (nmpc::ConsistentReference)
+  void fill_reference(double t);
   // integral action: the error since the last solve (since, s) at time t (s)
   void update_target_shift(double t, double since);
   // the measured state (meas_) into the NMPC's ambient vector x
@@ -73,6 +78,8 @@ class ClosedLoop {
   std::unique_ptr<nmpc::Nmpc> nmpc_;
   nmpc::Reference nref_;
   ReferenceTrajectory ref_traj_;
+  nmpc::ConsistentReference consistent_;
+  nmpc::LoadMotion motion_[5];  // the trajectory around one node (fill_reference)
   nmpc::MeasuredState measured_;
   Eigen::VectorXd x_;
   std::vector<controller::GeometricController> inner_;

@@ -22,10 +22,11 @@ using cablesim::testing::g_counting;
 
 using namespace cablesim;
 
-TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
-  // integral action on and integrating from the start (radius beyond the initial error)
-  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
-                                     {"nmpc.integral.gain=0.5", "nmpc.integral.radius=100"});
+namespace {
+
+// physics, closed loop and truth metrics of scenario s over 25 physics steps
+// after a warm-up of 30
+void expect_steps_allocate_nothing(const scenario::Scenario& s) {
   sim::Physics phys(s);
   sim::ClosedLoop loop(s, phys);
   const bridge::Bridge truth_bridge(phys.model(), phys.index(), s);
@@ -56,6 +57,24 @@ TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
 #endif
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
+}
+
+}  // namespace
+
+TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
+  // integral action on and integrating from the start (radius beyond the initial error)
+  expect_steps_allocate_nothing(scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+                                                    {"nmpc.integral.gain=0.5", "nmpc.integral.radius=100"}));
+}
+
+TEST(StepNoMalloc, AMovingReferenceAllocatesNothing) {
+  // the consistent reference of every node is built at every solve
+  expect_steps_allocate_nothing(
+      scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/track_figure_eight.yaml",
+                          {"nmpc.integral.gain=0.5", "nmpc.integral.radius=100"}));
+  expect_steps_allocate_nothing(
+      scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/track_waypoints_6uav.yaml",
+                          {"reference.waypoints[0].t=0"}));
 }
 
 TEST(StepNoMalloc, TheRunLoopAndEveryObserverAllocateNothing) {

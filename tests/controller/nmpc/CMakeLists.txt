@@ -10,3 +10,5 @@ cablesim_test(test_nmpc_nomalloc SOURCES test_nmpc_nomalloc.cc ${CABLESIM_NMPC_S
               ${CABLESIM_QP_SOURCES} ${CABLESIM_ROOT}/common/so3.cc LIBS Eigen3::Eigen)
 target_compile_definitions(test_nmpc_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)
+# the reference consistent with the model's dynamics along a trajectory
+cablesim_test(test_consistent_reference SOURCES test_consistent_reference.cc LIBS cablesim_nmpc)
