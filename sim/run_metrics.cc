@@ -48,7 +48,8 @@ RunMetrics::RunMetrics(const scenario::Scenario& s)
       t_min_(kInf), t_max_(-kInf), f_min_(kInf), f_max_(-kInf), sz_max_(-kInf), sigma_max_(-kInf), d_min_(kInf),
       margin_min_(kInf),
       was_slack_(s.uavs.size(), false),
-      slack_run_(s.uavs.size(), 0) {
+      slack_run_(s.uavs.size(), 0),
+      moving_(s) {
   for (int k = 0; k < 4; ++k) pos_err_[k] = att_err_[k] = std::nan("");
   solve_ms_.reserve(static_cast<size_t>(s.duration * s.nmpc.rate) + 2);
 }
@@ -117,6 +118,7 @@ TrackingSummary RunMetrics::tracking() const {
   t.attitude_error_deg = {att_err_[0], att_err_[1], att_err_[2], att_err_[3]};
   t.max_speed_horizontal = vh_max_;
   t.max_speed_vertical = vv_max_;
+  t.moving = moving_.figures();
   return t;
 }
 

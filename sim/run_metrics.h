@@ -11,6 +11,7 @@
 #include "scenarios/scenario.h"
 #include "sim/run_observer.h"
 #include "sim/run_summary.h"
+#include "sim/tracking_figures.h"
 
 namespace cablesim::sim {
 
@@ -34,7 +35,10 @@ class RunMetrics : public RunObserver {
   ConstraintSummary constraints() const;
   NmpcSummary nmpc() const;
 
-  void on_step(const StepView& v) override { add(v.d->time, *v.truth, v.truth_meas->load.v); }
+  void on_step(const StepView& v) override {
+    add(v.d->time, *v.truth, v.truth_meas->load.v);
+    moving_.add(v.d->time, v.truth->position_error, v.truth->attitude_error, v.truth_meas->load.p);
+  }
   void on_solve(const SolveRecord& r) override { add_solve(r.stats); }
   void report(RunSummary& r) const override;
 
@@ -64,6 +68,7 @@ class RunMetrics : public RunObserver {
   std::vector<double> solve_ms_;
   std::array<long, 5> status_counts_{};  // by nmpc::SolveStatus
   long fallbacks_ = 0;
+  TrackingFigures moving_;
 };
 
 }  // namespace cablesim::sim

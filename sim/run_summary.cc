@@ -27,7 +27,14 @@ void tracking(Json& j, const TrackingSummary& t) {
   j.begin("tracking");
   errors(j, "position_error_m", t.position_error_m);
   errors(j, "attitude_error_deg", t.attitude_error_deg);
-  j.num("max_speed_horizontal", t.max_speed_horizontal).num("max_speed_vertical", t.max_speed_vertical).end();
+  j.num("max_speed_horizontal", t.max_speed_horizontal).num("max_speed_vertical", t.max_speed_vertical);
+  if (t.moving) {
+    const MovingTracking& m = *t.moving;
+    j.begin("moving").num("position_rms_m", m.position_rms_m).num("position_max_m", m.position_max_m);
+    j.num("attitude_rms_deg", m.attitude_rms_deg).num("attitude_max_deg", m.attitude_max_deg);
+    j.num("lag_s", m.lag_s).num("after_stop_position_max_m", m.after_stop_position_max_m).end();
+  }
+  j.end();
 }
 
 void constraints(Json& j, const ConstraintSummary& c) {

@@ -31,11 +31,20 @@ struct ErrorSamples {
 };
 
 // summary.json "tracking"
+// summary.json "tracking.moving": while the reference moves (sim/tracking_figures.h)
+struct MovingTracking {
+  double position_rms_m = 0, position_max_m = 0;      // m
+  double attitude_rms_deg = 0, attitude_max_deg = 0;  // deg
+  double lag_s = 0;                     // s, the delay that best aligns the load's path with the reference
+  double after_stop_position_max_m = 0;  // m, largest error once it stopped for good (NaN: it never did)
+};
+
 struct TrackingSummary {
   ErrorSamples position_error_m;    // m
   ErrorSamples attitude_error_deg;  // deg, angle of the relative rotation
   double max_speed_horizontal = 0;  // m/s, load CoM, |(vx, vy)|
   double max_speed_vertical = 0;    // m/s, load CoM, |vz|
+  std::optional<MovingTracking> moving;  // a reference that moves (absent for a set point)
 };
 
 // summary.json "constraints": extremes over every physics step and cable, UAV
