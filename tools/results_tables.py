@@ -197,6 +197,31 @@ def closed_loop():
                  rows)
 
 
+TRACKING_SCENARIOS = ["track_waypoints_6uav", "track_figure_eight"]
+
+
+def tracking():
+    rows = []
+    for name in TRACKING_SCENARIOS:
+        path = RESULTS / "tracking" / f"{name}.json"
+        s = read_json(path)
+        n = str(path.relative_to(ROOT))
+        g = lambda p: get(s, p, n)  # noqa: E731
+        m = "tracking.moving."
+        after = s["tracking"]["moving"].get("after_stop_position_max_m")
+        rows.append([
+            f"`{name}`", g("status"),
+            f"{f(1e3 * g(m + 'position_rms_m'), 1)} / {f(1e3 * g(m + 'position_max_m'), 1)}",
+            f"{f(g(m + 'attitude_rms_deg'), 3)} / {f(g(m + 'attitude_max_deg'), 3)}",
+            f(g(m + "lag_s"), 3),
+            "never stops" if after is None else f(1e3 * after, 1),
+            f"{int(g('nmpc.solves'))} / {int(g('nmpc.fallbacks'))}",
+        ])
+    return table(["scenario", "status", "position error while moving, RMS / max (mm)",
+                  "attitude error while moving, RMS / max (°)", "lag (s)", "after the last waypoint, max (mm)",
+                  "NMPC solves / fallbacks"], rows)
+
+
 def bench_sizes():
     d = RESULTS / "bench_nmpc"
     r1 = {k[0]: loop_stats(v) for k, v in loops(read_bench_csv(d / "sizes_run1.csv.gz")).items()}
@@ -315,8 +340,8 @@ def campaign():
     return table(["figure", "result"], rows)
 
 
-TABLES = {"closed_loop": closed_loop, "nmpc_speed": nmpc_speed,
-          "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 6, 8, 10)), "late_steps": late_steps,
+TABLES = {"closed_loop": closed_loop, "tracking": tracking, "nmpc_speed": nmpc_speed,
+          "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
           "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign}
 
 BEGIN = re.compile(r"^<!-- begin table (\w+) \(tools/results_tables\.py\) -->$")

@@ -66,7 +66,9 @@ TEST(Mjcf, EveryMixOfLaggedAndIdealMotorsCompilesWithEachRotorNamedByItsUav) {
           ids.insert(a);
           EXPECT_EQ(std::string(mj_id2name(m, mjOBJ_ACTUATOR, a)), "uav" + std::to_string(i) + "_rotor" + std::to_string(k));
           EXPECT_EQ(m->actuator_dyntype[a], tau[i] > 0 ? mjDYN_FILTER : mjDYN_NONE) << what << ": uav " << i;
-          if (tau[i] > 0) EXPECT_DOUBLE_EQ(m->actuator_dynprm[mjNDYN * a], tau[i]) << what << ": uav " << i;
+          if (tau[i] > 0) {
+            EXPECT_DOUBLE_EQ(m->actuator_dynprm[mjNDYN * a], tau[i]) << what << ": uav " << i;
+          }
         }
       }
       EXPECT_EQ(ids.size(), 4u * kUavs) << what;

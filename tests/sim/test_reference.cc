@@ -14,10 +14,10 @@ scenario::ReferenceSpec waypoints(Interpolation how, bool velocities) {
   scenario::ReferenceSpec r;
   r.interpolation = how;
   const double c = std::cos(0.3), s = std::sin(0.3);
-  r.waypoints = {{0.0, {0, 0, 1}, {1, 0, 0, 0}},
-                 {2.0, {2, 1, 1.5}, {c, 0, s, 0}},
-                 {3.5, {3, 3, 1}, {c, 0, 0, s}},
-                 {6.0, {1, 4, 2}, {1, 0, 0, 0}}};
+  r.waypoints = {{0.0, {0, 0, 1}, {1, 0, 0, 0}, {}, {}},
+                 {2.0, {2, 1, 1.5}, {c, 0, s, 0}, {}, {}},
+                 {3.5, {3, 3, 1}, {c, 0, 0, s}, {}, {}},
+                 {6.0, {1, 4, 2}, {1, 0, 0, 0}, {}, {}}};
   if (velocities) {
     r.waypoints[1].velocity = scenario::Arr3{1, 0.5, 0};
     r.waypoints[1].angular_velocity = scenario::Arr3{0, 0.2, 0.1};
