@@ -33,8 +33,10 @@ struct Outcome {
   int loaded = 0, refused = 0;
 };
 
-// loads (and checks) one input; a refusal must be located
-void try_one(const std::string& yaml, const std::vector<std::string>& sets, Outcome& o, const std::string& what) {
+// loads (and checks) one input; a refusal must be located (and name the key
+// when the file itself is well formed)
+void try_one(const std::string& yaml, const std::vector<std::string>& sets, Outcome& o, const std::string& what,
+             bool key_expected = false) {
   try {
     sim::check(scenario::load_string(yaml, "fuzz.yaml", sets));
     ++o.loaded;
@@ -43,6 +45,7 @@ void try_one(const std::string& yaml, const std::vector<std::string>& sets, Outc
     EXPECT_FALSE(e.file.empty()) << what << ": " << e.what();
     EXPECT_GE(e.line, 1) << what << ": " << e.what();
     EXPECT_GE(e.column, 1) << what << ": " << e.what();
+    if (key_expected) EXPECT_FALSE(e.key.empty()) << what << ": " << e.what();
     const std::string head = e.file + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": ";
     EXPECT_EQ(std::string(e.what()).rfind(head, 0), 0u) << what << ": " << e.what();
   } catch (const std::exception& e) {
@@ -128,7 +131,7 @@ TEST(FuzzInput, MutatedScenariosAndSetArgumentsAreLoadedOrRefusedWithALocation) 
     std::vector<std::string> s;
     const int n = 1 + static_cast<int>(rng() % 2);
     for (int k = 0; k < n; ++k) s.push_back(random_set(rng));
-    try_one(texts[rng() % texts.size()], s, sets, "--set " + s[0]);
+    try_one(texts[rng() % texts.size()], s, sets, "--set " + s[0], true);
   }
   // the mix exercises both outcomes
   EXPECT_GT(files.refused, 100);
