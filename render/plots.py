@@ -14,6 +14,8 @@ against the number of UAVs from the per-step timings of bench_nmpc --csv.
 Figures of a run (each skipped, with a note on stderr, when its columns are missing):
   path_3d.png            3D path of the load CoM and the UAVs, load and cables every second
   load_states.png        load position, attitude, velocity, angular rate, with references
+  reference_tracking.png reference against truth per axis: x, y, z and roll, pitch, yaw of the
+                         load, each with its error (closed-loop runs: ref_px..ref_qz)
   tension_thrust.png     cable tensions and UAV thrusts, constraint limits dashed red
   interference.png       s_z (cable direction, load frame) and sigma, with their limits
   distances.png          UAV-to-cable distances d_ij with d_min
@@ -290,6 +292,42 @@ def fig_load_states(run):
     return save(fig, run, "load_states.png")
 
 
+def fig_reference_tracking(run):
+    need = ["load_p%s" % c for c in "xyz"] + ["load_q%s" % c for c in "wxyz"] + \
+           ["ref_p%s" % c for c in "xyz"] + ["ref_q%s" % c for c in "wxyz"]
+    if not run.has(*need):
+        return skip(run, "reference_tracking.png", "load pose or ref_px..ref_qz")
+    com, _ = run.load_com()
+    pr = run.stack("ref_px", "ref_py", "ref_pz")
+    # zyx angles in degrees; yaw of both unwrapped, the reference's moved by whole
+    # turns next to the load's
+    att = np.degrees(np.stack(euler_zyx(run.stack("load_qw", "load_qx", "load_qy", "load_qz")), axis=1))
+    atr = np.degrees(np.stack(euler_zyx(run.stack("ref_qw", "ref_qx", "ref_qy", "ref_qz")), axis=1))
+    if len(att):
+        atr[:, 2] += 360.0 * np.round((att[0, 2] - atr[0, 2]) / 360.0)
+    fig, axes = plt.subplots(3, 2, figsize=(11, 8), sharex=True)
+    rows = [(com, pr, "xyz", "%s [m]", "load position"),
+            (att, atr, ("roll", "pitch", "yaw"), "%s [deg]", "load attitude (zyx)")]
+    for col, (truth, ref, names, unit, title) in enumerate(rows):
+        for j, name in enumerate(names):
+            ax = axes[j, col]
+            ax.plot(run.t, truth[:, j], color="C0", label="truth")
+            ax.plot(run.t, ref[:, j], color="k", linestyle="--", label="reference")
+            ax.set_ylabel(unit % name)
+            # the error (truth - reference) on a second axis
+            ex = ax.twinx()
+            ex.plot(run.t, truth[:, j] - ref[:, j], color="C3", linewidth=0.8, label="error")
+            ex.set_ylabel(unit % "error", color="C3")
+            ex.tick_params(axis="y", colors="C3")
+            ax.grid(True, alpha=0.3)
+        axes[0, col].set_title(title)
+        axes[2, col].set_xlabel("t [s]")
+    axes[0, 0].legend(loc="upper left", fontsize=8)
+    fig.suptitle("%s: reference (dashed) against truth, error in red" % run.name)
+    fig.tight_layout()
+    return save(fig, run, "reference_tracking.png")
+
+
 def fig_tension_thrust(run):
     tension = ["cable%d_tension" % i for i in range(run.n_uavs)]
     if run.n_uavs == 0 or not run.has(*tension):
@@ -407,8 +445,8 @@ def fig_uav_body_rates(run):
     return save(fig, run, "uav_body_rates.png")
 
 
-RUN_FIGURES = [fig_path_3d, fig_load_states, fig_tension_thrust, fig_interference,
-               fig_distances, fig_uav_attitude, fig_uav_body_rates]
+RUN_FIGURES = [fig_path_3d, fig_load_states, fig_reference_tracking, fig_tension_thrust,
+               fig_interference, fig_distances, fig_uav_attitude, fig_uav_body_rates]
 
 
 def solve_times(run):

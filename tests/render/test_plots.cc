@@ -17,8 +17,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<std::string> kRunFigures = {
-    "path_3d.png",      "load_states.png",  "tension_thrust.png", "interference.png",
-    "distances.png",    "uav_attitude.png", "uav_body_rates.png"};
+    "path_3d.png",    "load_states.png",  "reference_tracking.png", "tension_thrust.png",
+    "interference.png", "distances.png",  "uav_attitude.png",       "uav_body_rates.png"};
 
 struct Column {
   std::string name;
@@ -155,6 +155,7 @@ TEST(Plots, OpenLoopRunSkipsTheClosedLoopFigures) {
     EXPECT_TRUE(written(dir / "plots" / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "plots" / "interference.png"));
   EXPECT_FALSE(fs::exists(dir / "plots" / "distances.png"));
+  EXPECT_FALSE(fs::exists(dir / "plots" / "reference_tracking.png"));
 }
 
 TEST(Plots, SetOfRunsGetsTheSolveTimeBoxPlot) {
