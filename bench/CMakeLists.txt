@@ -14,3 +14,7 @@ target_compile_definitions(bench_render PRIVATE CABLESIM_SOURCE_DIR="${CABLESIM_
 # NMPC real-time iteration, 2..10 UAVs (plain executable: medians and p99)
 add_executable(bench_nmpc bench_nmpc.cc)
 target_link_libraries(bench_nmpc PRIVATE cablesim_nmpc cablesim_platform)
+
+# the consistent reference's cost per control step against the NMPC step (plain executable)
+add_executable(bench_reference bench_reference.cc)
+target_link_libraries(bench_reference PRIVATE cablesim_sim)

@@ -5,6 +5,7 @@
 
 #include "controller/nmpc/layout.h"
 #include "sim/adapters.h"
+#include "sim/horizon_reference.h"
 
 namespace cablesim::sim {
 
@@ -22,27 +23,6 @@ scenario::Scenario nominal(const scenario::Scenario& s) {
   for (size_t i = 0; i < v.uavs.size(); ++i) v.uavs[i].attach = g.attach[i];
   return v;
 }
-
-// the forces of the cables on the load at rest (N, load frame): the static
-// tensions along the initial directions (the internal forces the team starts with)
-std::vector<Vec3> rest_forces(const scenario::Scenario& s) {
-  const std::vector<double> t = scenario::static_cable_tensions(s);
-  const auto& q = s.load.quaternion;
-  const Mat3 R = quat_to_rot(Vec4(q[0], q[1], q[2], q[3]).normalized());
-  std::vector<Vec3> f;
-  for (size_t i = 0; i < s.uavs.size(); ++i) {
-    Vec3 d(0, 0, -1);
-    if (!s.initial_cable_directions.empty()) {
-      const auto& a = s.initial_cable_directions[i];
-      d = Vec3(a[0], a[1], a[2]).normalized();
-    }
-    f.push_back(-t[i] * (R.transpose() * d));
-  }
-  return f;
-}
-
-// s: the time step of the central differences along the trajectory
-constexpr double kDifferenceStep = 0.01;
 
 }  // namespace
 
@@ -122,13 +102,7 @@ void ClosedLoop::fill_reference(double t) {
     for (int k = 0; k < N; ++k) nref_.set_tensions(k, ref_traj_.tension());
     return;
   }
-  for (int k = 0; k <= N; ++k) {
-    for (int j = 0; j < 5; ++j) {
-      const PoseRef pr = ref_traj_.at(t + k * h + (j - 2) * e);
-      motion_[j] = {pr.p + target_shift_, pr.v, pr.a, pr.q, pr.w, pr.wdot};
-    }
-    consistent_.node(motion_, e, nref_.x[k], k < N ? &nref_.u[k] : nullptr);
-  }
+  consistent_horizon(ref_traj_, consistent_, t, h, target_shift_, nref_);
 }
 
 void ClosedLoop::solve(const mjData* d) {

@@ -79,7 +79,6 @@ class ClosedLoop {
   nmpc::Reference nref_;
   ReferenceTrajectory ref_traj_;
   nmpc::ConsistentReference consistent_;
-  nmpc::LoadMotion motion_[5];  // the trajectory around one node (fill_reference)
   nmpc::MeasuredState measured_;
   Eigen::VectorXd x_;
   std::vector<controller::GeometricController> inner_;
