@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "scenarios/geometry.h"
+#include "scenarios/keys.h"
 
 namespace cablesim::scenario {
 
@@ -43,9 +44,10 @@ std::optional<Arr3> optional_vec3(MapReader& r, const std::string& key) {
 }
 
 Interpolation read_interpolation(MapReader& r, Interpolation def) {
-  const char* names[] = {"min_jerk", "hermite", "spline"};
-  const std::string w = r.choice("interpolation", names[static_cast<int>(def)], {"min_jerk", "hermite", "spline"});
-  return w == "spline" ? Interpolation::spline : w == "hermite" ? Interpolation::hermite : Interpolation::min_jerk;
+  const std::vector<std::string> allowed(kInterpolations.words.begin(), kInterpolations.words.end());
+  Interpolation out = def;
+  kInterpolations.parse(r.choice("interpolation", kInterpolations(def), allowed), out);
+  return out;
 }
 
 // the spline makes its own velocities

@@ -171,7 +171,7 @@ void write_field(YAML::Emitter& e, const Key& k, DirectionsField f) {
 }
 
 void write_shape(YAML::Emitter& e, const ShapeSpec& sh) {
-  e << YAML::Key << (sh.kind == ShapeKind::circle ? "circle" : "figure_eight") << YAML::Value << YAML::Flow
+  e << YAML::Key << kShapeKinds(sh.kind) << YAML::Value << YAML::Flow
     << YAML::BeginMap << YAML::Key << "center" << YAML::Value;
   emit_seq(e, sh.center);
   if (sh.kind == ShapeKind::circle) {
@@ -212,7 +212,6 @@ void write_waypoints(YAML::Emitter& e, const ReferenceSpec& r) {
 // path (read again on loading), a shape by its keys
 void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
   const ReferenceSpec& r = f.s.reference;
-  static const char* interpolations[] = {"min_jerk", "hermite", "spline"};
   e << YAML::Key << k.name << YAML::Value << YAML::BeginMap << YAML::Key << "tension" << YAML::Value << Num{r.tension};
   if (r.shape.kind != ShapeKind::none) {
     write_shape(e, r.shape);
@@ -222,7 +221,7 @@ void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
     write_waypoints(e, r);
   }
   if (r.shape.kind == ShapeKind::none && (!r.file.empty() || r.interpolation != Interpolation::min_jerk)) {
-    e << YAML::Key << "interpolation" << YAML::Value << interpolations[static_cast<int>(r.interpolation)];
+    e << YAML::Key << "interpolation" << YAML::Value << kInterpolations(r.interpolation);
   }
   e << YAML::EndMap;
 }
