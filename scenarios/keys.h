@@ -61,7 +61,7 @@ inline constexpr Names<ControllerKind, 2> kControllers{{"nmpc", "hover"}};
 inline constexpr Names<SolverMode, 3> kSolverModes{{"rti", "rti_qp", "sqp"}};
 inline constexpr Names<InnerLoopMode, 2> kInnerLoopModes{{"position", "attitude"}};
 inline constexpr Names<CameraMode, 4> kCameraModes{{"follow", "fixed", "top", "side"}};
-inline constexpr Names<Interpolation, 3> kInterpolations{{"min_jerk", "hermite", "spline"}};
+inline constexpr Names<Interpolation, 4> kInterpolations{{"min_jerk", "hermite", "spline", "min_snap"}};
 inline constexpr Names<ShapeKind, 3> kShapeKinds{{"none", "circle", "figure_eight"}};
 
 }  // namespace cablesim::scenario

@@ -50,13 +50,16 @@ Interpolation read_interpolation(MapReader& r, Interpolation def) {
   return out;
 }
 
-// the spline makes its own velocities
+// the spline makes its own velocities; min_snap rests at every waypoint
+bool refuses_velocities(Interpolation how) { return how == Interpolation::spline || how == Interpolation::min_snap; }
+std::string velocities_refused(Interpolation how) {
+  if (how == Interpolation::min_snap) return "interpolation min_snap rests at every waypoint: give velocities with min_jerk or hermite";
+  return "interpolation spline makes its own velocities: give velocities with min_jerk or hermite";
+}
 void check_spline(const MapReader& r, const std::string& where, const ReferenceSpec& ref) {
-  if (ref.interpolation != Interpolation::spline) return;
+  if (!refuses_velocities(ref.interpolation)) return;
   for (const auto& w : ref.waypoints) {
-    if (w.velocity || w.angular_velocity) {
-      r.fail_at(where, "interpolation spline makes its own velocities: give velocities with min_jerk or hermite");
-    }
+    if (w.velocity || w.angular_velocity) r.fail_at(where, velocities_refused(ref.interpolation));
   }
 }
 
@@ -76,9 +79,8 @@ void read_waypoint_list(MapReader& r, Scenario& s) {
     p.quaternion = unit_quaternion(w, "quaternion", ref.waypoints.empty() ? s.load.quaternion : ref.waypoints.back().quaternion);
     p.velocity = optional_vec3(w, "velocity");
     p.angular_velocity = optional_vec3(w, "angular_velocity");
-    if (ref.interpolation == Interpolation::spline && (p.velocity || p.angular_velocity)) {
-      w.fail_at(p.velocity ? "velocity" : "angular_velocity",
-                "interpolation spline makes its own velocities: give velocities with min_jerk or hermite");
+    if (refuses_velocities(ref.interpolation) && (p.velocity || p.angular_velocity)) {
+      w.fail_at(p.velocity ? "velocity" : "angular_velocity", velocities_refused(ref.interpolation));
     }
     w.finish();
     ref.waypoints.push_back(p);

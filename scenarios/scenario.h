@@ -78,8 +78,10 @@ struct Waypoint {
 // velocities and zero acceleration there; hermite: cubic blends through the
 // waypoints' velocities (C1); spline: the C2 cubic spline with zero velocity
 // at the ends (attitude: the spline of the rotation vectors from the first
-// attitude, continuous angular velocity)
-enum class Interpolation { min_jerk, hermite, spline };
+// attitude, continuous angular velocity); min_snap: 7th-order blends between
+// waypoints at rest, zero velocity, acceleration and jerk at both ends (no
+// waypoint velocities)
+enum class Interpolation { min_jerk, hermite, spline, min_snap };
 
 // an analytic path at constant height center[2] (world), started from rest by
 // a smooth ramp of its speed: circle of `radius` about center, starting at

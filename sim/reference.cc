@@ -130,6 +130,7 @@ ReferenceTrajectory::ReferenceTrajectory(const scenario::ReferenceSpec& spec)
   }
   using scenario::Interpolation;
   if (spec.interpolation == Interpolation::min_jerk) blend_ = any_velocity ? Blend::quintic : Blend::legacy;
+  if (spec.interpolation == Interpolation::min_snap) blend_ = Blend::snap;
   if (spec.interpolation == Interpolation::hermite) blend_ = Blend::cubic;
   if (spec.interpolation == Interpolation::spline) {
     blend_ = Blend::cubic;
@@ -163,9 +164,16 @@ void ReferenceTrajectory::make_spline() {
 
 PoseRef ReferenceTrajectory::legacy(const Point& a, const Point& b, double t) const {
   const double T = b.t - a.t, x = (t - a.t) / T;
-  // minimum-jerk blend: zero velocity and acceleration at both waypoints
-  const double u = x * x * x * (10 - 15 * x + 6 * x * x);
-  const double du = 30 * x * x * (1 - 2 * x + x * x) / T, ddu = 60 * x * (1 - 3 * x + 2 * x * x) / (T * T);
+  // minimum-jerk blend: zero velocity and acceleration at both waypoints;
+  // minimum-snap: 35x^4 - 84x^5 + 70x^6 - 20x^7, zero jerk there as well
+  double u = x * x * x * (10 - 15 * x + 6 * x * x);
+  double du = 30 * x * x * (1 - 2 * x + x * x) / T, ddu = 60 * x * (1 - 3 * x + 2 * x * x) / (T * T);
+  if (blend_ == Blend::snap) {
+    const double x2 = x * x, y = 1 - x;
+    u = x2 * x2 * (35 - 84 * x + 70 * x2 - 20 * x2 * x);
+    du = 140 * x2 * x * y * y * y / T;
+    ddu = 420 * x2 * y * y * (1 - 2 * x) / (T * T);
+  }
   PoseRef r{a.p + u * (b.p - a.p), slerp(a.q, b.q, u)};
   // slerp turns about one fixed axis: the rate is u_dot times the whole turn
   const Vec3 phi = relative(a.q, b.q);
@@ -206,7 +214,7 @@ PoseRef ReferenceTrajectory::at(double t) const {
   if (t >= points_.back().t) return {points_.back().p, points_.back().q};
   const auto next = std::upper_bound(points_.begin(), points_.end(), t,
                                      [](double x, const Point& p) { return x < p.t; });
-  if (blend_ == Blend::legacy) return legacy(*(next - 1), *next, t);
+  if (blend_ == Blend::legacy || blend_ == Blend::snap) return legacy(*(next - 1), *next, t);
   return hermite(*(next - 1), *next, t);
 }
 

@@ -1,6 +1,7 @@
 // the load's pose reference in time, with its derivatives: a constant set
-// point, timed waypoints (minimum-jerk, cubic Hermite or C2 spline blends,
-// scenario::Interpolation), or an analytic shape (circle, figure eight).
+// point, timed waypoints (minimum-jerk, minimum-snap, cubic Hermite or C2
+// spline blends, scenario::Interpolation), or an analytic shape (circle,
+// figure eight).
 #pragma once
 
 #include <vector>
@@ -36,9 +37,10 @@ class ReferenceTrajectory {
 
  private:
   // legacy: zero velocities at every waypoint with minimum-jerk blends, in
-  // the closed form of the set-point era; quintic: minimum-jerk Hermite
+  // the closed form of the set-point era; snap: the same at rest with the
+  // 7th-order blend (zero jerk at both ends); quintic: minimum-jerk Hermite
   // blends through the waypoints' velocities; cubic: cubic Hermite blends
-  enum class Blend { legacy, quintic, cubic };
+  enum class Blend { legacy, snap, quintic, cubic };
   struct Point {
     double t;
     Vec3 p;

@@ -74,6 +74,19 @@ TEST(ReferenceSources, WaypointsWithVelocitiesAndInterpolation) {
   expect_round_trip(s);
 }
 
+TEST(ReferenceSources, MinSnapWaypoints) {
+  const Scenario s = load_string(with(R"(reference:
+  waypoints:
+    - {t: 0, position: [0, 0, 0]}
+    - {t: 6, position: [5, 0, 2], quaternion: [0.7071, 0, 0, 0.7071]}
+  interpolation: min_snap
+)"), "s.yaml");
+  ASSERT_EQ(s.reference.waypoints.size(), 2u);
+  EXPECT_EQ(s.reference.interpolation, Interpolation::min_snap);
+  EXPECT_NE(to_yaml(s).find("interpolation: min_snap"), std::string::npos);
+  expect_round_trip(s);
+}
+
 TEST(ReferenceSources, Shapes) {
   const Scenario c = load_string(with("reference: {circle: {center: [1, 2, 3], radius: 2, period: 8}}\n"), "s.yaml");
   EXPECT_EQ(c.reference.shape.kind, ShapeKind::circle);
@@ -103,6 +116,19 @@ TEST(ReferenceSources, CsvFileRelativeToTheScenario) {
   const Scenario v = load_file(yv.string());
   EXPECT_EQ(v.reference.interpolation, Interpolation::hermite);
   EXPECT_EQ(*v.reference.waypoints[1].velocity, (Arr3{1, 0, 0}));
+  // min_snap rests at every sample: velocity columns are refused
+  const auto ys = write_file("cablesim_ref_s.yaml", with("reference: {file: cablesim_ref_v.csv, interpolation: min_snap}\n"));
+  try {
+    load_file(ys.string());
+    ADD_FAILURE() << "loaded";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(e.key, "reference.interpolation");
+    EXPECT_NE(std::string(e.what()).find("min_snap rests at every waypoint"), std::string::npos) << e.what();
+  }
+  const auto ok = write_file("cablesim_ref_s2.yaml", with("reference: {file: cablesim_ref.csv, interpolation: min_snap}\n"));
+  const Scenario m = load_file(ok.string());
+  EXPECT_EQ(m.reference.interpolation, Interpolation::min_snap);
+  expect_round_trip(m);
 }
 
 TEST(ReferenceSources, CsvErrorsNameTheirLineAndColumn) {
@@ -146,6 +172,11 @@ TEST(ReferenceSources, YamlErrorsNameTheKey) {
   e = error_of(with("reference:\n  interpolation: spline\n  waypoints:\n    - {t: 0, position: [0, 0, 0], velocity: [1, 0, 0]}\n"));
   EXPECT_EQ(e.key, "reference.waypoints[0].velocity");
   EXPECT_EQ(e.line, 12);
+  e = error_of(with("reference:\n  interpolation: min_snap\n  waypoints:\n    - {t: 0, position: [0, 0, 0]}\n"
+                    "    - {t: 1, position: [1, 0, 0], angular_velocity: [0, 0, 1]}\n"));
+  EXPECT_EQ(e.key, "reference.waypoints[1].angular_velocity");
+  EXPECT_EQ(e.line, 13);
+  EXPECT_NE(std::string(e.what()).find("min_snap rests at every waypoint"), std::string::npos) << e.what();
   e = error_of(with("reference: {circle: {radius: 0}}\n"));
   EXPECT_EQ(e.key, "reference.circle.radius");
   e = error_of(with("reference: {figure_eight: {size: [8]}}\n"));

@@ -60,6 +60,7 @@ TEST(ReferenceTrajectory, DerivativesOfEverySource) {
   expect_consistent(sim::ReferenceTrajectory(waypoints(Interpolation::min_jerk, true)), 1e-4);
   expect_consistent(sim::ReferenceTrajectory(waypoints(Interpolation::hermite, true)), 1e-4);
   expect_consistent(sim::ReferenceTrajectory(waypoints(Interpolation::spline, false)), 1e-4);
+  expect_consistent(sim::ReferenceTrajectory(waypoints(Interpolation::min_snap, false)), 1e-4);
   expect_consistent(sim::ReferenceTrajectory(shape(scenario::ShapeKind::circle, true)), 1e-4);
   expect_consistent(sim::ReferenceTrajectory(shape(scenario::ShapeKind::figure_eight, false)), 1e-4);
   expect_consistent(sim::ReferenceTrajectory(shape(scenario::ShapeKind::figure_eight, true)), 1e-4);
@@ -88,6 +89,29 @@ TEST(ReferenceTrajectory, SmoothAcrossTheWaypoints) {
   EXPECT_LT((jerk.at(2.0).w - Vec3(0, 0.2, 0.1)).norm(), 1e-9);
   // the spline is not the piecewise blend: it moves through the waypoints
   EXPECT_GT(spline.at(2.0).v.norm(), 0.1);
+}
+
+// min_snap rests at every waypoint with zero jerk there (the acceleration's
+// slope by a one-sided difference), where min_jerk's jerk is 60 delta / T^3
+TEST(ReferenceTrajectory, MinSnapHasNoJerkAtTheWaypoints) {
+  const sim::ReferenceTrajectory snap(waypoints(Interpolation::min_snap, false));
+  const sim::ReferenceTrajectory jerk(waypoints(Interpolation::min_jerk, false));
+  const double e = 1e-9, h = 1e-5;
+  for (double t : {0.0, 2.0, 3.5, 6.0}) {
+    const auto a = snap.at(t - e), b = snap.at(t + e);
+    EXPECT_LT((a.p - b.p).norm(), 1e-7) << t;
+    EXPECT_LT(a.v.norm() + b.v.norm() + a.a.norm() + b.a.norm(), 1e-6) << t;
+    EXPECT_LT(a.w.norm() + b.w.norm() + a.wdot.norm() + b.wdot.norm(), 1e-6) << t;
+    if (t == 6.0) continue;
+    EXPECT_LT(snap.at(t + h).a.norm() / h, 1e-2) << t;
+    EXPECT_LT(snap.at(t + h).wdot.norm() / h, 1e-2) << t;
+    EXPECT_GT(jerk.at(t + h).a.norm() / h, 1.0) << t;
+  }
+  // before the end as well
+  EXPECT_LT(snap.at(6.0 - h).a.norm() / h, 1e-2);
+  // the blend itself: s(1/2) = 1/2, peak rate s'(1/2) = 35/16 over the leg
+  EXPECT_LT((snap.at(1.0).p - Vec3(1, 0.5, 1.25)).norm(), 1e-12);
+  EXPECT_NEAR(snap.at(1.0).v.norm(), 35.0 / 16 * Vec3(2, 1, 0.5).norm() / 2, 1e-12);
 }
 
 TEST(ReferenceTrajectory, MovesOnlyWhereItMoves) {
