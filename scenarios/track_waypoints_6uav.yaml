@@ -1,11 +1,11 @@
-# a waypoint transfer with 6 UAVs: a 6 kg cylinder on 3.5 m cables, held at
-# the origin for 2 s (the team settles), then to [5, 0, 2] m in 6 s (yawing
-# 45 deg and tilting 10 deg on the way) and on to [5, 5, 4] m in another 6 s
-# (yaw 90 deg, level), minimum-jerk blends
-# (peak reference speed about 1.5 m/s), NMPC at 50 Hz. the NMPC's reference is
+# a waypoint transfer with 6 UAVs: a 6 kg cylinder on 3.5 m cables, moving
+# from the origin at t = 0 to [5, 0, 2] m in 6 s (yawing 45 deg and tilting
+# 10 deg on the way) and on to [5, 5, 4] m in another 6 s (yaw 90 deg, level),
+# minimum-snap blends (zero jerk at the start, so no hold is needed; peak
+# reference speed about 1.8 m/s), NMPC at 50 Hz. the NMPC's reference is
 # consistent with the load's dynamics at every node (docs/reference.md).
 name: track_waypoints_6uav
-duration: 18.0
+duration: 16.0
 seed: 1
 physics: {timestep: 0.001, integrator: RK4}
 ground_height: -3.0
@@ -17,10 +17,11 @@ uav: {mass: 1.0, inertia: [0.01, 0.01, 0.02], arm_length: 0.2, rotor_max_thrust:
 uavs: {ring: {count: 6, radius: 1.2, cable_length: 3.5}}
 cable: {model: rigid}
 reference:
+  interpolation: min_snap
   waypoints:
-    - {t: 2, position: [0, 0, 0], quaternion: [1, 0, 0, 0]}
-    - {t: 8, position: [5, 0, 2], quaternion: [0.92036, 0.08052, 0.03335, 0.38123]}
-    - {t: 14, position: [5, 5, 4], quaternion: [0.7071, 0, 0, 0.7071]}
+    - {t: 0, position: [0, 0, 0], quaternion: [1, 0, 0, 0]}
+    - {t: 6, position: [5, 0, 2], quaternion: [0.92036, 0.08052, 0.03335, 0.38123]}
+    - {t: 12, position: [5, 5, 4], quaternion: [0.7071, 0, 0, 0.7071]}
 nmpc:
   rate: 50
   horizon: 2.0

@@ -73,8 +73,7 @@ TEST(StepNoMalloc, AMovingReferenceAllocatesNothing) {
       scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/track_figure_eight.yaml",
                           {"nmpc.integral.gain=0.5", "nmpc.integral.radius=100"}));
   expect_steps_allocate_nothing(
-      scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/track_waypoints_6uav.yaml",
-                          {"reference.waypoints[0].t=0"}));
+      scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/track_waypoints_6uav.yaml"));
 }
 
 TEST(StepNoMalloc, TheRunLoopAndEveryObserverAllocateNothing) {
