@@ -40,7 +40,8 @@ TEST(Tracking, WaypointTransferWithSixUavs) {
   expect_clean(r);
   ASSERT_TRUE(r.tracking.moving);
   const sim::MovingTracking& m = *r.tracking.moving;
-  // targets: 0.05 m and 1 deg while moving (a pose-only reference: 0.51 m, 2 deg)
+  // targets: 0.05 m and 1 deg while moving, started at t = 0 (a pose-only
+  // reference: 0.51 m, 2 deg; min_jerk blends from t = 0: 0.13 m)
   EXPECT_LT(m.position_max_m, 0.05);
   EXPECT_LT(m.attitude_max_deg, 1.0);
   EXPECT_LT(m.lag_s, 0.05);
