@@ -45,7 +45,9 @@ void try_one(const std::string& yaml, const std::vector<std::string>& sets, Outc
     EXPECT_FALSE(e.file.empty()) << what << ": " << e.what();
     EXPECT_GE(e.line, 1) << what << ": " << e.what();
     EXPECT_GE(e.column, 1) << what << ": " << e.what();
-    if (key_expected) EXPECT_FALSE(e.key.empty()) << what << ": " << e.what();
+    if (key_expected) {
+      EXPECT_FALSE(e.key.empty()) << what << ": " << e.what();
+    }
     const std::string head = e.file + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": ";
     EXPECT_EQ(std::string(e.what()).rfind(head, 0), 0u) << what << ": " << e.what();
   } catch (const std::exception& e) {
