@@ -14,7 +14,9 @@ EXTRA.json (written by cablesim report) adds what only the campaign file knows:
 
 Sections: summary, parameters and their ranges, constraint violation rates with Wilson
 intervals, histograms of each constraint's worst value and of the margin, the margin against
-each parameter (limit drawn), the worst runs, the falsifier, solve time and fallbacks.
+each parameter (limit drawn), the worst runs, the falsifier, solve time and fallbacks; each a
+<section> with an id (summary, parameters, constraints, worst-values, margins, worst-runs,
+falsification, timing) that a link can name (report.html#margins).
 Every table cell that shows a number of campaign.json carries data-key (its dotted path) and,
 for percentages, data-scale. Once the page has loaded, a script marks the body with
 data-images="N images, B broken".
@@ -56,7 +58,8 @@ body { font-family: sans-serif; max-width: 1240px; margin: 0 auto; padding: 0 12
 h1 { font-size: 1.5em; } h2 { font-size: 1.2em; border-bottom: 1px solid #ccc; margin-top: 1.5em; }
 table { border-collapse: collapse; margin: 0.5em 0; font-size: 0.9em; }
 td, th { border: 1px solid #ccc; padding: 2px 8px; text-align: right; }
-td.l, th.l { text-align: left; } code { font-size: 0.85em; }
+td.l, th.l { text-align: left; } code { font-size: 0.85em; } td code { font-size: 1em; }
+table.worst tr.run td { border-top: 2px solid #999; } table.worst tr.replay td { border-top: none; color: #444; }
 img { max-width: 100%; display: block; } video { max-width: 600px; }
 .bad { color: #b00; font-weight: bold; }
 """
@@ -102,13 +105,16 @@ def get(tree, path):
 
 
 def limits_of(folder, records):
-    """the limits of the first run's resolved scenario (runs/run-NNNNNN/scenario.yaml)"""
+    """the limits of the first run's resolved scenario (runs/run-NNNNNN/scenario.yaml, or in a
+    folder merged from Slurm tasks tasks/task-i/runs/run-NNNNNN/scenario.yaml)"""
+    roots = [folder] + sorted(glob.glob(os.path.join(folder, "tasks", "task-*")))
     for r in records:
-        path = os.path.join(folder, "runs", "run-%06d" % r["run"], "scenario.yaml")
-        if os.path.exists(path):
-            with open(path) as f:
-                s = yaml.safe_load(f) or {}
-            return s.get("limits") or (s.get("nmpc") or {}).get("constraints") or {}
+        for root in roots:
+            path = os.path.join(root, "runs", "run-%06d" % r["run"], "scenario.yaml")
+            if os.path.exists(path):
+                with open(path) as f:
+                    s = yaml.safe_load(f) or {}
+                return s.get("limits") or (s.get("nmpc") or {}).get("constraints") or {}
     return {}
 
 
@@ -304,20 +310,32 @@ def section_scatters(records):
 
 
 def section_worst(records, extra):
+    """one row per run with a column per parameter, and under it the command that replays it:
+    ten runs of five parameters fit one screen at 1280 px"""
     by_run = {r["run"]: r for r in records}
     worst = [k for k in extra.get("worst", []) if k in by_run]
     if not worst:
         return "<h2>Worst runs</h2><p>no finished run</p>"
-    rows = []
+    keys = []
+    for k in worst:
+        keys += [p for p in by_run[k].get("parameters", {}) if p not in keys]
+    # a long key may break after its dots
+    head = "".join("<th>%s</th>" % esc(p).replace(".", ".<wbr>") for p in keys)
+    rows = ['<tr><th class="l">rank</th><th>run</th><th class="l">status</th><th>margin</th>%s</tr>' % head]
     for rank, k in enumerate(worst, 1):
         r = by_run[k]
-        params = "<br>".join("%s = %s" % (esc(p), esc(v)) for p, v in r.get("parameters", {}).items())
         status = esc(r["status"]) + (": " + esc(r["reason"]) if r.get("reason") else "")
+        values = [r.get("parameters", {}).get(p, "") for p in keys]
+        params = "".join(td(esc(v), as_number(v) is None) for v in values)
+        rows.append('<tr class="run">%s%s%s%s%s</tr>' % (td(rank, True), td(k), td(status, True),
+                                                         td(fmt(metric(r, "constraints.margin_min"))), params))
         cmd = extra.get("replay", {}).get(str(k), "")
-        rows.append([td(rank, True), td(k), td(status, True), td(fmt(metric(r, "constraints.margin_min"))),
-                     td(params, True), td("<code>%s</code>" % esc(cmd), True)])
-    out = "<h2>Worst runs</h2><p>by margin (a run that did not end ok counts as -1 at most)</p>"
-    out += table(["rank", "run", "status", "margin", "parameters", "replay"], rows, left=1)
+        if cmd:
+            rows.append('<tr class="replay"><td></td><td class="l" colspan="%d"><code>%s</code></td></tr>'
+                        % (3 + len(keys), esc(cmd)))
+    out = ("<h2>Worst runs</h2><p>by margin (a run that did not end ok counts as -1 at most), "
+           "each with the command that replays it</p>")
+    out += '<table class="worst">%s</table>' % "".join(rows)
     for k, path in sorted(extra.get("videos", {}).items(), key=lambda kv: worst.index(int(kv[0]))
                           if int(kv[0]) in worst else 0):
         out += '<p>run %s</p><video controls preload="metadata" src="%s"></video>' % (esc(k), esc(path))
@@ -371,9 +389,11 @@ def page(folder, extra):
     limits = limits_of(folder, records)
     body = "<h1>Campaign %s</h1><p>fingerprint <code>%s</code></p>" % (esc(doc.get("campaign", "")),
                                                                     esc(doc.get("fingerprint", "")))
-    body += section_summary(doc, extra) + section_parameters(records, extra) + section_constraints(doc)
-    body += section_histograms(records, limits) + section_scatters(records) + section_worst(records, extra)
-    body += section_falsify(extra) + section_timing(doc, records)
+    sections = [("summary", section_summary(doc, extra)), ("parameters", section_parameters(records, extra)),
+                ("constraints", section_constraints(doc)), ("worst-values", section_histograms(records, limits)),
+                ("margins", section_scatters(records)), ("worst-runs", section_worst(records, extra)),
+                ("falsification", section_falsify(extra)), ("timing", section_timing(doc, records))]
+    body += "".join('<section id="%s">%s</section>' % s for s in sections)
     return ('<!DOCTYPE html>\n<html><head><meta charset="utf-8"><title>cablesim campaign %s</title>'
             "<style>%s</style>%s</head><body>%s</body></html>\n"
             % (esc(doc.get("campaign", "")), STYLE, CHECK_SCRIPT, body))

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The campaign report in a real browser: a tiny campaign, its report with one video, opened
 in headless Chromium. Every image must load (the page's own script marks the body), every
-number of a table must be campaign.json's, nothing may come from the network, and a
+number of a table must be campaign.json's, nothing may come from the network, every section
+has its id (report.html#worst-runs) and every worst run its replay command, and a
 screenshot of the first screen stays in the output folder.
 
 usage: report_browser.py CABLESIM CAMPAIGN_FILE OUT_DIR
@@ -116,6 +117,13 @@ def main(cablesim, campaign_file, out):
     text = open(report).read()
     if re.search(r"(src|href)=\"(https?:)?//", text):
         fail("the report loads something from the network")
+    sections = ["summary", "parameters", "constraints", "worst-values", "margins", "worst-runs", "falsification",
+                "timing"]
+    lacking = [s for s in sections if '<section id="%s">' % s not in text]
+    if lacking:
+        fail("the report lacks the sections " + ", ".join(lacking))
+    if text.count('<tr class="run">') != 4 or text.count('<tr class="replay">') != 4:
+        fail("the worst runs table should hold the 4 runs, each with its replay command")
     n_images = text.count("<img ")
     videos = re.findall(r'<video [^>]*src="([^"]+)"', text)
     if n_images < 3 or len(videos) != 1 or not os.path.getsize(os.path.join(out, videos[0])):
