@@ -9,7 +9,11 @@
 
 namespace cablesim::sim {
 
-OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+namespace {
+constexpr size_t kBufferBytes = 64 * 1024;
+}  // namespace
+
+OutputFile::OutputFile(std::string path) : path_(std::move(path)), buf_(kBufferBytes) {
   // a symlink or an older file in the way is removed, not followed
   if (unlink(path_.c_str()) != 0 && errno != ENOENT) {
     throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));
@@ -18,12 +22,13 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
   if (fd_ < 0) throw std::runtime_error("cannot create " + path_ + ": " + std::strerror(errno));
 }
 
+// a file not closed (a run ended by an exception) keeps what it was given
 OutputFile::~OutputFile() {
+  if (fd_ >= 0 && !error_) flush();
   if (fd_ >= 0) ::close(fd_);
 }
 
-bool OutputFile::append(const char* data, size_t n) {
-  if (error_ || fd_ < 0) return false;
+bool OutputFile::write_all(const char* data, size_t n) {
   size_t done = 0;
   while (done < n) {
     const ssize_t w = write(fd_, data + done, n - done);
@@ -41,7 +46,24 @@ bool OutputFile::append(const char* data, size_t n) {
   return true;
 }
 
+bool OutputFile::flush() {
+  const size_t n = used_;
+  used_ = 0;
+  return n == 0 || write_all(buf_.data(), n);
+}
+
+bool OutputFile::append(const char* data, size_t n) {
+  if (error_ || fd_ < 0) return false;
+  if (used_ + n > buf_.size() && !flush()) return false;
+  // an append larger than the buffer goes out at once
+  if (n > buf_.size()) return write_all(data, n);
+  std::memcpy(buf_.data() + used_, data, n);
+  used_ += n;
+  return true;
+}
+
 bool OutputFile::close() {
+  if (fd_ >= 0 && !error_) flush();
   if (fd_ >= 0) {
     if (::close(fd_) != 0 && !error_) error_ = errno;
     fd_ = -1;
