@@ -15,7 +15,6 @@ namespace cablesim::scenario {
 struct Range {
   double lo = 0, hi = 0;
   bool lo_open = false, hi_open = false;
-  bool contains(double x) const { return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi); }
 };
 
 // one key of a section: name, unit ("" for none), range and the line of the

@@ -37,28 +37,13 @@ bool constraint_on(MapReader& r, const std::string& key) {
   return true;
 }
 
-// "(lo, hi]": a range as the errors and the docs write it
-std::string range_text(const Range& r) {
-  std::ostringstream o;
-  o << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << (r.hi_open ? ")" : "]");
-  return o.str();
-}
-
-// a value within the closed range (the map reader checked that) at an open end
-void check_open_ends(MapReader& r, const Key& k, double x) {
-  if (k.range.contains(x)) return;
-  std::ostringstream o;
-  o << "value " << x << " out of range " << range_text(k.range);
-  r.fail_at(k.name, o.str());
-}
-
 void read_bounds(MapReader& r, const Key& k, double& lo, double& hi) {
   if (!r.has(k.name)) {
     r.take(k.name);
     return;
   }
-  const auto v = as_numbers(r.source(), r.take(k.name), r.path_of(k.name), 2, k.range.lo, k.range.hi);
-  for (double x : v) check_open_ends(r, k, x);
+  const Range& g = k.range;
+  const auto v = as_numbers(r.source(), r.take(k.name), r.path_of(k.name), 2, g.lo, g.hi, g.lo_open, g.hi_open);
   if (v[0] >= v[1]) r.fail_at(k.name, "expected [min, max] with min < max");
   lo = v[0];
   hi = v[1];
@@ -139,9 +124,7 @@ class Reader {
  public:
   explicit Reader(MapReader& r) : r_(r) {}
   void number(const Key& k, double& x, Applies a = {}) {
-    if (!applies(k, a)) return;
-    x = r_.number(k.name, x, k.range.lo, k.range.hi);
-    check_open_ends(r_, k, x);
+    if (applies(k, a)) x = number_in(k, x);
   }
   void integer(const Key& k, int& x, Applies a = {}) {
     if (applies(k, a)) x = r_.integer(k.name, x, static_cast<int>(k.range.lo), static_cast<int>(k.range.hi));
@@ -167,17 +150,14 @@ class Reader {
   }
   void bound(const Key& k, Bound& b) {
     b.enabled = constraint_on(r_, k.name);
-    if (!b.enabled) return;
-    b.value = r_.number(k.name, b.value, k.range.lo, k.range.hi);
-    check_open_ends(r_, k, b.value);
+    if (b.enabled) b.value = number_in(k, b.value);
   }
   void optional(const Key& k, std::optional<double>& x) {
     if (!r_.has(k.name)) {
       r_.take(k.name);
       return;
     }
-    x = r_.number(k.name, 0, k.range.lo, k.range.hi);
-    check_open_ends(r_, k, *x);
+    x = number_in(k, 0);
   }
   void optional(const Key& k, std::optional<Arr3>& x) {
     if (r_.has(k.name)) x = r_.vec3(k.name, {}, k.range.lo, k.range.hi);
@@ -235,6 +215,10 @@ class Reader {
   }
 
  private:
+  // the key's number within its range, def when absent
+  double number_in(const Key& k, double def) {
+    return r_.number(k.name, def, k.range.lo, k.range.hi, k.range.lo_open, k.range.hi_open);
+  }
   // a required key must be given; a key its section does not take here is
   // an error if given
   bool applies(const Key& k, Applies a) {

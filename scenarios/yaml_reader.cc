@@ -76,7 +76,7 @@ void fail(const Source& src, const YAML::Node& node, const std::string& path,
 }
 
 double as_number(const Source& src, const YAML::Node& n, const std::string& path, double lo,
-                 double hi) {
+                 double hi, bool lo_open, bool hi_open) {
   if (n.IsNull()) fail(src, n, path, "expected a number, got null");
   if (!n.IsScalar()) fail(src, n, path, "expected a number");
   // a quoted scalar is a string, whatever it spells
@@ -88,20 +88,21 @@ double as_number(const Source& src, const YAML::Node& n, const std::string& path
     fail(src, n, path, "expected a number, got '" + n.Scalar() + "'");
   }
   if (!std::isfinite(v)) fail(src, n, path, "must be finite, got '" + n.Scalar() + "'");
-  if (v < lo || v > hi) {
-    fail(src, n, path, "value " + fmt(v) + " out of range [" + fmt(lo) + ", " + fmt(hi) + "]");
+  if (v < lo || v > hi || (lo_open && v == lo) || (hi_open && v == hi)) {
+    fail(src, n, path, "value " + fmt(v) + " out of range " + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) +
+                           (hi_open ? ")" : "]"));
   }
   return v;
 }
 
 std::vector<double> as_numbers(const Source& src, const YAML::Node& n, const std::string& path,
-                               size_t size, double lo, double hi) {
+                               size_t size, double lo, double hi, bool lo_open, bool hi_open) {
   if (!n.IsSequence() || n.size() != size) {
     fail(src, n, path, "expected a list of " + std::to_string(size) + " numbers" + (n.IsNull() ? ", got null" : ""));
   }
   std::vector<double> out;
   for (size_t i = 0; i < size; ++i) {
-    out.push_back(as_number(src, n[i], path + "[" + std::to_string(i) + "]", lo, hi));
+    out.push_back(as_number(src, n[i], path + "[" + std::to_string(i) + "]", lo, hi, lo_open, hi_open));
   }
   return out;
 }
@@ -143,12 +144,12 @@ void MapReader::fail_at(const std::string& key, const std::string& what) const {
   fail(src_, node_, path_of(key), what);
 }
 
-double MapReader::number(const std::string& key, double def, double lo, double hi) {
+double MapReader::number(const std::string& key, double def, double lo, double hi, bool lo_open, bool hi_open) {
   if (!has(key)) {
     take(key);
     return def;
   }
-  return as_number(src_, take(key), path_of(key), lo, hi);
+  return as_number(src_, take(key), path_of(key), lo, hi, lo_open, hi_open);
 }
 
 double MapReader::required_number(const std::string& key, double lo, double hi) {

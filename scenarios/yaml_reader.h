@@ -36,7 +36,9 @@ class MapReader {
   YAML::Node take(const std::string& key);
   std::string path_of(const std::string& key) const;
 
-  double number(const std::string& key, double def, double lo, double hi);
+  // within [lo, hi], or open at an end whose flag is set ((0, 1e6])
+  double number(const std::string& key, double def, double lo, double hi, bool lo_open = false,
+                bool hi_open = false);
   double required_number(const std::string& key, double lo, double hi);
   int integer(const std::string& key, int def, int lo, int hi);
   bool boolean(const std::string& key, bool def);
@@ -63,12 +65,12 @@ class MapReader {
   std::set<std::string> used_;
 };
 
-// a scalar as a finite double within [lo, hi]
+// a scalar as a finite double within [lo, hi], or open at an end whose flag is set
 double as_number(const Source& src, const YAML::Node& n, const std::string& path, double lo,
-                 double hi);
-// a sequence of exactly `size` finite numbers within [lo, hi]
+                 double hi, bool lo_open = false, bool hi_open = false);
+// a sequence of exactly `size` finite numbers, each as as_number
 std::vector<double> as_numbers(const Source& src, const YAML::Node& n, const std::string& path,
-                               size_t size, double lo, double hi);
+                               size_t size, double lo, double hi, bool lo_open = false, bool hi_open = false);
 
 // apply "a.b[2].c=value" to a YAML tree (value parsed as YAML)
 void apply_override(YAML::Node& root, const std::string& assignment, Source& src);
