@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "scenarios/docs.h"
@@ -15,13 +13,6 @@ using namespace cablesim::scenario;
 
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
-
 const char* kBase = R"(name: t
 duration: 2.0
 uavs: {ring: {count: 3, radius: 0.5, height: 0.1}}
@@ -31,7 +22,7 @@ uavs: {ring: {count: 3, radius: 0.5, height: 0.1}}
 
 TEST(Description, DocsKeyTablesAreCurrent) {
   const std::string path = std::string(CABLESIM_SOURCE_DIR) + "/docs/scenario.md";
-  const std::string docs = read_text(path);
+  const std::string docs = cablesim::testing::slurp(path);
   ASSERT_FALSE(docs.empty()) << path;
   std::string unknown;
   const std::string updated = update_key_tables(docs, &unknown);

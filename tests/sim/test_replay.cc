@@ -4,23 +4,15 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "scenarios/scenario.h"
 #include "sim/runner.h"
+#include "tests/test_util.h"
 
 using namespace cablesim;
 
 namespace {
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream b;
-  b << in.rdbuf();
-  return b.str();
-}
 
 sim::RunResult run_into(const scenario::Scenario& s, const std::filesystem::path& dir) {
   std::filesystem::remove_all(dir);
@@ -40,7 +32,7 @@ TEST(Replay, TheRunsScenarioYamlGivesTheSameLog) {
   const scenario::Scenario again = scenario::load_file((base / "first" / "scenario.yaml").string());
   EXPECT_EQ(scenario::to_yaml(again), scenario::to_yaml(s));
   ASSERT_EQ(run_into(again, base / "again").status, sim::RunStatus::ok);
-  const std::string a = read_text(base / "first" / "log.csv"), b = read_text(base / "again" / "log.csv");
+  const std::string a = cablesim::testing::slurp(base / "first" / "log.csv"), b = cablesim::testing::slurp(base / "again" / "log.csv");
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "the replay's log.csv differs";
 }
