@@ -334,7 +334,6 @@ Scenario parse(const YAML::Node& root, Source& src) {
   s.source = src.file;
   MapReader top(src, root, "");
   Reader::read_section(top, s);
-  s.locations.file = src.file;
   s.locations.sections = src.sections;
   s.locations.overridden = src.overridden;
   return s;

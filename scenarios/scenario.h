@@ -305,13 +305,13 @@ struct Disturbances {
   bool any() const;
 };
 
-// the file a scenario came from, the position of every section in it, and
-// the key paths that --set arguments gave ("key.path=value" by path)
+// the position of every section in the file a scenario came from
+// (Scenario::source), and the key paths that --set arguments gave
+// ("key.path=value" by path)
 struct Locations {
   struct Mark {
     int line = 1, column = 1;  // 1-based
   };
-  std::string file;
   std::map<std::string, Mark> sections;
   std::map<std::string, std::string> overridden;
 };

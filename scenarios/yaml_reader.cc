@@ -44,11 +44,11 @@ ScenarioError::ScenarioError(const std::string& file_, int line_, int column_,
 
 ScenarioError error_at(const Scenario& s, const std::string& path, const std::string& what) {
   const Locations& loc = s.locations;
-  Source src{loc.file, loc.overridden, {}};
-  if (const std::string* o = override_of(src, path)) return ScenarioError(loc.file + " (" + *o + ")", 1, 1, path, what);
+  Source src{s.source, loc.overridden, {}};
+  if (const std::string* o = override_of(src, path)) return ScenarioError(s.source + " (" + *o + ")", 1, 1, path, what);
   // a check of a whole section also names a --set argument inside it
   const std::string* inside = override_inside(src, path);
-  const std::string file = inside ? loc.file + " (with " + *inside + ")" : loc.file;
+  const std::string file = inside ? s.source + " (with " + *inside + ")" : s.source;
   // the section itself, or the nearest enclosing one that was read from the file
   for (std::string p = path;; p = p.substr(0, p.find_last_of(".["))) {
     const auto it = loc.sections.find(p);
