@@ -60,15 +60,24 @@ struct Source {
   std::vector<std::string> sets;
 };
 
-// the campaign file of a folder, when DIR/source.json names one whose fingerprint is the folder's
-std::optional<Campaign> campaign_of(const fs::path& dir, const std::string& fingerprint, Source& src) {
-  if (!fs::exists(dir / "source.json")) return std::nullopt;
-  const JsonValue j = read_json_file((dir / "source.json").string());
+// the campaign file and --set values that DIR/source.json names (none without one)
+std::optional<Source> read_source(const fs::path& dir) {
+  const fs::path f = dir / "source.json";
+  if (!fs::exists(f)) return std::nullopt;
+  const JsonValue j = read_json_file(f.string());
   const JsonValue* file = j.find("file");
   const JsonValue* sets = j.find("sets");
-  if (!file || file->type != JsonValue::Type::string || !fs::exists(file->string)) return std::nullopt;
-  src.file = file->string;
-  for (const auto& s : sets ? sets->items : std::vector<JsonValue>{}) src.sets.push_back(s.string);
+  if (!file || file->type != JsonValue::Type::string) throw std::runtime_error(f.string() + ": no campaign file");
+  Source src{file->string, {}};
+  for (const auto& v : sets ? sets->items : std::vector<JsonValue>{}) src.sets.push_back(v.string);
+  return src;
+}
+
+// the campaign file of a folder, when DIR/source.json names one whose fingerprint is the folder's
+std::optional<Campaign> campaign_of(const fs::path& dir, const std::string& fingerprint, Source& src) {
+  const std::optional<Source> named = read_source(dir);
+  if (!named || !fs::exists(named->file)) return std::nullopt;
+  src = *named;
   Campaign c = load_campaign(src.file, src.sets);
   if (c.fingerprint() != fingerprint) {
     std::fprintf(stderr, "cablesim: %s has changed since the campaign ran: replays name the runs' own files\n",
@@ -285,15 +294,9 @@ void write_campaign_source(const std::string& dir, const std::string& file, cons
 }
 
 Campaign campaign_from_source(const std::string& dir) {
-  const fs::path f = fs::path(dir) / "source.json";
-  if (!fs::exists(f)) throw std::runtime_error(dir + ": no source.json (not a folder cablesim campaign made)");
-  const JsonValue j = read_json_file(f.string());
-  const JsonValue* file = j.find("file");
-  const JsonValue* sets = j.find("sets");
-  if (!file || file->type != JsonValue::Type::string) throw std::runtime_error(f.string() + ": no campaign file");
-  std::vector<std::string> s;
-  for (const auto& v : sets ? sets->items : std::vector<JsonValue>{}) s.push_back(v.string);
-  return load_campaign(file->string, s);
+  const std::optional<Source> src = read_source(dir);
+  if (!src) throw std::runtime_error(dir + ": no source.json (not a folder cablesim campaign made)");
+  return load_campaign(src->file, src->sets);
 }
 
 void print_report_hint(const std::string& dir) {
