@@ -48,7 +48,10 @@
 // over a long horizon then misses the TLB at many stages.
 //
 // --csv writes every timed step (uavs, nodes, step_ms, prepare_ms,
-// feedback_ms, iterations, restarted) for render/plots.py --bench.
+// feedback_ms, iterations, restarted; the thread cpu time of the preparation
+// (with the shift) and of the feedback; the linearisations and Newton systems
+// of each, as nmpc::SolveStats counts them) for render/plots.py --bench and
+// the calibration of nmpc::StepCostModel (tools/calibrate_step_cost.py).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -287,8 +290,9 @@ void timed_step(Loop& l, int n, int nodes, const Options& o, Evictor& ev, FILE* 
   const double c0 = thread_cpu_ms();
   l.nmpc.shift(1.0 / rate);
   l.nmpc.prepare(l.ref);
+  const double c1 = thread_cpu_ms();
   const SolveStats st = l.nmpc.feedback(l.x);
-  const double cpu = thread_cpu_ms() - c0;
+  const double c2 = thread_cpu_ms(), cpu = c2 - c0;
   const double total =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   l.step_ms.push_back(total);
@@ -308,8 +312,9 @@ void timed_step(Loop& l, int n, int nodes, const Options& o, Evictor& ev, FILE* 
   l.late += total > 1e3 / rate;
   l.failures += st.status != SolveStatus::success;
   if (csv)
-    std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d\n", n, nodes, rate, total, l.prep_ms.back(),
-                 l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0);
+    std::fprintf(csv, "%d,%d,%d,%.6f,%.6f,%.6f,%d,%d,%.6f,%.6f,%d,%d,%d,%d\n", n, nodes, rate, total,
+                 l.prep_ms.back(), l.fb_ms.back(), st.qp_iterations, st.restarted ? 1 : 0, c1 - c0, c2 - c1,
+                 st.prepare_linearizations, st.prepare_newton, st.feedback_linearizations, st.feedback_newton);
 }
 
 // the timed steps of every horizon, interleaved in blocks of kBlock steps
@@ -372,6 +377,33 @@ std::string marginal_rows(const Loops& loops, int n, const std::vector<int>& hor
   return rows;
 }
 
+// median, p99, max and late share (of steps over 1 / rate) of the steps
+// [k0, k1) of loop l, printed into a table cell
+std::string flight_cell(const Loop& l, size_t k0, size_t k1, int rate) {
+  char cell[96];
+  k1 = std::min(k1, l.step_ms.size());
+  if (k0 >= k1) return "        -        -        -      -";
+  const std::vector<double> v(l.step_ms.begin() + k0, l.step_ms.begin() + k1);
+  const long late = std::count_if(v.begin(), v.end(), [&](double x) { return x > 1e3 / rate; });
+  std::snprintf(cell, sizeof cell, "%8.3f %8.3f %8.3f %5.1f%%", quantile(v, 0.5), quantile(v, 0.99),
+                *std::max_element(v.begin(), v.end()), 100.0 * late / v.size());
+  return cell;
+}
+
+// the rows of the flight-phase table for n UAVs: the first 2 s of the
+// manoeuvre (the start, where the active set changes) and the rest
+std::string flight_rows(const Loops& loops, int n, const Options& o) {
+  std::string rows;
+  const size_t first = static_cast<size_t>(2 * o.rate);
+  for (size_t h = 0; h < loops.size(); ++h) {
+    char head[32];
+    std::snprintf(head, sizeof head, "%4d %4d | ", n, o.horizons[h]);
+    rows += head + flight_cell(*loops[h], 0, first, o.rate) + " | " +
+            flight_cell(*loops[h], first, loops[h]->step_ms.size(), o.rate) + "\n";
+  }
+  return rows;
+}
+
 // the rows of the main table for n UAVs
 void print_rows(const Loops& loops, int n, const Options& o) {
   const int steps = o.steps;
@@ -397,8 +429,11 @@ void print_rows(const Loops& loops, int n, const Options& o) {
 }
 
 // the phase, marginal-cost and memory tables, after the main one
-void print_tables(const Options& o, const std::string& phases, const std::string& marginal,
-                  const std::string& memory) {
+void print_tables(const Options& o, const std::string& flight, const std::string& phases,
+                  const std::string& marginal, const std::string& memory) {
+  std::printf("\nthe step over the first 2 s of the manoeuvre and over the rest (ms): median, p99, "
+              "max, late share\n%4s %4s | %8s %8s %8s %6s | %8s %8s %8s %6s\n%s",
+              "uavs", "N", "0-2 s med", "p99", "max", "late", "rest med", "p99", "max", "late", flight.c_str());
   std::printf("\nphases of the one-Newton steps (medians in ms, each with its ratio to the first "
               "horizon's): linearisation, the backward pass of the Newton system (data, "
               "factorisation, backward sweep), the preparation's vector sweeps, feedback\n");
@@ -429,23 +464,25 @@ int main(int argc, char** argv) {
   if (o.csv_path) {
     csv = std::fopen(o.csv_path, "w");
     if (!csv) return usage((std::string("cannot write ") + o.csv_path).c_str());
-    std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted\n");
+    std::fprintf(csv, "uavs,nodes,rate_hz,step_ms,prepare_ms,feedback_ms,iterations,restarted,prepare_cpu_ms,"
+                 "feedback_cpu_ms,prepare_linearizations,prepare_newton,feedback_linearizations,feedback_newton\n");
   }
   // the buffer that evicts the step's data from the caches (--evict)
   Evictor ev;
   ev.buf.assign(static_cast<size_t>(o.evict_mb) << 17, 0.0);
   print_header(o);
   // the phase, marginal-cost and memory tables, printed after the main one
-  std::string phases, marginal, memory;
+  std::string flight, phases, marginal, memory;
   for (const int n : o.sizes) {
     Loops loops = make_loops(n, o);
     if (o.huge_pages) memory += memory_row(n);
     run_blocks(loops, n, o, ev, csv);
+    flight += flight_rows(loops, n, o);
     phases += phase_rows(loops, n, o.horizons);
     marginal += marginal_rows(loops, n, o.horizons);
     print_rows(loops, n, o);
   }
-  print_tables(o, phases, marginal, memory);
+  print_tables(o, flight, phases, marginal, memory);
   if (csv) std::fclose(csv);
   return 0;
 }

@@ -93,8 +93,15 @@ bool valid_reference(const Reference& ref, int n, int N) {
 SolveStatus Nmpc::prepare(const Reference& ref) {
   NmpcCore& m = *impl_;
   const auto t0 = Clock::now();
+  m.lin_count = m.newton_count = 0;
+  const auto counted = [&] {
+    m.stats.prepare_linearizations = m.lin_count;
+    m.stats.prepare_newton = m.newton_count;
+    m.lin_count = m.newton_count = 0;
+  };
   m.reference_ok = valid_reference(ref, m.n, m.N);
   if (!m.reference_ok) {
+    counted();
     m.stats.prepare_time_s = seconds_since(t0);
     return SolveStatus::nan_detected;
   }
@@ -109,6 +116,7 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
     m.mode->prepare(m);
   else
     m.qp = detail::QpState::stale;
+  counted();
   m.stats.prepare_time_s = seconds_since(t0);
   return SolveStatus::success;
 }
@@ -119,7 +127,11 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
   SolveStats& st = m.stats;
   st.sqp_iterations = st.qp_iterations = st.qp_status = 0;
   st.qp_time_s = 0.0;
+  m.lin_count = m.newton_count = 0;
   const auto done = [&](SolveStats& s) {
+    s.feedback_linearizations = m.lin_count;
+    s.feedback_newton = m.newton_count;
+    m.lin_count = m.newton_count = 0;
     s.feedback_time_s = seconds_since(t0);
     return s;
   };

@@ -73,6 +73,13 @@ struct SolveStats {
   // rti: the step was prepared from a QP solved (its iterations are counted
   // in qp_iterations), see SolverParams::restart_step and restart_floor
   bool restarted = false;
+  // the work of the step, counted for a deterministic model of its cost
+  // (step_cost.h): linearisations of the horizon (the QP data built at an
+  // iterate) and Newton systems factorised (one per interior-point
+  // iteration; the real-time step's forward sweep is not one), of the last
+  // prepare() and of this feedback()
+  int prepare_linearizations = 0, prepare_newton = 0;
+  int feedback_linearizations = 0, feedback_newton = 0;
 };
 
 // reference over the horizon, ambient state layout (layout.h) per node.

@@ -194,6 +194,9 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   } hot;
   bool hot_ok = false;  // configuration: the hot blocks are used
   int hot_at = -1;      // the stage holding the hot blocks, -1: none
+  // work since the start of the current phase (prepare or feedback):
+  // linearisations and Newton systems factorised (SolveStats counts)
+  int lin_count = 0, newton_count = 0;
   SolveStats stats;
 };
 

@@ -106,7 +106,9 @@ bool NmpcCore::solve_qp() {
     sol.x[0] = dx0;
   }
   write_data();
-  return take_qp(solver.solve(data, sol));
+  const qp::OcpQpStatus qs = solver.solve(data, sol);
+  newton_count += solver.stats().iterations;
+  return take_qp(qs);
 }
 
 }  // namespace cablesim::nmpc::detail

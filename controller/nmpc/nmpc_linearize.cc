@@ -109,6 +109,7 @@ void NmpcCore::release_hot() {
 // (the iterate), if the fused pass left them out of date
 void NmpcCore::write_data() {
   if (matrices == MatrixStore::data) return;
+  ++lin_count;
   for (int k = 0; k < N; ++k) node_blocks_at_iterate(k);
   matrices = MatrixStore::data;
 }
@@ -135,6 +136,7 @@ void NmpcCore::linearize_node(int k) {
 void NmpcCore::linearize() {
   solver.complete_update(sol);  // kkt_residual reads the multipliers
   cost_prepared = kkt_prepared = 0.0;
+  ++lin_count;
   for (int k = 0; k <= N; ++k) linearize_node(k);
   matrices = MatrixStore::data;
   qp = QpState::built;

@@ -24,6 +24,7 @@ void NmpcCore::prepare_step(bool fused) {
   if (fused) {
     cost_prepared = kkt_prepared = 0.0;
     lin_first = N + 1;
+    ++lin_count;  // the fused pass linearises every node
   }
   qp = QpState::step_prepared;
   prepared.restarted = false;
@@ -31,6 +32,7 @@ void NmpcCore::prepare_step(bool fused) {
   for (;;) {
     const double lin0 = stats.linearize_time_s;
     prepared.status = solver.prepare(data, sol, fused ? this : nullptr);
+    ++newton_count;
     stats.factor_time_s += solver.stats().factor_time_s - (stats.linearize_time_s - lin0);
     if (fused) {
       for (int k = lin_first - 1; k >= 0; --k) write_stage(k);
@@ -52,6 +54,7 @@ void NmpcCore::prepare_step(bool fused) {
   if (prepared.status != qp::OcpQpStatus::success) return;
   // the step from the solution: zero at x0 = 0, the feedback law otherwise
   prepared.status = solver.prepare(data, sol);
+  ++newton_count;
   stats.factor_time_s += solver.stats().factor_time_s;
 }
 
@@ -59,10 +62,12 @@ NmpcCore::RestartSolve NmpcCore::solve_restart() {
   write_data();
   zero_primal();
   RestartSolve r{solver.solve(data, sol)};
+  newton_count += solver.stats().iterations;
   if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
   r.failed_iterations = solver.stats().iterations;
   r.failed_time_s = solver.stats().solve_time_s;
   r.status = solver.solve_cold(data, sol);
+  newton_count += solver.stats().iterations;
   return r;
 }
 
