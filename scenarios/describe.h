@@ -187,6 +187,16 @@ void describe(V& v, SolverSpec& o) {
 }
 
 template <class V>
+void describe(V& v, TimingSpec& t) {
+  v.choice({"mode", "", {}, "the controller's computation takes no simulated time, its measured CPU time, or its "
+                            "modelled cost"},
+           t.mode, kTimingModes);
+  v.number({"cpu_scale", "", {0, 1e4, true}, "simulated over measured or modelled cost (10: a computer ten times "
+                                             "slower)"},
+           t.cpu_scale);
+}
+
+template <class V>
 void describe(V& v, IntegralAction& ia) {
   v.number({"gain", "1/s", {0, 100}, "integral action on the load position; 0 = off"}, ia.gain);
   v.number({"radius", "m", {1e-3, 1e3}, "integrates only while the error is shorter"}, ia.radius);
@@ -426,6 +436,7 @@ void describe(V& v, Scenario& s) {
   v.custom({"reference", "", {}, "the load's set point, waypoints, CSV file or shape, see below", "hold the initial pose"},
            ReferenceField{s});
   v.section("nmpc", "", InScenario<NmpcSpec>{s.nmpc, s});
+  v.section("timing", "", s.timing);
   v.section("limits", "", ConstraintsSection{s.limits, false});
   v.section("inner_loop", "", InScenario<InnerLoopSpec>{s.inner_loop, s});
   v.section("disturbances", "", InScenario<Disturbances>{s.disturbances, s});

@@ -150,6 +150,7 @@ std::string key_table(const std::string& section) {
   if (section == "nmpc.solver") return table_of(s.nmpc.solver);
   if (section == "nmpc.integral") return table_of(s.nmpc.integral);
   if (section == "inner_loop") return table_of(s.inner_loop);
+  if (section == "timing") return table_of(s.timing);
   if (section == "video") return table_of(s.video);
   if (section == "nmpc") {
     // the keys of the section itself; its subsections have their own tables
@@ -170,7 +171,7 @@ const std::vector<std::string>& described_sections() {
       "top level",      "physics",        "load",          "uav",         "uavs.ring",
       "cable",          "log",           "nmpc",        "nmpc.weights",
       "nmpc.constraints", "nmpc.slack",  "nmpc.solver", "nmpc.integral",
-      "nmpc.model",     "limits",        "inner_loop",  "disturbances.actuators",
+      "nmpc.model",     "timing",        "limits",        "inner_loop",  "disturbances.actuators",
       "disturbances.aerodynamics", "disturbances.sensing", "disturbances.computation", "video"};
   return all;
 }

@@ -58,6 +58,7 @@ inline constexpr Names<LoadShape, 3> kLoadShapes{{"box", "cylinder", "sphere"}};
 inline constexpr Names<CableModel, 3> kCableModels{{"rigid", "elastic", "rope"}};
 inline constexpr Names<ControllerKind, 2> kControllers{{"nmpc", "hover"}};
 inline constexpr Names<SolverMode, 3> kSolverModes{{"rti", "rti_qp", "sqp"}};
+inline constexpr Names<TimingMode, 3> kTimingModes{{"ideal", "measured", "modelled"}};
 inline constexpr Names<InnerLoopMode, 2> kInnerLoopModes{{"position", "attitude"}};
 inline constexpr Names<CameraMode, 4> kCameraModes{{"follow", "fixed", "top", "side"}};
 inline constexpr Names<Interpolation, 4> kInterpolations{{"min_jerk", "hermite", "spline", "min_snap"}};

@@ -297,6 +297,17 @@ struct ComputationDisturbances {
   double skip_probability = 0;        // chance that an NMPC update is skipped, [0, 1)
 };
 
+// how the controller's computation maps onto simulated time (timing): ideal,
+// it takes none; measured, its thread CPU time times cpu_scale; modelled, a
+// deterministic cost of its counted work (Newton systems, linearisations)
+// calibrated per team size, times cpu_scale (sim/compute_timing.h)
+enum class TimingMode { ideal, measured, modelled };
+
+struct TimingSpec {
+  TimingMode mode = TimingMode::ideal;
+  double cpu_scale = 1.0;             // simulated cost over this computer's (measured) or the model's
+};
+
 struct Disturbances {
   ActuatorDisturbances actuators;
   AeroDisturbances aerodynamics;
@@ -332,6 +343,7 @@ struct Scenario {
   ControllerKind controller = ControllerKind::nmpc;
   ReferenceSpec reference;
   NmpcSpec nmpc;
+  TimingSpec timing;
   // safety limits the simulated truth is judged by (summary violations and
   // margins, plots, video colours): the paper's values unless given. the NMPC
   // may plan with backed-off bounds in nmpc.constraints. (cable_jerk_max and

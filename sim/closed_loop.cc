@@ -41,14 +41,17 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
       measured_(static_cast<int>(s.uavs.size())),
       x_(Eigen::VectorXd::Zero(nmpc::layout::nx(static_cast<int>(s.uavs.size())))),
       nmpc_every_(every(s.nmpc.rate, s.physics.timestep)),
-      inner_every_(every(s.inner_loop.rate, s.physics.timestep)) {
+      inner_every_(every(s.inner_loop.rate, s.physics.timestep)),
+      timing_(s.timing, nmpc_every_ * s.physics.timestep),
+      cost_model_(nmpc::StepCostModel::calibrated(static_cast<int>(s.uavs.size()), s.nmpc.nodes)) {
   const int n = static_cast<int>(s.uavs.size());
   for (int i = 0; i < n; ++i) {
     inner_.emplace_back(inner_loop_params(s, i));
     nref_.heading[i] = s.uavs[i].heading;
   }
   // enough plans for the longest delay the run can produce (a measured delay
-  // is capped at the horizon)
+  // is capped at the horizon; under timing measured or modelled a plan waits
+  // for its fixed delay only, its computation is over before the next one)
   const double max_delay = s.nmpc.delay_measured ? s.nmpc.horizon : s.nmpc.delay;
   const int capacity = static_cast<int>(std::ceil(max_delay * s.nmpc.rate)) + 2;
   plans_.resize(capacity);
@@ -105,28 +108,70 @@ void ClosedLoop::fill_reference(double t) {
   consistent_horizon(ref_traj_, consistent_, t, h, target_shift_, nref_);
 }
 
-void ClosedLoop::solve(const mjData* d) {
-  const double t = d->time;
+void ClosedLoop::prepare(double t, double& cpu, double& model) {
+  const double c0 = thread_cpu_seconds();
   const double since = periods_since_solve_ / s_.nmpc.rate;
   if (step_ > 0) update_target_shift(t, since);
   fill_reference(t);
   // real-time iteration: shift the previous solution by the control periods
-  // since it was made, linearise, then embed the measurement and solve
+  // since it was made, linearise (before the measurement)
   if (step_ > 0) nmpc_->shift(since);
   periods_since_solve_ = 0;
   nmpc_->prepare(nref_);
+  cpu += thread_cpu_seconds() - c0;
+  model += cost_model_.prepare_cost(nmpc_->stats());
+}
+
+void ClosedLoop::control_tick(const mjData* d) {
+  const double t = d->time;
+  ++periods_since_solve_;
+  if (!timing_.pending()) {
+    // a due update is made unless skipped; the first one always (no plan before it)
+    if (!timing_.due(t) || (step_ > 0 && skips_.skip())) return;
+    prep_cpu_ = prep_model_ = 0;
+    prepare(t, prep_cpu_, prep_model_);
+    prep_cost_ = timing_.cost(prep_cpu_, prep_model_);
+    timing_.prepared(t, prep_cost_);
+  }
+  if (timing_.ready(t)) feed_back(d);
+}
+
+void ClosedLoop::feed_back(const mjData* d) {
+  const double t = d->time;
+  double cpu = 0, model = 0;
+  // a preparation that missed its tick is made again for this one
+  if (periods_since_solve_ > 0) prepare(t, cpu, model);
+  const double c0 = thread_cpu_seconds();
   fill_state(x_);
   last_solve_.stats = nmpc_->feedback(x_);
+  cpu += thread_cpu_seconds() - c0;
+  model += cost_model_.feedback_cost(last_solve_.stats);
+  const double fb_cost = timing_.cost(cpu, model);
   last_solve_.t = t;
-  const double delay = s_.nmpc.delay_measured ? std::min(last_solve_.stats.feedback_time_s, s_.nmpc.horizon)
-                                               : s_.nmpc.delay;
-  last_solve_.apply_t = t + delay;
+  last_solve_.start_t = timing_.step_start();
+  last_solve_.end_t = timing_.fed_back(t, fb_cost);
+  last_solve_.compute_s = prep_cost_ + fb_cost;
+  last_solve_.cpu_s = prep_cpu_ + cpu;
+  last_solve_.model_s = prep_model_ + model;
+  // ideal: the delay of nmpc.delay after the measurement (measured: the
+  // feedback's wall time); otherwise the fixed delay after the computation
+  if (timing_.mode() == scenario::TimingMode::ideal) {
+    const double delay = s_.nmpc.delay_measured ? std::min(last_solve_.stats.feedback_time_s, s_.nmpc.horizon)
+                                                 : s_.nmpc.delay;
+    last_solve_.apply_t = t + delay;
+  } else {
+    last_solve_.apply_t = last_solve_.end_t + (s_.nmpc.delay_measured ? 0.0 : s_.nmpc.delay);
+  }
   solved_ = true;
-  // store the plan; it takes effect once its delay has passed
+  store_plan();
+}
+
+// the plan of the last solve; it takes effect once its delay has passed
+void ClosedLoop::store_plan() {
   newest_ = (newest_ + 1) % static_cast<int>(plans_.size());
   stored_ = std::min(stored_ + 1, static_cast<int>(plans_.size()));
   Plan& p = plans_[newest_];
-  p.t0 = t;
+  p.t0 = last_solve_.t;
   p.apply_t = last_solve_.apply_t;
   for (int i = 0; i < bridge_.n_uavs(); ++i) {
     for (int k = 0; k <= nmpc_->nodes(); ++k) p.uav[i][k] = nmpc_->uav_reference(i, k);
@@ -141,11 +186,7 @@ bool ClosedLoop::step(mjData* d) {
   } else {
     bridge_.measure(d, meas_);
   }
-  // a due update is made unless skipped; the first one always (no plan before it)
-  if (step_ % nmpc_every_ == 0) {
-    ++periods_since_solve_;
-    if (step_ == 0 || !skips_.skip()) solve(d);
-  }
+  if (step_ % nmpc_every_ == 0) control_tick(d);
   // the newest plan whose delay has passed takes effect (of the stored ones:
   // the other slots hold no plan yet)
   const int cap = static_cast<int>(plans_.size());

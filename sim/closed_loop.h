@@ -1,7 +1,10 @@
 // the closed loop: the bridge measures, the NMPC plans at its own rate, the
-// geometric inner loops fly every UAV at theirs. the NMPC's plans take effect
-// after the modelled computation delay and are interpolated along the
-// prediction in between. everything is allocated at construction.
+// geometric inner loops fly every UAV at theirs. the NMPC's computation takes
+// simulated time as the scenario's timing section says (ComputeTiming: a
+// step's plan takes effect when its computation ends, ticks that pass
+// meanwhile are skipped), plus the fixed delay nmpc.delay; plans are
+// interpolated along the prediction in between. everything is allocated at
+// construction.
 // disturbances: the controllers' bridge uses the NMPC's nominal load geometry
 // (nmpc.model), its measurements pass the sensors (delay, noise), and NMPC
 // updates may be skipped (the previous plan keeps running).
@@ -19,6 +22,8 @@
 #include "disturbances/computation.h"
 #include "disturbances/sensing.h"
 #include "scenarios/scenario.h"
+#include "controller/nmpc/step_cost.h"
+#include "sim/compute_timing.h"
 #include "sim/physics.h"
 #include "sim/reference.h"
 
@@ -28,6 +33,12 @@ namespace cablesim::sim {
 struct SolveRecord {
   double t = 0;                  // s, measurement time
   double apply_t = 0;            // s, when its plan took effect
+  // on the simulated clock (timing): start of the step's preparation and end
+  // of its feedback (s), and its computation (s: preparation and feedback;
+  // 0 under timing ideal)
+  double start_t = 0, end_t = 0, compute_s = 0;
+  double cpu_s = 0;    // s, thread CPU time of the step on this computer
+  double model_s = 0;  // s, its modelled cost (nmpc::StepCostModel), before cpu_scale
   nmpc::SolveStats stats;
 };
 
@@ -44,6 +55,8 @@ class ClosedLoop {
   const bridge::Measurement& measurement() const { return meas_; }
   // NMPC updates that were due and skipped (disturbances.computation)
   long skipped_updates() const { return skips_.skipped(); }
+  // the computation on the simulated clock: overruns and skipped ticks
+  const ComputeTiming& timing() const { return timing_; }
   const disturbances::Sensors& sensors() const { return sensors_; }
   // the NMPC solve of this step, if one was made
   const SolveRecord* new_solve() const { return solved_ ? &last_solve_ : nullptr; }
@@ -59,7 +72,15 @@ class ClosedLoop {
     double t0 = 0, apply_t = 0;
     std::vector<std::vector<nmpc::UavReference>> uav;  // [uav][node]
   };
-  void solve(const mjData* d);
+  // at an NMPC tick: the one place that schedules the NMPC's steps (timing_)
+  void control_tick(const mjData* d);
+  // shift, reference and preparation of a step for tick t; its thread CPU
+  // time and modelled cost (s) are added to cpu and model
+  void prepare(double t, double& cpu, double& model);
+  // the step's feedback at the tick of d (prepared again first if its
+  // preparation was made for an earlier tick), its plan stored
+  void feed_back(const mjData* d);
+  void store_plan();
   // the NMPC's reference over the horizon from time t (s): the pose and the
   // static tension where the trajectory rests over it, else the consistent
   // reference of every node (nmpc::ConsistentReference)
@@ -92,7 +113,10 @@ class ClosedLoop {
   // plan takes effect (the team starts hovering)
   std::vector<double> hover_thrust_;
   long nmpc_every_, inner_every_, step_ = 0;
-  long periods_since_solve_ = 0;  // NMPC periods since the last solve (skips)
+  long periods_since_solve_ = 0;  // NMPC periods since the iterate was last shifted
+  ComputeTiming timing_;
+  const nmpc::StepCostModel cost_model_;
+  double prep_cpu_ = 0, prep_model_ = 0, prep_cost_ = 0;  // s, of the pending step's preparation
   // integral of (reference - measured) load position (m s, world) and the
   // target shift it makes (m, world; scenario::IntegralAction)
   Vec3 error_integral_ = Vec3::Zero();

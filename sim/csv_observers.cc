@@ -120,6 +120,11 @@ void NmpcCsv::describe(const SolveRecord& r, Out& out) {
   out(fixed("qp_ms"), 1e3 * t.qp_time_s);
   out(fixed("step_length"), t.step_length);
   out(fixed("restarted"), static_cast<double>(t.restarted));
+  out(fixed("start_t"), r.start_t);
+  out(fixed("end_t"), r.end_t);
+  out(fixed("compute_ms"), 1e3 * r.compute_s);
+  out(fixed("cpu_ms"), 1e3 * r.cpu_s);
+  out(fixed("model_ms"), 1e3 * r.model_s);
 }
 
 void NmpcCsv::on_start(const RunContext& c) {

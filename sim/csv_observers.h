@@ -58,7 +58,9 @@ class QposCsv : public CsvObserver {
 // nmpc.csv, a row per NMPC solve: measurement and application times (s), the
 // status and fallback (enum values), iterations, KKT residual, constraint
 // violation, cost, wall times of prepare, feedback and the QP (ms), the step
-// length and whether the QP was restarted
+// length and whether the QP was restarted; on the simulated clock (timing)
+// the start of the step's preparation and the end of its feedback (s) and
+// its computation (ms), then its thread CPU time and modelled cost (ms)
 class NmpcCsv : public CsvObserver {
  public:
   void on_start(const RunContext& c) override;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "scenarios/keys.h"
+#include "sim/closed_loop.h"
 #include "sim/json.h"
 
 namespace cablesim::sim {
@@ -17,6 +19,16 @@ void draw(double t, double total, bool done) {
                width - filled, "", t, total);
   if (done) std::fputc('\n', stderr);
   std::fflush(stderr);
+}
+
+// median, p99 (nearest rank) and max of v (NaN without values)
+Quantiles quantiles(std::vector<double> v) {
+  if (v.empty()) return {std::nan(""), std::nan(""), std::nan("")};
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<size_t>(std::max(0.0, std::ceil(q * v.size()) - 1)))];
+  };
+  return {at(0.5), at(0.99), v.back()};
 }
 
 }  // namespace
@@ -55,6 +67,36 @@ void DisturbanceRecord::report(RunSummary& r) const {
   d.actuator_fault_time = degraded_steps_ * s_->physics.timestep;
   if (loop_) d.closed_loop = DisturbanceSummary::ClosedLoopFigures{loop_->sensors().delay(), loop_->skipped_updates()};
   r.disturbances = d;
+}
+
+void TimingRecord::on_start(const RunContext& c) {
+  s_ = &c.scenario;
+  loop_ = c.loop;
+  const size_t steps = static_cast<size_t>(c.scenario.duration * c.scenario.nmpc.rate) + 2;
+  compute_ms_.reserve(steps);
+  cpu_ms_.reserve(steps);
+  model_ms_.reserve(steps);
+}
+
+void TimingRecord::on_solve(const SolveRecord& r) {
+  compute_ms_.push_back(1e3 * r.compute_s);
+  cpu_ms_.push_back(1e3 * r.cpu_s);
+  model_ms_.push_back(1e3 * r.model_s);
+}
+
+void TimingRecord::report(RunSummary& r) const {
+  if (!loop_) return;
+  TimingSummary t;
+  t.mode = scenario::kTimingModes(s_->timing.mode);
+  t.cpu_scale = s_->timing.cpu_scale;
+  t.steps = loop_->timing().steps();
+  t.overruns = loop_->timing().overruns();
+  t.skipped_ticks = loop_->timing().skipped_ticks();
+  t.effective_rate_hz = r.simulated_time > 0 ? t.steps / r.simulated_time : 0.0;
+  t.compute_ms = quantiles(compute_ms_);
+  t.cpu_ms = quantiles(cpu_ms_);
+  t.model_ms = quantiles(model_ms_);
+  r.timing = t;
 }
 
 void SummaryWriter::on_end(const RunSummary& r) { write_file_atomic(path_.string(), summary_json(r)); }

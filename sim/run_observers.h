@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <vector>
 
 #include "sim/run_observer.h"
 
@@ -34,6 +35,20 @@ class DisturbanceRecord : public RunObserver {
   long steps_ = 0;
   double wind_speed_sum_ = 0, wind_speed_max_ = 0;  // m/s
   long degraded_steps_ = 0;  // steps with a rotor below full effectiveness
+};
+
+// the NMPC's computation on the simulated clock (scenario timing): the
+// summary's "timing", for closed-loop runs
+class TimingRecord : public RunObserver {
+ public:
+  void on_start(const RunContext& c) override;
+  void on_solve(const SolveRecord& r) override;
+  void report(RunSummary& r) const override;
+
+ private:
+  const scenario::Scenario* s_ = nullptr;
+  const ClosedLoop* loop_ = nullptr;
+  std::vector<double> compute_ms_, cpu_ms_, model_ms_;  // per step (reserved at the start)
 };
 
 // summary.json, written from the summary at the end

@@ -76,6 +76,20 @@ void disturbances(Json& j, long solves, const DisturbanceSummary& d) {
   j.end();
 }
 
+void quantiles(Json& j, const char* name, const Quantiles& q) {
+  j.begin(name).num("median", q.median).num("p99", q.p99).num("max", q.max).end();
+}
+
+void timing(Json& j, const TimingSummary& t) {
+  j.begin("timing").str("mode", t.mode).num("cpu_scale", t.cpu_scale);
+  j.num("steps", static_cast<double>(t.steps)).num("overruns", static_cast<double>(t.overruns));
+  j.num("skipped_ticks", static_cast<double>(t.skipped_ticks)).num("effective_rate_hz", t.effective_rate_hz);
+  quantiles(j, "compute_ms", t.compute_ms);
+  quantiles(j, "cpu_ms", t.cpu_ms);
+  quantiles(j, "model_ms", t.model_ms);
+  j.end();
+}
+
 }  // namespace
 
 const char* status_name(RunStatus s) {
@@ -102,6 +116,7 @@ std::string summary_json(const RunSummary& r) {
   constraints(j, r.constraints);
   nmpc_figures(j, r.nmpc_solves, r.nmpc);
   if (r.disturbances) disturbances(j, r.nmpc_solves, *r.disturbances);
+  if (r.timing) timing(j, *r.timing);
   j.end();
   return j.text();
 }

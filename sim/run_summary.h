@@ -88,6 +88,25 @@ struct DisturbanceSummary {
   std::optional<ClosedLoopFigures> closed_loop;
 };
 
+// median, p99 and max of a figure over the NMPC's steps
+struct Quantiles {
+  double median = 0, p99 = 0, max = 0;
+};
+
+// summary.json "timing": the NMPC's computation on the simulated clock
+// (scenario timing; sim/compute_timing.h), for closed-loop runs
+struct TimingSummary {
+  std::string mode;               // ideal, measured or modelled
+  double cpu_scale = 1;
+  long steps = 0;                 // steps fed back (= nmpc solves)
+  long overruns = 0;              // steps whose preparation and feedback took longer than the period
+  long skipped_ticks = 0;         // control ticks that passed while the processor was busy
+  double effective_rate_hz = 0;   // steps per simulated second
+  Quantiles compute_ms;           // ms, a step's computation on the simulated clock (0 under ideal)
+  Quantiles cpu_ms;               // ms, its thread CPU time on this computer
+  Quantiles model_ms;             // ms, its modelled cost (nmpc::StepCostModel), before cpu_scale
+};
+
 struct RunSummary {
   RunStatus status = RunStatus::ok;
   std::string reason;          // what ended the run early, if anything
@@ -106,6 +125,7 @@ struct RunSummary {
   long nmpc_solves = 0, nmpc_failures = 0;
   NmpcSummary nmpc;
   std::optional<DisturbanceSummary> disturbances;
+  std::optional<TimingSummary> timing;
 
   // simulated over wall time (0 without wall time)
   double real_time_factor() const { return wall_time > 0 ? simulated_time / wall_time : 0; }

@@ -32,6 +32,7 @@ RunResult run_in(const scenario::Scenario& s, const RunOptions& opt, const std::
   NmpcCsv nmpc;
   PredictionCsv prediction;
   DisturbanceRecord disturbances;
+  TimingRecord timing;
   ProgressBar bar;
   SummaryWriter summary;
   loop.add(metrics);
@@ -40,6 +41,7 @@ RunResult run_in(const scenario::Scenario& s, const RunOptions& opt, const std::
   if (loop.closed_loop()) {
     loop.add(nmpc);
     loop.add(prediction);
+    loop.add(timing);
   }
   loop.add(disturbances);
   if (opt.progress && isatty(STDERR_FILENO)) loop.add(bar);

@@ -67,6 +67,17 @@ TEST(StepNoMalloc, PhysicsClosedLoopAndTruthAllocateNothing) {
                                                     {"nmpc.integral.gain=0.5", "nmpc.integral.radius=100"}));
 }
 
+TEST(StepNoMalloc, TheTimedComputationAllocatesNothing) {
+  // the computation on the simulated clock: measured and modelled, as fast
+  // as this computer and ten times slower (ticks skipped)
+  for (const char* mode : {"timing.mode=measured", "timing.mode=modelled"}) {
+    for (const char* scale : {"timing.cpu_scale=1", "timing.cpu_scale=10"}) {
+      expect_steps_allocate_nothing(scenario::load_file(
+          std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml", {mode, scale}));
+    }
+  }
+}
+
 TEST(StepNoMalloc, AMovingReferenceAllocatesNothing) {
   // the consistent reference of every node is built at every solve
   expect_steps_allocate_nothing(
@@ -91,10 +102,11 @@ TEST(StepNoMalloc, TheRunLoopAndEveryObserverAllocateNothing) {
   sim::NmpcCsv nmpc;
   sim::PredictionCsv prediction;
   sim::DisturbanceRecord disturbances;
+  sim::TimingRecord timing;
   sim::ProgressBar bar;
   sim::SummaryWriter summary;
   for (sim::RunObserver* o : std::initializer_list<sim::RunObserver*>{&metrics, &log, &qpos, &nmpc, &prediction,
-                                                                      &disturbances, &bar, &summary}) {
+                                                                      &disturbances, &timing, &bar, &summary}) {
     loop.add(*o);
   }
   loop.start(dir);
