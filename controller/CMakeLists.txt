@@ -1,6 +1,6 @@
 # controller: geometric inner loops and rotor allocation (namespace controller);
 # the NMPC and its QP solver are the sub-libraries below.
-add_library(cablesim_controller geometric.cc allocation.cc)
+add_library(cablesim_controller geometric.cc allocation.cc cooperative.cc)
 target_include_directories(cablesim_controller PUBLIC ${CABLESIM_ROOT})
 target_link_libraries(cablesim_controller PUBLIC cablesim_common Eigen3::Eigen)
 
