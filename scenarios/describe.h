@@ -401,6 +401,30 @@ struct DirectionsField {
 struct ReferenceField {
   Scenario& s;
 };
+// controller: a word, or a map of its type and that controller's settings
+struct ControllerField {
+  Scenario& s;
+};
+
+template <class V>
+void describe(V& v, GeometricGainsSpec& g) {
+  v.number({"position_frequency", "rad/s", {0.01, 100}, "natural frequency of the load's translation"},
+           g.position_frequency);
+  v.number({"position_damping", "", {0.05, 10}, "damping ratio of the load's translation"}, g.position_damping);
+  v.number({"attitude_frequency", "rad/s", {0.01, 100}, "natural frequency of the load's rotation"},
+           g.attitude_frequency);
+  v.number({"attitude_damping", "", {0.05, 10}, "damping ratio of the load's rotation"}, g.attitude_damping);
+  v.number({"max_position_error", "m", {0.01, 1e3}, "the load's position error is clipped to this length"},
+           g.max_position_error);
+}
+
+// the keys of controller: {type: geometric, ...} besides type
+template <class V>
+void describe(V& v, GeometricSpec& g) {
+  v.number({"rate", "Hz", {1, 10000}, "steps of the controller"}, g.rate);
+  v.number({"tension_floor", "N", {0, 1e4, true}, "least vertical pull of every cable"}, g.tension_floor);
+  v.section("gains", "", g.gains);
+}
 
 template <class V>
 void describe(V& v, Scenario& s) {
@@ -421,8 +445,10 @@ void describe(V& v, Scenario& s) {
                                                 "world); the cables start taut along them", "vertical"},
            DirectionsField{s});
   v.section("log", "", s.log);
-  v.choice({"controller", "", {}, "the closed loop (NMPC and inner loops), or every UAV holding its hover thrust"},
-           s.controller, kControllers);
+  v.custom({"controller", "", {}, "`nmpc` (the NMPC and the inner loops), `hover` (every UAV holding its hover "
+                                  "thrust), `geometric` (docs/geometric_controller.md), or {type: WORD, ...} with "
+                                  "that controller's settings (controller.geometric below)", "nmpc"},
+           ControllerField{s});
   v.custom({"reference", "", {}, "the load's set point, waypoints, CSV file or shape, see below", "hold the initial pose"},
            ReferenceField{s});
   v.section("nmpc", "", InScenario<NmpcSpec>{s.nmpc, s});

@@ -151,6 +151,7 @@ std::string key_table(const std::string& section) {
   if (section == "nmpc.integral") return table_of(s.nmpc.integral);
   if (section == "inner_loop") return table_of(s.inner_loop);
   if (section == "video") return table_of(s.video);
+  if (section == "controller.geometric") return table_of(s.geometric);
   if (section == "nmpc") {
     // the keys of the section itself; its subsections have their own tables
     DocTable t("", false);
@@ -171,7 +172,8 @@ const std::vector<std::string>& described_sections() {
       "cable",          "log",           "nmpc",        "nmpc.weights",
       "nmpc.constraints", "nmpc.slack",  "nmpc.solver", "nmpc.integral",
       "nmpc.model",     "limits",        "inner_loop",  "disturbances.actuators",
-      "disturbances.aerodynamics", "disturbances.sensing", "disturbances.computation", "video"};
+      "disturbances.aerodynamics", "disturbances.sensing", "disturbances.computation", "video",
+      "controller.geometric"};
   return all;
 }
 

@@ -56,7 +56,7 @@ struct Names {
 inline constexpr Names<Integrator, 3> kIntegrators{{"Euler", "RK4", "implicit"}};
 inline constexpr Names<LoadShape, 3> kLoadShapes{{"box", "cylinder", "sphere"}};
 inline constexpr Names<CableModel, 3> kCableModels{{"rigid", "elastic", "rope"}};
-inline constexpr Names<ControllerKind, 2> kControllers{{"nmpc", "hover"}};
+inline constexpr Names<ControllerKind, 3> kControllers{{"nmpc", "hover", "geometric"}};
 inline constexpr Names<SolverMode, 3> kSolverModes{{"rti", "rti_qp", "sqp"}};
 inline constexpr Names<InnerLoopMode, 2> kInnerLoopModes{{"position", "attitude"}};
 inline constexpr Names<CameraMode, 4> kCameraModes{{"follow", "fixed", "top", "side"}};

@@ -117,6 +117,7 @@ void read_field(MapReader& r, const Key& k, SeedField f);
 void read_field(MapReader& top, const Key& k, UavsField f);
 void read_field(MapReader& top, const Key& k, DirectionsField f);
 void read_field(MapReader& top, const Key& k, ReferenceField f);
+void read_field(MapReader& top, const Key& k, ControllerField f);
 
 // the reader of a section's description (describe.h): every key typed,
 // range-checked and consumed, defaults from the struct
@@ -327,6 +328,25 @@ void read_field(MapReader& top, const Key&, DirectionsField f) { read_initial_di
 void read_field(MapReader& top, const Key& k, ReferenceField f) {
   MapReader r(top.source(), top.take(k.name), top.path_of(k.name));
   read_reference(r, f.s);
+}
+
+// controller: a word, or {type: WORD, ...} with that controller's settings
+// (only the geometric controller has any)
+void read_field(MapReader& top, const Key& k, ControllerField f) {
+  const std::vector<std::string> allowed(kControllers.words.begin(), kControllers.words.end());
+  if (!top.has(k.name) || top.node()[k.name].IsScalar()) {
+    kControllers.parse(top.choice(k.name, kControllers(f.s.controller), allowed), f.s.controller);
+    return;
+  }
+  MapReader r(top.source(), top.take(k.name), top.path_of(k.name));
+  if (!r.node().IsMap()) r.fail_at("type", "expected a controller's name or {type: NAME, ...}");
+  if (!r.has("type")) r.fail_at("type", "required key is missing (the controller's name)");
+  kControllers.parse(r.choice("type", "", allowed), f.s.controller);
+  if (f.s.controller == ControllerKind::geometric) {
+    Reader::read_section(r, f.s.geometric);
+  } else {
+    r.finish();  // nmpc and hover take no settings here
+  }
 }
 
 Scenario parse(const YAML::Node& root, Source& src) {

@@ -210,7 +210,7 @@ void check_read(MapReader& r, const InScenario<NmpcSpec>& n) {
   }
   const ModelOverrides& o = n.x.model;
   if (o.load_inertia) check_triangle(m, "load_inertia", *o.load_inertia);
-  if (o.any() && n.s.controller != ControllerKind::nmpc) {
+  if (o.any() && n.s.controller == ControllerKind::hover) {
     fail(r.source(), model, m.path(), "the hover controller has no NMPC model to change");
   }
 }

@@ -60,9 +60,27 @@ struct LogSpec {
   double rate = 100;                  // Hz, rows per second of the time-series log
 };
 
-// how the UAVs are flown: the closed loop (NMPC and geometric inner loops), or
-// the open-loop hover stand-in (each UAV holds its static hover thrust)
-enum class ControllerKind { nmpc, hover };
+// how the UAVs are flown: the closed loop of the NMPC and the geometric inner
+// loops, the open-loop hover stand-in (each UAV holds its static hover
+// thrust), or the cooperative geometric controller of the load
+// (docs/geometric_controller.md) over the inner loops in position mode
+enum class ControllerKind { nmpc, hover, geometric };
+
+// the settings of the cooperative geometric controller (controller: {type:
+// geometric, ...}); its load and cables are the NMPC's nominal model (nmpc.model)
+struct GeometricGainsSpec {
+  double position_frequency = 1.2;    // rad/s, closed-loop load translation
+  double position_damping = 1.0;
+  double attitude_frequency = 1.5;    // rad/s, closed-loop load rotation
+  double attitude_damping = 1.0;
+  double max_position_error = 3.0;    // m, the position error is clipped to it
+};
+
+struct GeometricSpec {
+  double rate = 100;                  // Hz, steps of the controller
+  double tension_floor = 5;           // N, least vertical pull of every cable
+  GeometricGainsSpec gains;
+};
 
 // a pose of the load's centre of mass to reach at time t (world), with the
 // optional velocities there (unset: zero; min_jerk and hermite only)
@@ -330,6 +348,7 @@ struct Scenario {
   std::vector<Arr3> initial_cable_directions;
   LogSpec log;
   ControllerKind controller = ControllerKind::nmpc;
+  GeometricSpec geometric;            // controller: geometric only
   ReferenceSpec reference;
   NmpcSpec nmpc;
   // safety limits the simulated truth is judged by (summary violations and

@@ -61,6 +61,7 @@ void write_field(YAML::Emitter& e, const Key& k, SeedField f);
 void write_field(YAML::Emitter& e, const Key& k, UavsField f);
 void write_field(YAML::Emitter& e, const Key& k, DirectionsField f);
 void write_field(YAML::Emitter& e, const Key& k, ReferenceField f);
+void write_field(YAML::Emitter& e, const Key& k, ControllerField f);
 
 // the writer of a section's description (describe.h), inside an open map
 class Writer {
@@ -224,6 +225,28 @@ void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
     e << YAML::Key << "interpolation" << YAML::Value << kInterpolations(r.interpolation);
   }
   e << YAML::EndMap;
+}
+
+// the geometric controller's settings after its type
+struct TypedGeometric {
+  std::string type;
+  GeometricSpec& g;
+};
+
+template <class V>
+void describe(V& v, TypedGeometric t) {
+  v.word({"type", "", {}, ""}, t.type);
+  describe(v, t.g);
+}
+
+// a word, or the geometric controller with its settings
+void write_field(YAML::Emitter& e, const Key& k, ControllerField f) {
+  e << YAML::Key << k.name << YAML::Value;
+  if (f.s.controller != ControllerKind::geometric) {
+    e << kControllers(f.s.controller);
+    return;
+  }
+  Writer::write_section(e, TypedGeometric{kControllers(f.s.controller), f.s.geometric}, 1);
 }
 
 }  // namespace

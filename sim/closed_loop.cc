@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "controller/nmpc/layout.h"
 #include "sim/adapters.h"
-#include "sim/horizon_reference.h"
 
 namespace cablesim::sim {
 
@@ -24,9 +22,16 @@ scenario::Scenario nominal(const scenario::Scenario& s) {
   return v;
 }
 
+controller::Mode inner_mode(CommandMode m) {
+  return m == CommandMode::position ? controller::Mode::position : controller::Mode::attitude;
+}
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
+    : ClosedLoop(s, physics, make_flight_controller(s)) {}
+
+ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics, std::unique_ptr<FlightController> controller)
     : s_(s),
       phys_(physics),
       bridge_(physics.model(), physics.index(), nominal(s)),
@@ -34,155 +39,117 @@ ClosedLoop::ClosedLoop(const scenario::Scenario& s, const Physics& physics)
       meas_(bridge_.make_measurement()),
       sensors_(s.disturbances.sensing, s.seed, s.physics.timestep, clean_),
       skips_(s.disturbances.computation.skip_probability, s.seed),
-      nmpc_(std::make_unique<nmpc::Nmpc>(nmpc_params(s))),
-      nref_(nmpc_->params()),
+      ctl_(std::move(controller)),
+      nmpc_(dynamic_cast<NmpcFlight*>(ctl_.get())),
       ref_traj_(s.reference),
-      consistent_(nmpc_->params().model, rest_forces(s)),
-      measured_(static_cast<int>(s.uavs.size())),
-      x_(Eigen::VectorXd::Zero(nmpc::layout::nx(static_cast<int>(s.uavs.size())))),
-      nmpc_every_(every(s.nmpc.rate, s.physics.timestep)),
+      ctl_every_(ctl_->rate() > 0 ? every(ctl_->rate(), s.physics.timestep) : 0),
       inner_every_(every(s.inner_loop.rate, s.physics.timestep)) {
   const int n = static_cast<int>(s.uavs.size());
   for (int i = 0; i < n; ++i) {
-    inner_.emplace_back(inner_loop_params(s, i));
-    nref_.heading[i] = s.uavs[i].heading;
+    controller::Params p = inner_loop_params(s, i);
+    p.mode = inner_mode(ctl_->mode());
+    inner_.emplace_back(p);
   }
-  // enough plans for the longest delay the run can produce (a measured delay
-  // is capped at the horizon)
-  const double max_delay = s.nmpc.delay_measured ? s.nmpc.horizon : s.nmpc.delay;
-  const int capacity = static_cast<int>(std::ceil(max_delay * s.nmpc.rate)) + 2;
+  // enough plans for the longest delay the controller can report
+  const int capacity = static_cast<int>(std::ceil(ctl_->max_delay() * ctl_->rate())) + 2;
   plans_.resize(capacity);
-  for (auto& p : plans_) p.uav.assign(n, std::vector<nmpc::UavReference>(s.nmpc.nodes + 1));
+  for (auto& p : plans_) p.uav.assign(n, std::vector<CommandNode>(ctl_->plan_nodes()));
   hover_thrust_ = scenario::hover_thrusts(s);
 }
 
-const std::vector<std::vector<nmpc::UavReference>>& ClosedLoop::active_plan() const {
+const std::vector<std::vector<CommandNode>>& ClosedLoop::active_plan() const {
   return plans_[active_ >= 0 ? active_ : 0].uav;
 }
 
 double ClosedLoop::active_plan_time() const { return active_ >= 0 ? plans_[active_].t0 : 0.0; }
 
-void ClosedLoop::fill_state(Eigen::VectorXd& x) {
-  nmpc::MeasuredState& m = measured_;
-  m.p = meas_.load.p;
-  m.v = meas_.load.v;
-  m.q = meas_.load.q;
-  m.omega = meas_.load.omega;
-  for (int i = 0; i < bridge_.n_uavs(); ++i) {
-    m.cables[i].s = meas_.cables[i].s;
-    m.cables[i].r = meas_.cables[i].r;
-    m.cables[i].rdot = meas_.cables[i].r_dot;
-  }
-  m.pack(x);
-}
-
-void ClosedLoop::update_target_shift(double t, double since) {
-  const scenario::IntegralAction& ia = s_.nmpc.integral;
-  if (ia.gain <= 0) return;
-  // integrate near the reference only, then cap the shift (holding the integral there)
-  const Vec3 e = ref_traj_.at(t).p - meas_.load.p;
-  if (e.norm() < ia.radius) error_integral_ += since * e;
-  target_shift_ = ia.gain * error_integral_;
-  const double n = target_shift_.norm();
-  if (n > ia.limit) {
-    target_shift_ *= ia.limit / n;
-    error_integral_ = target_shift_ / ia.gain;
-  }
-}
-
-void ClosedLoop::fill_reference(double t) {
-  const double h = nmpc_->dt(), e = kDifferenceStep;
-  const int N = nmpc_->nodes();
-  // shifted by the integral action
-  if (!ref_traj_.moves(t - 2 * e, t + N * h + 2 * e)) {
-    for (int k = 0; k <= N; ++k) {
-      const PoseRef pr = ref_traj_.at(t + k * h);
-      nref_.set_pose(k, pr.p + target_shift_, pr.q);
-    }
-    for (int k = 0; k < N; ++k) nref_.set_tensions(k, ref_traj_.tension());
-    return;
-  }
-  consistent_horizon(ref_traj_, consistent_, t, h, target_shift_, nref_);
-}
-
-void ClosedLoop::solve(const mjData* d) {
-  const double t = d->time;
-  const double since = periods_since_solve_ / s_.nmpc.rate;
-  if (step_ > 0) update_target_shift(t, since);
-  fill_reference(t);
-  // real-time iteration: shift the previous solution by the control periods
-  // since it was made, linearise, then embed the measurement and solve
-  if (step_ > 0) nmpc_->shift(since);
-  periods_since_solve_ = 0;
-  nmpc_->prepare(nref_);
-  fill_state(x_);
-  last_solve_.stats = nmpc_->feedback(x_);
-  last_solve_.t = t;
-  const double delay = s_.nmpc.delay_measured ? std::min(last_solve_.stats.feedback_time_s, s_.nmpc.horizon)
-                                               : s_.nmpc.delay;
-  last_solve_.apply_t = t + delay;
-  solved_ = true;
-  // store the plan; it takes effect once its delay has passed
-  newest_ = (newest_ + 1) % static_cast<int>(plans_.size());
-  stored_ = std::min(stored_ + 1, static_cast<int>(plans_.size()));
-  Plan& p = plans_[newest_];
-  p.t0 = t;
-  p.apply_t = last_solve_.apply_t;
-  for (int i = 0; i < bridge_.n_uavs(); ++i) {
-    for (int k = 0; k <= nmpc_->nodes(); ++k) p.uav[i][k] = nmpc_->uav_reference(i, k);
-  }
-}
-
-bool ClosedLoop::step(mjData* d) {
-  solved_ = false;
+void ClosedLoop::measure(const mjData* d) {
   if (sensors_.active()) {
     bridge_.measure(d, clean_);
     sensors_.process(clean_, meas_);
   } else {
     bridge_.measure(d, meas_);
   }
+}
+
+void ClosedLoop::schedule(const mjData* d) {
+  const bool due = ctl_every_ > 0 ? step_ % ctl_every_ == 0 : step_ == 0;
+  if (!due) return;
+  ++periods_since_step_;
   // a due update is made unless skipped; the first one always (no plan before it)
-  if (step_ % nmpc_every_ == 0) {
-    ++periods_since_solve_;
-    if (step_ == 0 || !skips_.skip()) solve(d);
-  }
-  // the newest plan whose delay has passed takes effect (of the stored ones:
-  // the other slots hold no plan yet)
+  if (step_ > 0 && skips_.skip()) return;
+  ControlInput in;
+  in.t = d->time;
+  in.first = step_ == 0;
+  in.since = in.first || ctl_every_ == 0 ? 0.0 : periods_since_step_ / ctl_->rate();
+  in.meas = &meas_;
+  in.reference = &ref_traj_;
+  periods_since_step_ = 0;
+  // store the plan; it takes effect once its delay has passed
+  newest_ = (newest_ + 1) % static_cast<int>(plans_.size());
+  stored_ = std::min(stored_ + 1, static_cast<int>(plans_.size()));
+  Plan& p = plans_[newest_];
+  last_cost_ = ctl_->step(in, p);
+  p.t0 = in.t;
+  p.apply_t = in.t + last_cost_.delay_s;
+  stepped_ = true;
+}
+
+void ClosedLoop::activate(double t) {
+  // of the stored plans (the other slots hold no plan yet)
   const int cap = static_cast<int>(plans_.size());
   for (int k = 0; k < stored_; ++k) {
     const int idx = ((newest_ - k) % cap + cap) % cap;
     if (idx == active_) break;
-    if (plans_[idx].apply_t <= d->time + 1e-12 && plans_[idx].t0 >= (active_ >= 0 ? plans_[active_].t0 : -1e300)) {
+    if (plans_[idx].apply_t <= t + 1e-12 && plans_[idx].t0 >= (active_ >= 0 ? plans_[active_].t0 : -1e300)) {
       active_ = idx;
       break;
     }
   }
-  bool changed = false;
-  if (step_ % inner_every_ == 0 && active_ >= 0) {
-    const Plan& p = plans_[active_];
-    const double tau = d->time - p.t0;
-    const auto& ix = phys_.index();
-    for (int i = 0; i < bridge_.n_uavs(); ++i) {
-      const nmpc::UavReference r = nmpc::interpolate_uav_reference(p.uav[i], nmpc_->dt(), tau);
-      il_ref_.p = r.p;
-      il_ref_.v = r.v;
-      il_ref_.a = r.a;
-      il_ref_.yaw = s_.uavs[i].heading;
-      il_ref_.cable_force = r.cable_force;
-      il_ref_.thrust = r.thrust;
-      il_ref_.q_d = r.q;
-      il_ref_.omega_d = r.omega;
-      inner_[i].step(meas_.uavs[i], il_ref_, il_out_);
-      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = il_out_.allocation.rotor_thrust[k];
-    }
-    changed = true;
-  } else if (step_ % inner_every_ == 0) {
-    // no plan has taken effect yet (NMPC delay): hover
-    const auto& ix = phys_.index();
-    for (int i = 0; i < bridge_.n_uavs(); ++i)
-      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = hover_thrust_[i] / 4;
-    changed = true;
+}
+
+bool ClosedLoop::fly(mjData* d) {
+  const auto& ix = phys_.index();
+  const int n = bridge_.n_uavs();
+  if (open_loop()) {
+    // the rotors hold the plan's thrusts: written when a plan takes effect
+    if (active_ < 0 || active_ == flown_) return false;
+    flown_ = active_;
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = plans_[active_].uav[i][0].thrust / 4;
+    return true;
   }
+  if (step_ % inner_every_ != 0) return false;
+  if (active_ < 0) {
+    // no plan has taken effect yet (the controller's delay): hover
+    for (int i = 0; i < n; ++i)
+      for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = hover_thrust_[i] / 4;
+    return true;
+  }
+  const Plan& p = plans_[active_];
+  const double tau = d->time - p.t0;
+  for (int i = 0; i < n; ++i) {
+    const CommandNode r = nmpc::interpolate_uav_reference(p.uav[i], ctl_->node_dt(), tau);
+    il_ref_.p = r.p;
+    il_ref_.v = r.v;
+    il_ref_.a = r.a;
+    il_ref_.yaw = s_.uavs[i].heading;
+    il_ref_.cable_force = r.cable_force;
+    il_ref_.thrust = r.thrust;
+    il_ref_.q_d = r.q;
+    il_ref_.omega_d = r.omega;
+    inner_[i].step(meas_.uavs[i], il_ref_, il_out_);
+    for (int k = 0; k < 4; ++k) d->ctrl[ix.rotor[i][k]] = il_out_.allocation.rotor_thrust[k];
+  }
+  return true;
+}
+
+bool ClosedLoop::step(mjData* d) {
+  stepped_ = false;
+  measure(d);
+  schedule(d);
+  activate(d->time);
+  const bool changed = fly(d);
   ++step_;
   return changed;
 }

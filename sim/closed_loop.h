@@ -1,39 +1,33 @@
-// the closed loop: the bridge measures, the NMPC plans at its own rate, the
-// geometric inner loops fly every UAV at theirs. the NMPC's plans take effect
-// after the modelled computation delay and are interpolated along the
-// prediction in between. everything is allocated at construction.
+// the closed loop: the bridge measures, the flight controller the scenario
+// names (sim/flight_controller.h: the NMPC, hover, the geometric controller)
+// plans at its own rate, the geometric inner loops fly every UAV at theirs.
+// plans take effect after the controller's delay and are interpolated along
+// their nodes in between. everything is allocated at construction.
 // disturbances: the controllers' bridge uses the NMPC's nominal load geometry
-// (nmpc.model), its measurements pass the sensors (delay, noise), and NMPC
-// updates may be skipped (the previous plan keeps running).
+// (nmpc.model), its measurements pass the sensors (delay, noise), and
+// controller updates may be skipped (the previous plan keeps running).
 #pragma once
 
-#include <Eigen/Core>
 #include <memory>
 #include <vector>
 
 #include "bridge/bridge.h"
 #include "controller/geometric.h"
-#include "controller/nmpc/consistent_reference.h"
-#include "controller/nmpc/measured_state.h"
-#include "controller/nmpc/nmpc.h"
 #include "disturbances/computation.h"
 #include "disturbances/sensing.h"
 #include "scenarios/scenario.h"
+#include "sim/flight_controller.h"
+#include "sim/nmpc_flight.h"
 #include "sim/physics.h"
 #include "sim/reference.h"
 
 namespace cablesim::sim {
 
-// one NMPC solve as the run saw it
-struct SolveRecord {
-  double t = 0;                  // s, measurement time
-  double apply_t = 0;            // s, when its plan took effect
-  nmpc::SolveStats stats;
-};
-
 class ClosedLoop {
  public:
   ClosedLoop(const scenario::Scenario& s, const Physics& physics);
+  // with a controller of the caller's in place of the scenario's
+  ClosedLoop(const scenario::Scenario& s, const Physics& physics, std::unique_ptr<FlightController> controller);
 
   // called once per physics step after Physics::forward(), before integrating;
   // writes the rotor commands into d->ctrl. returns true if ctrl changed (the
@@ -42,32 +36,35 @@ class ClosedLoop {
 
   // the latest measurement the controllers saw (valid after the first step)
   const bridge::Measurement& measurement() const { return meas_; }
-  // NMPC updates that were due and skipped (disturbances.computation)
+  // controller updates that were due and skipped (disturbances.computation)
   long skipped_updates() const { return skips_.skipped(); }
   const disturbances::Sensors& sensors() const { return sensors_; }
-  // the NMPC solve of this step, if one was made
-  const SolveRecord* new_solve() const { return solved_ ? &last_solve_ : nullptr; }
-  // the plan in effect: node references of every UAV, and its start time
-  const std::vector<std::vector<nmpc::UavReference>>& active_plan() const;
+  // the NMPC solve of this step, if the NMPC flies and made one
+  const SolveRecord* new_solve() const { return stepped_ && nmpc_ ? &nmpc_->last_solve() : nullptr; }
+  // whether the controller stepped in this step, and what its last step cost
+  bool stepped() const { return stepped_; }
+  const StepCost& last_step_cost() const { return last_cost_; }
+  // the plan in effect: node commands of every UAV, and its start time
+  const std::vector<std::vector<CommandNode>>& active_plan() const;
   double active_plan_time() const;
-  const nmpc::Nmpc& nmpc() const { return *nmpc_; }
+  // true for the open-loop hover (no inner loop, nothing measured matters)
+  bool open_loop() const { return ctl_->mode() == CommandMode::rotors; }
+  const FlightController& controller() const { return *ctl_; }
+  // the NMPC, when it flies (else null)
+  const nmpc::Nmpc* nmpc() const { return nmpc_ ? &nmpc_->nmpc() : nullptr; }
   const ReferenceTrajectory& reference() const { return ref_traj_; }
   const std::vector<controller::GeometricController>& inner_loops() const { return inner_; }
 
  private:
-  struct Plan {
-    double t0 = 0, apply_t = 0;
-    std::vector<std::vector<nmpc::UavReference>> uav;  // [uav][node]
-  };
-  void solve(const mjData* d);
-  // the NMPC's reference over the horizon from time t (s): the pose and the
-  // static tension where the trajectory rests over it, else the consistent
-  // reference of every node (nmpc::ConsistentReference)
-  void fill_reference(double t);
-  // integral action: the error since the last solve (since, s) at time t (s)
-  void update_target_shift(double t, double since);
-  // the measured state (meas_) into the NMPC's ambient vector x
-  void fill_state(Eigen::VectorXd& x);
+  // the measurement through the sensors into meas_
+  void measure(const mjData* d);
+  // the controller's step when one is due (unless skipped), its plan stored
+  // to take effect after its delay: the one place controller steps are scheduled
+  void schedule(const mjData* d);
+  // the newest stored plan whose delay has passed takes effect
+  void activate(double t);
+  // the inner loops (or the rotors) on the plan in effect; true if ctrl changed
+  bool fly(mjData* d);
 
   const scenario::Scenario& s_;
   const Physics& phys_;
@@ -75,12 +72,9 @@ class ClosedLoop {
   bridge::Measurement clean_, meas_;
   disturbances::Sensors sensors_;
   disturbances::UpdateSkips skips_;
-  std::unique_ptr<nmpc::Nmpc> nmpc_;
-  nmpc::Reference nref_;
+  std::unique_ptr<FlightController> ctl_;
+  NmpcFlight* nmpc_ = nullptr;  // ctl_ when the NMPC flies
   ReferenceTrajectory ref_traj_;
-  nmpc::ConsistentReference consistent_;
-  nmpc::MeasuredState measured_;
-  Eigen::VectorXd x_;
   std::vector<controller::GeometricController> inner_;
   controller::Reference il_ref_;
   controller::Output il_out_;
@@ -88,17 +82,14 @@ class ClosedLoop {
   std::vector<Plan> plans_;
   int active_ = -1, newest_ = -1;
   int stored_ = 0;  // plans stored so far (at most plans_.size())
+  int flown_ = -1;  // the plan the rotors hold (open loop)
   // N per UAV (scenario::hover_thrusts), held by its rotors until the first
   // plan takes effect (the team starts hovering)
   std::vector<double> hover_thrust_;
-  long nmpc_every_, inner_every_, step_ = 0;
-  long periods_since_solve_ = 0;  // NMPC periods since the last solve (skips)
-  // integral of (reference - measured) load position (m s, world) and the
-  // target shift it makes (m, world; scenario::IntegralAction)
-  Vec3 error_integral_ = Vec3::Zero();
-  Vec3 target_shift_ = Vec3::Zero();
-  bool solved_ = false;
-  SolveRecord last_solve_;
+  long ctl_every_, inner_every_, step_ = 0;  // ctl_every_ 0: one step, at the start
+  long periods_since_step_ = 0;  // controller periods since its last step (skips)
+  bool stepped_ = false;
+  StepCost last_cost_;
 };
 
 }  // namespace cablesim::sim

@@ -133,7 +133,7 @@ void NmpcCsv::on_solve(const SolveRecord& r) {
 
 template <class Out>
 void PredictionCsv::describe(double t, int node, Out& out) const {
-  const nmpc::Nmpc& nm = loop_->nmpc();
+  const nmpc::Nmpc& nm = *loop_->nmpc();
   static const char* load[] = {"load_px", "load_py", "load_pz"}, *uav[] = {"_px", "_py", "_pz"};
   out(fixed("t"), t);
   out(fixed("k"), node);
@@ -153,7 +153,7 @@ void PredictionCsv::on_start(const RunContext& c) {
 
 void PredictionCsv::on_solve(const SolveRecord& r) {
   if (solves_++ % every_ != 0) return;
-  for (int node = 0; node <= loop_->nmpc().nodes(); ++node) {
+  for (int node = 0; node <= loop_->nmpc()->nodes(); ++node) {
     log_->write([&](auto& out) { describe(r.t, node, out); });
   }
 }

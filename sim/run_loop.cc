@@ -44,17 +44,8 @@ RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics)
       reference_(s.reference),
       steps_(std::lround(s.duration / s.physics.timestep)),
       log_every_(std::max(1L, std::lround(1.0 / (s.log.rate * s.physics.timestep)))) {
-  // how the UAVs fly: the closed loop, or the open-loop hover stand-in (its
-  // commands set once, before the first step)
-  if (s.controller == scenario::ControllerKind::nmpc) {
-    loop_ = std::make_unique<ClosedLoop>(s, physics);
-  } else {
-    const std::vector<double> thrust = scenario::hover_thrusts(s);
-    const auto& ix = physics.index();
-    for (int i = 0; i < ix.n_uavs(); ++i) {
-      for (int k = 0; k < 4; ++k) physics.data()->ctrl[ix.rotor[i][k]] = thrust[i] / 4;
-    }
-  }
+  // how the UAVs fly: the controller the scenario names, in the closed loop
+  loop_ = std::make_unique<ClosedLoop>(s, physics);
   view_.m = physics.model();
   view_.d = physics.data();
   view_.truth_meas = &truth_meas_;
@@ -75,11 +66,11 @@ StepStatus RunLoop::advance() {
   }
   StepStatus st = phys_.forward();
   if (st != StepStatus::ok) return st;
-  // new commands from the closed loop (the hover commands were set before
-  // the first step), then the actuator faults between them and the motors
-  const bool fresh = loop_ ? loop_->step(d) : k_ == 0;
+  // new commands from the closed loop, then the actuator faults between
+  // them and the motors
+  const bool fresh = loop_->step(d);
   const bool faulted = faults_.apply(d->time, fresh, d);
-  if ((loop_ && fresh) || faulted) st = phys_.refresh_acceleration();
+  if (fresh || faulted) st = phys_.refresh_acceleration();
   return st;
 }
 
@@ -90,7 +81,7 @@ void RunLoop::observe() {
   view_.ref = reference_.at(d->time);
   truth_metrics_.compute(d, truth_meas_, view_.ref.p, view_.ref.q, truth_);
   view_.degraded_rotors = faults_.degraded_rotors();
-  if (const SolveRecord* sr = loop_ ? loop_->new_solve() : nullptr) {
+  if (const SolveRecord* sr = loop_->new_solve()) {
     for (RunObserver* o : observers_) o->on_solve(*sr);
   }
   for (RunObserver* o : observers_) o->on_step(view_);

@@ -1,5 +1,5 @@
 // the run loop: a step advances the physics, the flight controls (the closed
-// loop, or the open-loop hover stand-in) and the disturbances acting on the
+// loop with the scenario's controller) and the disturbances acting on the
 // truth (wind, actuator faults); then the loop measures the truth once and
 // shows the step to its observers, and ends the run on a divergence, a crash,
 // the end of the scenario or a stop request. everything is allocated at
@@ -48,7 +48,6 @@ class RunLoop {
   // every observer's on_end with the complete summary
   void end(const RunSummary& r);
 
-  // null when the UAVs hover open-loop
   const ClosedLoop* closed_loop() const { return loop_.get(); }
 
  private:

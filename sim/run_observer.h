@@ -34,7 +34,7 @@ struct StepView {
 struct RunContext {
   const scenario::Scenario& scenario;
   const Physics& physics;
-  const ClosedLoop* loop;             // null when the UAVs hover open-loop
+  const ClosedLoop* loop;             // the closed loop and its controller
   const std::filesystem::path& dir;   // the run folder (exists)
   // the state before the first step (its truth not measured yet: zeros), for
   // observers that describe their records from a view

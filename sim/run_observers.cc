@@ -53,7 +53,7 @@ void DisturbanceRecord::report(RunSummary& r) const {
   d.wind_speed_mean = steps_ ? wind_speed_sum_ / steps_ : 0.0;
   d.wind_speed_max = wind_speed_max_;
   d.actuator_fault_time = degraded_steps_ * s_->physics.timestep;
-  if (loop_) d.closed_loop = DisturbanceSummary::ClosedLoopFigures{loop_->sensors().delay(), loop_->skipped_updates()};
+  if (loop_ && !loop_->open_loop()) d.closed_loop = DisturbanceSummary::ClosedLoopFigures{loop_->sensors().delay(), loop_->skipped_updates()};
   r.disturbances = d;
 }
 

@@ -37,7 +37,7 @@ RunResult run_in(const scenario::Scenario& s, const RunOptions& opt, const std::
   loop.add(metrics);
   loop.add(log);
   loop.add(qpos);
-  if (loop.closed_loop()) {
+  if (loop.closed_loop()->nmpc()) {
     loop.add(nmpc);
     loop.add(prediction);
   }

@@ -1,6 +1,7 @@
 cablesim_test(test_physics SOURCES test_physics.cc LIBS cablesim_sim)
 cablesim_test(test_runner SOURCES test_runner.cc LIBS cablesim_sim)
 cablesim_test(test_run_loop SOURCES test_run_loop.cc LIBS cablesim_sim)
+cablesim_test(test_flight_controller SOURCES test_flight_controller.cc LIBS cablesim_sim)
 cablesim_test(test_runner_lag SOURCES test_runner_lag.cc LIBS cablesim_sim)
 cablesim_test(test_run_metrics SOURCES test_run_metrics.cc LIBS cablesim_sim cablesim_campaign)
 cablesim_test(test_reference SOURCES test_reference.cc LIBS cablesim_sim)

@@ -1,0 +1,49 @@
+#include "sim/flight_controller.h"
+
+#include <time.h>
+
+#include "sim/geometric_flight.h"
+#include "sim/nmpc_flight.h"
+
+namespace cablesim::sim {
+
+namespace {
+
+// the open-loop stand-in: one step at the start, every UAV's rotors holding
+// its static hover thrust (scenario::hover_thrusts) for good
+class HoverFlight : public FlightController {
+ public:
+  explicit HoverFlight(const scenario::Scenario& s) : thrust_(scenario::hover_thrusts(s)) {}
+  const char* name() const override { return "hover"; }
+  double rate() const override { return 0; }
+  CommandMode mode() const override { return CommandMode::rotors; }
+  int plan_nodes() const override { return 1; }
+  double node_dt() const override { return 1; }
+  double max_delay() const override { return 0; }
+  StepCost step(const ControlInput&, Plan& plan) override {
+    for (size_t i = 0; i < plan.uav.size(); ++i) plan.uav[i][0].thrust = thrust_[i];
+    return {};
+  }
+
+ private:
+  std::vector<double> thrust_;
+};
+
+}  // namespace
+
+std::unique_ptr<FlightController> make_flight_controller(const scenario::Scenario& s) {
+  switch (s.controller) {
+    case scenario::ControllerKind::hover: return std::make_unique<HoverFlight>(s);
+    case scenario::ControllerKind::geometric: return std::make_unique<GeometricFlight>(s);
+    case scenario::ControllerKind::nmpc: break;
+  }
+  return std::make_unique<NmpcFlight>(s);
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+}  // namespace cablesim::sim

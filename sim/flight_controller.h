@@ -1,0 +1,80 @@
+// the interface between the bridge and the inner loops: a flight controller
+// sees the measured state (the load, its cables and every UAV, after the
+// sensors), the load's reference (any preview it wants: the trajectory's
+// at(t + tau)) and the time, and at its own rate makes a plan: per UAV a path
+// of commands for the inner loops, node by node from its measurement time.
+// the closed loop (sim/closed_loop.h) schedules its steps, holds its plans
+// until their delay has passed and runs the inner loops on them. the NMPC
+// (sim/nmpc_flight.h), the open-loop hover and the cooperative geometric
+// controller (sim/geometric_flight.h) are its implementations.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "bridge/bridge.h"
+#include "controller/nmpc/uav_reference.h"
+#include "scenarios/scenario.h"
+#include "sim/reference.h"
+
+namespace cablesim::sim {
+
+// which commands a plan holds, and so which inner loop flies them
+enum class CommandMode {
+  position,  // p, v, a and the cable force fed forward (controller::Mode::position)
+  attitude,  // collective thrust, attitude and body rate (controller::Mode::attitude)
+  rotors     // open loop: each UAV's four rotors hold thrust / 4 (no inner loop)
+};
+
+// one command node of one UAV: the fields of its mode are used (position: p,
+// v, a, cable_force; attitude: thrust, q, omega, cable_force; rotors: thrust)
+using CommandNode = nmpc::UavReference;
+
+// a plan: node k of UAV i applies at t0 + k dt (s) and is interpolated in
+// between (nmpc::interpolate_uav_reference); a single node is held
+struct Plan {
+  double t0 = 0;       // s, time of the measurement it was made from
+  double apply_t = 0;  // s, when it takes effect
+  std::vector<std::vector<CommandNode>> uav;  // [uav][node]
+};
+
+// what a step saw
+struct ControlInput {
+  double t = 0;                                // s, measurement time
+  double since = 0;                            // s, since the previous step was made (0 at the first)
+  bool first = true;                           // no step was made before
+  const bridge::Measurement* meas = nullptr;   // after the sensors
+  const ReferenceTrajectory* reference = nullptr;
+};
+
+// what a step cost and when its plan takes effect
+struct StepCost {
+  double cpu_s = 0;       // s, measured thread CPU time of the step
+  double delay_s = 0;     // s after the measurement at which the plan takes effect
+};
+
+class FlightController {
+ public:
+  virtual ~FlightController() = default;
+  virtual const char* name() const = 0;
+  // Hz, at which the closed loop calls step(); 0: once, at the start
+  virtual double rate() const = 0;
+  virtual CommandMode mode() const = 0;
+  // nodes of a plan (at least 1) and their spacing (s)
+  virtual int plan_nodes() const = 0;
+  virtual double node_dt() const = 0;
+  // the longest delay (s) a step may report: sizes the plans waiting for theirs
+  virtual double max_delay() const = 0;
+  // one step: fills plan.uav (sized plan_nodes() per UAV) from in; never
+  // allocates, never throws
+  virtual StepCost step(const ControlInput& in, Plan& plan) = 0;
+};
+
+// the controller the scenario names (throws std::invalid_argument on settings
+// the controller refuses)
+std::unique_ptr<FlightController> make_flight_controller(const scenario::Scenario& s);
+
+// thread CPU time now (s), for the steps' measured cost
+double thread_cpu_seconds();
+
+}  // namespace cablesim::sim
