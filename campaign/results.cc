@@ -251,6 +251,8 @@ void timing_json(sim::Json& j, const std::vector<RunRecord>& rs) {
   distribution(j, "solve_time_ms_median", rs, "nmpc.time_ms.median");
   distribution(j, "solve_time_ms_p99", rs, "nmpc.time_ms.p99");
   distribution(j, "solve_time_ms_max", rs, "nmpc.time_ms.max");
+  distribution(j, "step_cpu_ms_median", rs, "controller.step_cpu_ms.median");
+  distribution(j, "step_cpu_ms_p99", rs, "controller.step_cpu_ms.p99");
   distribution(j, "wall_time", rs, "wall_time");
   distribution(j, "real_time_factor", rs, "real_time_factor");
   j.end();
@@ -346,7 +348,7 @@ std::vector<RunRecord> read_records(const std::string& out_dir, const std::strin
 
 bool is_machine_metric(const std::string& name) {
   return name == "wall_time" || name == "real_time_factor" || name.rfind("nmpc.time_ms.", 0) == 0 ||
-         name.rfind("memory.", 0) == 0;
+         name.rfind("controller.step_cpu_ms.", 0) == 0 || name.rfind("memory.", 0) == 0;
 }
 
 Interval wilson95(int k, int n) {
@@ -393,16 +395,51 @@ std::string results_csv(const std::vector<RunRecord>& rs) {
   return out;
 }
 
+namespace {
+
+// the aggregates of the runs rs but their timing
+void aggregates_json(sim::Json& j, const std::vector<RunRecord>& rs) {
+  status_json(j, rs);
+  constraints_json(j, rs);
+  tracking_json(j, rs);
+  nmpc_json(j, rs);
+}
+
+// "by": the aggregates of the runs at each value of every grid parameter
+// (a grid over controller compares the controllers)
+void by_grid_value_json(sim::Json& j, const Campaign& c, const std::vector<RunRecord>& rs) {
+  if (c.grid_points() == 1) return;
+  j.begin("by");
+  for (const auto& p : c.parameters) {
+    if (p.dist != Distribution::grid) continue;
+    j.begin(p.key);
+    for (const auto& v : p.values) {
+      std::vector<RunRecord> at;
+      for (const auto& r : rs) {
+        for (const auto& [k, value] : r.parameters) {
+          if (k == p.key && value == v) at.push_back(r);
+        }
+      }
+      j.begin(v).num("finished", static_cast<double>(at.size()));
+      aggregates_json(j, at);
+      timing_json(j, at);
+      j.end();
+    }
+    j.end();
+  }
+  j.end();
+}
+
+}  // namespace
+
 std::string campaign_json(const Campaign& c, const std::vector<RunRecord>& rs) {
   const int n = static_cast<int>(rs.size());
   sim::Json j;
   j.begin().str("campaign", c.name).str("fingerprint", c.fingerprint());
   j.num("runs", c.runs).num("finished", n).num("missing", c.runs - n);
-  status_json(j, rs);
-  constraints_json(j, rs);
-  tracking_json(j, rs);
-  nmpc_json(j, rs);
-  timing_json(j, rs);
+  aggregates_json(j, rs);
+  by_grid_value_json(j, c, rs);
+  timing_json(j, rs);  // machine-dependent: last
   j.end();
   return j.text();
 }

@@ -284,6 +284,7 @@ void read_header(MapReader& top, const std::string& path, Campaign& c) {
   if (!top.has("runs")) top.fail_at("runs", "required key is missing");
   c.runs = top.integer("runs", 1, 1, 1000000);
   c.seed = static_cast<unsigned>(top.integer("seed", 1, 0, 2147483647));
+  c.paired = top.boolean("paired", false);
 }
 
 // set: scenario values every run shares
@@ -439,6 +440,7 @@ std::string Campaign::fingerprint() const {
   o << "cablesim campaign 1\nscenario\n" << scenario_text << "\nsets\n";
   for (const auto& [k, v] : sets) o << k << "=" << v << "\n";
   o << "runs " << runs << "\nseed " << seed << "\nseed_per_run " << seed_per_run << "\n";
+  if (paired) o << "paired\n";
   for (const auto& p : parameters) {
     o << "parameter " << p.key << " " << static_cast<int>(p.dist) << " " << p.lo << " " << p.hi << " " << p.mean << " "
       << p.stddev << " " << p.relative << " " << p.base << "\n";
@@ -486,13 +488,15 @@ Campaign load_campaign(const std::string& path, const std::vector<std::string>& 
 RunPlan plan_run(const Campaign& c, int index) {
   RunPlan plan;
   plan.index = index;
-  plan.seed = run_seed(c, index);
+  // paired: every grid point of repetition index / G draws as that repetition
+  const int draws = c.paired ? index / c.grid_points() : index;
+  plan.seed = run_seed(c, draws);
   // grid points: the first grid parameter varies slowest
   int stride = c.grid_points();
   const int cell = index % stride;
   for (const auto& p : c.parameters) {
     const uint64_t stream = hash64(p.key);
-    auto draw = [&](uint64_t k) { return unit_draw(c.seed, index, stream, k); };
+    auto draw = [&](uint64_t k) { return unit_draw(c.seed, draws, stream, k); };
     switch (p.dist) {
       case Distribution::uniform:
         plan.values.push_back(number_text(p, p.lo + (p.hi - p.lo) * draw(0)));

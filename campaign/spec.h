@@ -49,6 +49,7 @@ struct Campaign {
   unsigned seed = 1;
   std::vector<Parameter> parameters;
   bool seed_per_run = true;           // true: run k's scenario seed derives from (seed, k); false: the base's
+  bool paired = false;                // true: the grid points of a repetition share its draws and scenario seed
   SearchOptions search;               // falsify: the search
   MarginSpec margin;                  // falsify: what it minimises
 

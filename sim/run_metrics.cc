@@ -151,7 +151,26 @@ NmpcSummary RunMetrics::nmpc() const {
   return n;
 }
 
+void RunMetrics::on_start(const RunContext& c) {
+  loop_ = c.loop;
+  if (!loop_) return;
+  // every step the run can make: one at the start, then one per period
+  const double rate = loop_->controller().rate();
+  step_cpu_ms_.reserve(static_cast<size_t>(s_.duration * rate) + 2);
+}
+
+ControllerSummary RunMetrics::controller() const {
+  ControllerSummary c;
+  if (loop_) c.name = loop_->controller().name();
+  c.steps = static_cast<long>(step_cpu_ms_.size());
+  c.step_cpu_median_ms = percentile(step_cpu_ms_, 0.5);
+  c.step_cpu_p99_ms = percentile(step_cpu_ms_, 0.99);
+  c.step_cpu_max_ms = step_cpu_ms_.empty() ? std::nan("") : *std::max_element(step_cpu_ms_.begin(), step_cpu_ms_.end());
+  return c;
+}
+
 void RunMetrics::report(RunSummary& r) const {
+  r.controller = controller();
   r.tracking = tracking();
   r.constraints = constraints();
   r.nmpc = nmpc();

@@ -37,10 +37,15 @@ class RunMetrics : public RunObserver {
 
   void on_step(const StepView& v) override {
     add(v.d->time, *v.truth, v.truth_meas->load.v);
+    if (loop_ && loop_->stepped() && step_cpu_ms_.size() < step_cpu_ms_.capacity()) {
+      step_cpu_ms_.push_back(1e3 * loop_->last_step_cost().cpu_s);
+    }
     moving_.add(v.d->time, v.truth->position_error, v.truth->attitude_error, v.truth_meas->load.p);
   }
   void on_solve(const SolveRecord& r) override { add_solve(r.stats); }
+  void on_start(const RunContext& c) override;
   void report(RunSummary& r) const override;
+  ControllerSummary controller() const;
 
   // the smallest margin of the last step (for the log)
   double last_margin() const { return last_margin_; }
@@ -66,6 +71,9 @@ class RunMetrics : public RunObserver {
   long slack_longest_ = 0;
   double slack_depth_max_ = 0;
   std::vector<double> solve_ms_;
+  // the controller's steps: their measured CPU time (ms)
+  const ClosedLoop* loop_ = nullptr;
+  std::vector<double> step_cpu_ms_;
   std::array<long, 5> status_counts_{};  // by nmpc::SolveStatus
   long fallbacks_ = 0;
   TrackingFigures moving_;

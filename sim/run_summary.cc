@@ -76,6 +76,12 @@ void disturbances(Json& j, long solves, const DisturbanceSummary& d) {
   j.end();
 }
 
+void controller_figures(Json& j, const ControllerSummary& c) {
+  j.begin("controller").str("name", c.name).num("steps", static_cast<double>(c.steps));
+  j.begin("step_cpu_ms").num("median", c.step_cpu_median_ms).num("p99", c.step_cpu_p99_ms);
+  j.num("max", c.step_cpu_max_ms).end().end();
+}
+
 }  // namespace
 
 const char* status_name(RunStatus s) {
@@ -101,6 +107,7 @@ std::string summary_json(const RunSummary& r) {
   tracking(j, r.tracking);
   constraints(j, r.constraints);
   nmpc_figures(j, r.nmpc_solves, r.nmpc);
+  controller_figures(j, r.controller);
   if (r.disturbances) disturbances(j, r.nmpc_solves, *r.disturbances);
   j.end();
   return j.text();

@@ -74,6 +74,14 @@ struct NmpcSummary {
   long fallbacks = 0;                   // solves whose plan was a fallback
 };
 
+// summary.json "controller": the flight controller and the measured thread
+// CPU time of its steps (ms; NaN without steps)
+struct ControllerSummary {
+  std::string name;
+  long steps = 0;
+  double step_cpu_median_ms = 0, step_cpu_p99_ms = 0, step_cpu_max_ms = 0;
+};
+
 // summary.json "disturbances", for runs with disturbances or a model mismatch
 struct DisturbanceSummary {
   bool nmpc_model_mismatch = false;  // scenario nmpc.model differs from the truth
@@ -105,6 +113,7 @@ struct RunSummary {
   // NMPC solves, and those whose status was not success (0 for the open-loop hover)
   long nmpc_solves = 0, nmpc_failures = 0;
   NmpcSummary nmpc;
+  ControllerSummary controller;
   std::optional<DisturbanceSummary> disturbances;
 
   // simulated over wall time (0 without wall time)
