@@ -1,0 +1,68 @@
+"""cablesim from Python: load a scenario with the command line's checks, run
+it and get its summary as a dict, run a campaign.
+
+    import cablesim
+    s = cablesim.load_scenario("scenarios/paper_4uav.yaml", overrides={"duration": 2})
+    summary = cablesim.run(s)                 # the summary.json of the run, as a dict
+    result = cablesim.campaign("campaigns/compare_controllers.yaml", "out/c", jobs=2,
+                               overrides={"runs": 4})   # its campaign.json
+"""
+import json
+import os
+import subprocess
+import tempfile
+
+from . import _cablesim
+from ._cablesim import Scenario, mujoco_version
+from ._paths import cablesim_program
+
+
+class ScenarioError(ValueError):
+    """A bad scenario or campaign: the file, line and column (1-based, 0 when
+    the file itself is at fault) and the key path it names."""
+
+    def __init__(self, message, file="", line=0, column=0, key=""):
+        super().__init__(message)
+        self.file, self.line, self.column, self.key = file, line, column, key
+
+
+_cablesim._set_error_type(ScenarioError)
+
+
+def load_scenario(path, overrides=None):
+    """The scenario of a file, every default filled in and checked;
+    overrides: {"key.path": value} as --set gives them. Raises ScenarioError."""
+    return _cablesim._load_scenario(os.fspath(path), dict(overrides or {}))
+
+
+def load_string(text, name="scenario.yaml", overrides=None):
+    """The scenario of YAML text (name: what errors call it)."""
+    return _cablesim._load_string(text, name, dict(overrides or {}))
+
+
+def run(scenario, out_dir=None, video=False):
+    """Runs the scenario into out_dir (None: a temporary folder, removed
+    afterwards) and returns its summary as a dict. video: render video.mp4
+    (not from Python yet: the command line renders it)."""
+    if video:
+        raise NotImplementedError("cablesim.run renders no video; use `cablesim render OUT_DIR`")
+    if out_dir is not None:
+        return _cablesim._run(scenario, os.fspath(out_dir), False)
+    with tempfile.TemporaryDirectory(prefix="cablesim_") as tmp:
+        return _cablesim._run(scenario, os.path.join(tmp, "run"), False)
+
+
+def campaign(path, out_dir, jobs=1, overrides=None):
+    """Runs (or resumes) the campaign of a file with the cablesim program and
+    returns its campaign.json as a dict; overrides apply to the campaign file.
+    Raises ScenarioError for a bad campaign file, RuntimeError otherwise."""
+    cmd = [cablesim_program, "campaign", os.fspath(path), "--out", os.fspath(out_dir), "--jobs", str(jobs)]
+    for k, v in (overrides or {}).items():
+        cmd += ["--set", f"{k}={v if isinstance(v, str) else json.dumps(v)}"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode == 3:
+        raise ScenarioError(p.stderr.strip())
+    if p.returncode not in (0, 1):
+        raise RuntimeError(f"cablesim campaign failed ({p.returncode}): {p.stderr.strip()}")
+    with open(os.path.join(out_dir, "campaign.json")) as f:
+        return json.load(f)
