@@ -57,12 +57,6 @@ option(CABLESIM_PYTHON_MODULE "build the cablesim Python package (pybind11)" ${p
 if(CABLESIM_PYTHON_MODULE AND NOT pybind11_FOUND)
   message(FATAL_ERROR "CABLESIM_PYTHON_MODULE needs pybind11 (Debian: pybind11-dev python3-dev)")
 endif()
-if(CABLESIM_PYTHON_MODULE)
-  # the libraries link into the module too: position-independent code, with
-  # calls inside a library bound as in a program (no interposition)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-  add_compile_options(-fno-semantic-interposition)
-endif()
 
 enable_testing()
 set(cablesim_dirs common platform scenarios models controller bridge disturbances sim render campaign app bench)
@@ -74,3 +68,12 @@ foreach(dir ${cablesim_dirs} tests)
     add_subdirectory(${dir})
   endif()
 endforeach()
+if(CABLESIM_PYTHON_MODULE)
+  # the libraries the module links: position-independent code, with calls
+  # inside a library bound as in a program (no interposition)
+  foreach(lib cablesim_common cablesim_platform cablesim_scenarios cablesim_models cablesim_controller cablesim_qp
+          cablesim_nmpc cablesim_bridge cablesim_disturbances cablesim_sim)
+    set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(${lib} PRIVATE -fno-semantic-interposition)
+  endforeach()
+endif()

@@ -17,7 +17,7 @@ namespace {
 
 // counts the notifications and checks their order within a step
 struct Recorder : sim::RunObserver {
-  bool started = false, ended = false, had_loop = false;
+  bool started = false, ended = false, had_loop = false, open_loop = false;
   long steps = 0, logs = 0, solves = 0, last_k = -1;
   long solve_k = -1;            // the step whose solve was seen last, before its on_step
   bool out_of_order = false;
@@ -25,6 +25,7 @@ struct Recorder : sim::RunObserver {
   void on_start(const sim::RunContext& c) override {
     started = true;
     had_loop = c.loop != nullptr;
+    open_loop = had_loop && c.loop->open_loop();
   }
   void on_solve(const sim::SolveRecord&) override {
     ++solves;
@@ -92,7 +93,8 @@ TEST(RunLoop, TheHoverStandInSolvesNothing) {
   Recorder rec;
   const sim::RunSummary r = run(s, rec);
   EXPECT_EQ(r.status, sim::RunStatus::ok);
-  EXPECT_FALSE(rec.had_loop);
+  // hover is the closed loop's open-loop controller: no inner loop, no solve
+  EXPECT_TRUE(rec.had_loop && rec.open_loop);
   EXPECT_EQ(rec.solves, 0);
   EXPECT_EQ(rec.steps, 51);
 }
