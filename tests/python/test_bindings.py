@@ -66,10 +66,14 @@ class Run(unittest.TestCase):
 
     def test_temporary_folder_is_removed(self):
         s = cablesim.load_scenario(PAPER, overrides={"duration": 0.05})
-        before = set(os.listdir(tempfile.gettempdir()))
-        self.assertEqual(cablesim.run(s)["status"], "ok")
-        after = {n for n in os.listdir(tempfile.gettempdir()) if n.startswith("cablesim_")}
-        self.assertFalse(after - before)
+        # a private temporary folder, so that other programs' files do not count
+        with tempfile.TemporaryDirectory() as tmp:
+            saved, tempfile.tempdir = tempfile.tempdir, tmp
+            try:
+                self.assertEqual(cablesim.run(s)["status"], "ok")
+            finally:
+                tempfile.tempdir = saved
+            self.assertEqual(os.listdir(tmp), [])
 
 
 class Examples(unittest.TestCase):
