@@ -39,14 +39,23 @@ std::string text(const fs::path& p) {
 }
 
 // campaign.json without its machine-dependent timing section
+// j without its machine-dependent "timing" objects, at any depth (the
+// aggregate's and those of every grid value under "by")
+void drop_timing(JsonValue& j) {
+  for (size_t k = 0; k < j.items.size();) {
+    if (k < j.keys.size() && j.keys[k] == "timing") {
+      j.keys.erase(j.keys.begin() + static_cast<long>(k));
+      j.items.erase(j.items.begin() + static_cast<long>(k));
+      continue;
+    }
+    drop_timing(j.items[k]);
+    ++k;
+  }
+}
+
 JsonValue deterministic_aggregate(const fs::path& dir) {
   JsonValue j = read_json_file((dir / "campaign.json").string());
-  for (size_t k = 0; k < j.keys.size(); ++k) {
-    if (j.keys[k] == "timing") {
-      j.keys.erase(j.keys.begin() + k);
-      j.items.erase(j.items.begin() + k);
-    }
-  }
+  drop_timing(j);
   return j;
 }
 
