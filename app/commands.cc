@@ -60,6 +60,21 @@ const std::vector<Command>& commands() {
        "  --jobs N               worker processes\n"
        "  --set key.path=value   overrides one campaign key (repeatable)\n",
        cmd_falsify},
+      {"calibrate", "CAMPAIGN_OR_SCENARIO [--target P] [--out DIR] [--jobs N] [--max-iterations K] [--gain G] "
+                    "[--set key.path=value ...]",
+       "Finds the back-offs (nmpc.backoff) with which the simulated truth keeps every limit in a\n"
+       "share P of the campaign's runs (Wilson 95 % lower bound; a scenario: its one run keeps them):\n"
+       "runs the campaign, raises each family's back-off by what its margin quantile lacks, repeats\n"
+       "(docs/calibrate.md). Writes backoff.yaml (a scenario fragment) and calibration.csv (every\n"
+       "iteration); exit 0 when the target holds, 1 when infeasible, capped or unreachable.\n"
+       "  --target P             share of runs keeping every limit, in (0, 1] (default 0.95)\n"
+       "  --out DIR              the calibration's folder, one campaign folder iter-K per iteration\n"
+       "                         (default out/NAME-calibrate); the same command resumes\n"
+       "  --jobs N               worker processes (default: one per core)\n"
+       "  --max-iterations K     campaigns run at most (default 8)\n"
+       "  --gain G               a back-off rises by G x its deficit, and one step (default 1.25)\n"
+       "  --set key.path=value   a campaign: overrides one campaign key; a scenario: one scenario key\n",
+       cmd_calibrate},
       {"keys", "[--update FILE.md]",
        "Prints the key tables of the scenario format, made from the one description of every\n"
        "section (scenarios/describe.h).\n"

@@ -43,6 +43,8 @@ int cmd_plot(const std::vector<std::string>& args);
 // campaigns (FILE, merge, replay) and falsification: app/cmd_campaign.cc
 int cmd_campaign(const std::vector<std::string>& args);
 int cmd_falsify(const std::vector<std::string>& args);
+// back-offs calibrated by campaigns: app/cmd_calibrate.cc
+int cmd_calibrate(const std::vector<std::string>& args);
 // the key tables of the scenario format (docs/scenario.md), or their update in a file
 int cmd_keys(const std::vector<std::string>& args);
 

@@ -139,26 +139,45 @@ void describe(V& v, WeightsSpec& w) {
   v.number({"t", "1/N²", {1e-9, 1e8}, "cable tension (input)"}, w.t);
 }
 
-// nmpc.constraints (planning) and limits (not planning)
+// nmpc.constraints (planning) and limits (not planning); backoff: the
+// planning section's back-offs (a family backed off takes no bound here)
 struct ConstraintsSection {
   ConstraintsSpec& k;
   bool planning;
+  const BackoffSpec* backoff = nullptr;
 };
 
 template <class V>
 void describe(V& v, ConstraintsSection s) {
   ConstraintsSpec& k = s.k;
-  v.bounds({"tension", "N", {0, 1e5, true}, "cable tension [min, max], min < max, or false"}, k.tension);
-  v.bounds({"thrust", "N", {0, 1e5}, "collective thrust of each UAV [min, max], min < max, or false"}, k.thrust);
-  v.bound({"s_z_max", "", {-1, 0, true, true}, "z of each cable direction in the load frame, or false"}, k.s_z_max);
-  v.bound({"sigma_max", "N", {-1e5, 0, false, true}, "thrust along the cable f_i · s_i, or false"}, k.sigma_max);
+  const BackoffSpec none;
+  const BackoffSpec& b = s.backoff ? *s.backoff : none;
+  const char* why = "nmpc.backoff sets this family's bound from limits; give one of the two";
+  v.bounds({"tension", "N", {0, 1e5, true}, "cable tension [min, max], min < max, or false"}, k.tension,
+           Applies{!b.tension, why});
+  v.bounds({"thrust", "N", {0, 1e5}, "collective thrust of each UAV [min, max], min < max, or false"}, k.thrust,
+           Applies{!b.thrust, why});
+  v.bound({"s_z_max", "", {-1, 0, true, true}, "z of each cable direction in the load frame, or false"}, k.s_z_max,
+          Applies{!b.s_z, why});
+  v.bound({"sigma_max", "N", {-1e5, 0, false, true}, "thrust along the cable f_i · s_i, or false"}, k.sigma_max,
+          Applies{!b.sigma, why});
   v.bound({"min_distance", "m", {0, 100, true}, "distance of each UAV from every other cable, or false"},
-          k.min_distance);
+          k.min_distance, Applies{!b.distance, why});
   if (!s.planning) return;
   v.bound({"cable_jerk_max", "rad/s³", {0, 1e6, true}, "every component of the cable angular jerk, or false"},
           k.cable_jerk_max);
   v.number({"state_free_time", "s", {0, 100}, "the state-only rows are free on the nodes before it"},
            k.state_free_time);
+}
+
+// nmpc.backoff (BackoffSpec): each family's margin from its limit
+template <class V>
+void describe(V& v, BackoffSpec& b) {
+  v.optional({"tension", "N", {0, 1e5}, "plans tension in [limits min + b, limits max − b]", "none"}, b.tension);
+  v.optional({"thrust", "N", {0, 1e5}, "plans thrust in [limits min + b, limits max − b]", "none"}, b.thrust);
+  v.optional({"s_z", "", {0, 1, false, true}, "plans s_z ≤ limits.s_z_max − b", "none"}, b.s_z);
+  v.optional({"sigma", "N", {0, 1e5}, "plans sigma ≤ limits.sigma_max − b", "none"}, b.sigma);
+  v.optional({"distance", "m", {0, 100}, "plans distance ≥ limits.min_distance + b", "none"}, b.distance);
 }
 
 template <class V>
@@ -273,7 +292,8 @@ void describe(V& v, NmpcSection s) {
                                    "its feedback phase's real time", "0"},
            DelayField{n});
   v.section("weights", "", n.weights);
-  v.section("constraints", "", ConstraintsSection{n.constraints, true});
+  v.section("backoff", "margins from `limits:` the NMPC plans with (docs/scenario.md, Back-offs)", n.backoff);
+  v.section("constraints", "", ConstraintsSection{n.constraints, true, &n.backoff});
   v.section("slack", "", n.slack);
   v.section("solver", "", n.solver);
   v.section("integral", "", n.integral);
@@ -427,6 +447,7 @@ void describe(V& v, Scenario& s) {
            ReferenceField{s});
   v.section("nmpc", "", InScenario<NmpcSpec>{s.nmpc, s});
   v.section("limits", "", ConstraintsSection{s.limits, false});
+  v.compute([&] { apply_backoff(s.nmpc.backoff, s.limits, s.nmpc.constraints); });
   v.section("inner_loop", "", InScenario<InnerLoopSpec>{s.inner_loop, s});
   v.section("disturbances", "", InScenario<Disturbances>{s.disturbances, s});
   v.section("video", "", s.video);

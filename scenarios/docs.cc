@@ -85,10 +85,10 @@ class DocTable {
     for (size_t i = 0; i < N; ++i) all += std::string(i ? ", " : "") + "`" + names.words[i] + "`";
     row(k, std::string("`") + names(x) + "`", all);
   }
-  void bounds(const Key& k, const BoundPair& b) {
+  void bounds(const Key& k, const BoundPair& b, Applies = {}) {
     row(k, b.enabled ? "[" + num(b.min) + ", " + num(b.max) + "]" : "false", "each in " + range(k.range) + ", or false");
   }
-  void bound(const Key& k, const Bound& b) {
+  void bound(const Key& k, const Bound& b, Applies = {}) {
     row(k, b.enabled ? num(b.value) : "false", range(k.range) + ", or false");
   }
   template <class T>
@@ -144,6 +144,7 @@ std::string key_table(const std::string& section) {
   if (section == "cable") return table_of(s.cable);
   if (section == "log") return table_of(s.log);
   if (section == "nmpc.weights") return table_of(s.nmpc.weights);
+  if (section == "nmpc.backoff") return table_of(s.nmpc.backoff);
   if (section == "nmpc.constraints") return table_of(ConstraintsSection{s.nmpc.constraints, true});
   if (section == "limits") return table_of(ConstraintsSection{s.limits, false});
   if (section == "nmpc.slack") return table_of(s.nmpc.slack);
@@ -169,7 +170,7 @@ const std::vector<std::string>& described_sections() {
   static const std::vector<std::string> all = {
       "top level",      "physics",        "load",          "uav",         "uavs.ring",
       "cable",          "log",           "nmpc",        "nmpc.weights",
-      "nmpc.constraints", "nmpc.slack",  "nmpc.solver", "nmpc.integral",
+      "nmpc.backoff",     "nmpc.constraints", "nmpc.slack",  "nmpc.solver", "nmpc.integral",
       "nmpc.model",     "limits",        "inner_loop",  "disturbances.actuators",
       "disturbances.aerodynamics", "disturbances.sensing", "disturbances.computation", "video"};
   return all;

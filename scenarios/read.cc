@@ -144,11 +144,13 @@ class Reader {
     names.parse(r_.choice(k.name, names(x), allowed), x);
   }
   // `false` switches a constraint off (its bounds keep their defaults)
-  void bounds(const Key& k, BoundPair& b) {
+  void bounds(const Key& k, BoundPair& b, Applies a = {}) {
+    if (!applies(k, a)) return;
     b.enabled = constraint_on(r_, k.name);
     if (b.enabled) read_bounds(r_, k, b.min, b.max);
   }
-  void bound(const Key& k, Bound& b) {
+  void bound(const Key& k, Bound& b, Applies a = {}) {
+    if (!applies(k, a)) return;
     b.enabled = constraint_on(r_, k.name);
     if (b.enabled) b.value = number_in(k, b.value);
   }

@@ -146,6 +146,31 @@ void check_rope(const Source& src, const YAML::Node& root, const Scenario& s) {
   }
 }
 
+// every back-off of nmpc.backoff: its limit is on, and the bound it plans
+// keeps a non-empty range
+void check_backoff(const Source& src, const YAML::Node& root, const Scenario& s) {
+  const BackoffSpec& b = s.nmpc.backoff;
+  const ConstraintsSpec& lim = s.limits;
+  const ConstraintsSpec& plan = s.nmpc.constraints;
+  const YAML::Node node = root["nmpc"]["backoff"];
+  auto check = [&](const std::optional<double>& x, const char* key, const char* limit, bool on, bool empty,
+                   const std::string& planned) {
+    if (!x) return;
+    const std::string path = std::string("nmpc.backoff.") + key;
+    if (!on) fail(src, node[key], path, std::string("limits.") + limit + " is off: there is no limit to back off from");
+    if (empty) fail(src, node[key], path, "empties the range of the bound it plans: " + planned);
+  };
+  std::ostringstream t, f, z;
+  t << "tension in [" << plan.tension.min << ", " << plan.tension.max << "] N";
+  f << "thrust in [" << plan.thrust.min << ", " << plan.thrust.max << "] N";
+  z << "s_z <= " << plan.s_z_max.value << ", below -1";
+  check(b.tension, "tension", "tension", lim.tension.enabled, plan.tension.min >= plan.tension.max, t.str());
+  check(b.thrust, "thrust", "thrust", lim.thrust.enabled, plan.thrust.min >= plan.thrust.max, f.str());
+  check(b.s_z, "s_z", "s_z_max", lim.s_z_max.enabled, plan.s_z_max.value <= -1, z.str());
+  check(b.sigma, "sigma", "sigma_max", lim.sigma_max.enabled, false, "");
+  check(b.distance, "distance", "min_distance", lim.min_distance.enabled, false, "");
+}
+
 }  // namespace
 
 void check_triangle(MapReader& r, const std::string& key, const Arr3& j) {
@@ -293,6 +318,7 @@ void check_read(MapReader& top, const Scenario& s) {
   const YAML::Node& root = top.node();
   if (s.cable.model == CableModel::rope) check_rope(top.source(), root, s);
   check_geometry(top.source(), root, s);
+  check_backoff(top.source(), root, s);
   if (s.ground_height) {
     const double lowest = s.load.position[2] - norm3(s.load.size) / 2;
     if (lowest <= *s.ground_height) {

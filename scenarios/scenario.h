@@ -165,6 +165,19 @@ struct ConstraintsSpec {
   double state_free_time = 0.2;         // s, planning only
 };
 
+// nmpc.backoff: margins by which the NMPC's bounds of a family are tightened
+// relative to `limits:` (absent: the family plans with nmpc.constraints).
+// each margin is >= 0 and in the family's unit:
+//   tension  N   plans [limits.tension.min + b, limits.tension.max - b]
+//   thrust   N   plans [limits.thrust.min + b, limits.thrust.max - b]
+//   s_z      -   plans s_z <= limits.s_z_max - b
+//   sigma    N   plans sigma <= limits.sigma_max - b
+//   distance m   plans distance >= limits.min_distance + b
+struct BackoffSpec {
+  std::optional<double> tension, thrust, s_z, sigma, distance;
+  bool any() const;
+};
+
 // penalty of every soft constraint's slack: l1 sigma + quadratic sigma^2 / 2
 struct SlackSpec {
   double l1 = 1000.0;
@@ -196,6 +209,9 @@ struct NmpcSpec {
   double horizon = 2.0;               // s
   int nodes = 20;                     // shooting intervals over the horizon
   WeightsSpec weights;
+  BackoffSpec backoff;
+  // what the NMPC plans with; a family with a back-off holds the limits
+  // tightened by it (apply_backoff)
   ConstraintsSpec constraints;
   SlackSpec slack;
   SolverSpec solver;
@@ -334,7 +350,7 @@ struct Scenario {
   NmpcSpec nmpc;
   // safety limits the simulated truth is judged by (summary violations and
   // margins, plots, video colours): the paper's values unless given. the NMPC
-  // may plan with backed-off bounds in nmpc.constraints. (cable_jerk_max and
+  // plans with bounds tightened by nmpc.backoff. (cable_jerk_max and
   // state_free_time are unused here.)
   ConstraintsSpec limits;
   InnerLoopSpec inner_loop;
@@ -358,6 +374,11 @@ class ScenarioError : public std::runtime_error {
 // the NMPC's own parameter checks) at key path `path`: located at that
 // section in the file, or at the --set argument that gave it
 ScenarioError error_at(const Scenario& s, const std::string& path, const std::string& what);
+
+// the families of `planned` that `b` backs off become the limits tightened by
+// their margins (BackoffSpec); the others keep their values. the reader
+// applies it to nmpc.constraints after reading `limits`.
+void apply_backoff(const BackoffSpec& b, const ConstraintsSpec& limits, ConstraintsSpec& planned);
 
 // the largest scenario (or campaign) file read, bytes
 inline constexpr size_t kMaxFileBytes = 1 << 20;

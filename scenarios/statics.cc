@@ -25,6 +25,17 @@ bool ModelOverrides::any() const {
          cable_length_scale || !attach.empty();
 }
 
+bool BackoffSpec::any() const { return tension || thrust || s_z || sigma || distance; }
+
+void apply_backoff(const BackoffSpec& b, const ConstraintsSpec& limits, ConstraintsSpec& planned) {
+  if (b.tension) planned.tension = {limits.tension.enabled, limits.tension.min + *b.tension,
+                                    limits.tension.max - *b.tension};
+  if (b.thrust) planned.thrust = {limits.thrust.enabled, limits.thrust.min + *b.thrust, limits.thrust.max - *b.thrust};
+  if (b.s_z) planned.s_z_max = {limits.s_z_max.enabled, limits.s_z_max.value - *b.s_z};
+  if (b.sigma) planned.sigma_max = {limits.sigma_max.enabled, limits.sigma_max.value - *b.sigma};
+  if (b.distance) planned.min_distance = {limits.min_distance.enabled, limits.min_distance.value + *b.distance};
+}
+
 const char* measured_state_name(MeasuredState m) {
   static const char* names[kMeasuredStates] = {"load_p",     "load_v",  "load_q",  "load_omega",
                                                "cable_s",    "cable_r", "cable_rdot", "uav_p",

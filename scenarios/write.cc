@@ -121,12 +121,14 @@ class Writer {
   void choice(const Key& k, const E& x, const Names<E, N>& names) {
     e_ << YAML::Key << k.name << YAML::Value << names(x);
   }
-  void bounds(const Key& k, const BoundPair& b) {
+  void bounds(const Key& k, const BoundPair& b, Applies a = {}) {
+    if (!a.yes) return;
     e_ << YAML::Key << k.name << YAML::Value;
     if (!b.enabled) e_ << false;
     else e_ << YAML::Flow << YAML::BeginSeq << Num{b.min} << Num{b.max} << YAML::EndSeq;
   }
-  void bound(const Key& k, const Bound& b) {
+  void bound(const Key& k, const Bound& b, Applies a = {}) {
+    if (!a.yes) return;
     e_ << YAML::Key << k.name << YAML::Value;
     if (b.enabled) e_ << Num{b.value};
     else e_ << false;

@@ -51,6 +51,7 @@ RunMetrics::RunMetrics(const scenario::Scenario& s)
       slack_run_(s.uavs.size(), 0),
       moving_(s) {
   for (int k = 0; k < 4; ++k) pos_err_[k] = att_err_[k] = std::nan("");
+  time_to_20pct_ = std::nan("");
   solve_ms_.reserve(static_cast<size_t>(s.duration * s.nmpc.rate) + 2);
 }
 
@@ -72,6 +73,9 @@ void RunMetrics::add(double t, const bridge::Truth& truth, const Vec3& v) {
   }
   pos_err_[3] = truth.position_error;
   att_err_[3] = truth.attitude_error * kRadToDeg;
+  if (std::isnan(time_to_20pct_) && pos_err_[3] <= 0.2 * pos_err_[0] && att_err_[3] <= 0.2 * att_err_[0]) {
+    time_to_20pct_ = t;
+  }
   vh_max_ = std::max(vh_max_, std::hypot(v.x(), v.y()));
   vv_max_ = std::max(vv_max_, std::abs(v.z()));
   bool any_slack = false;
@@ -118,6 +122,7 @@ TrackingSummary RunMetrics::tracking() const {
   t.attitude_error_deg = {att_err_[0], att_err_[1], att_err_[2], att_err_[3]};
   t.max_speed_horizontal = vh_max_;
   t.max_speed_vertical = vv_max_;
+  t.time_to_20pct_s = time_to_20pct_;
   t.moving = moving_.figures();
   return t;
 }

@@ -54,6 +54,7 @@ class RunMetrics : public RunObserver {
   double dt_;
   double pos_err_[4], att_err_[4];  // initial, t5, t10, final
   bool have_t5_ = false, have_t10_ = false;
+  double time_to_20pct_;  // s, NaN until reached
   double vh_max_ = 0, vv_max_ = 0;
   double t_min_, t_max_, f_min_, f_max_, sz_max_, sigma_max_, d_min_;
   double margin_min_, last_margin_ = 0;

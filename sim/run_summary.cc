@@ -28,6 +28,7 @@ void tracking(Json& j, const TrackingSummary& t) {
   errors(j, "position_error_m", t.position_error_m);
   errors(j, "attitude_error_deg", t.attitude_error_deg);
   j.num("max_speed_horizontal", t.max_speed_horizontal).num("max_speed_vertical", t.max_speed_vertical);
+  j.num("time_to_20pct_s", t.time_to_20pct_s);
   if (t.moving) {
     const MovingTracking& m = *t.moving;
     j.begin("moving").num("position_rms_m", m.position_rms_m).num("position_max_m", m.position_max_m);

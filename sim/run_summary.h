@@ -46,6 +46,10 @@ struct TrackingSummary {
   ErrorSamples attitude_error_deg;  // deg, angle of the relative rotation
   double max_speed_horizontal = 0;  // m/s, load CoM, |(vx, vy)|
   double max_speed_vertical = 0;    // m/s, load CoM, |vz|
+  // s, the first instant at which the position and the attitude error are both
+  // at most 20 % of their initial values (NaN: never); the speed figure that
+  // `cablesim calibrate` prices its back-offs in
+  double time_to_20pct_s = 0;
   std::optional<MovingTracking> moving;  // a reference that moves (absent for a set point)
 };
 

@@ -29,3 +29,8 @@ cablesim_cli_test(campaign_cli_bad_usage EXIT 2
 cablesim_cli_test(campaign_cli_falsify_needs_uniform EXIT 3
   COMMAND "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify"
   REGEX "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only")
+
+# cablesim calibrate: the loop on a 2 s stand-in through the cablesim binary
+cablesim_test(test_calibrate SOURCES test_calibrate.cc LIBS cablesim_campaign LABELS integration)
+target_compile_definitions(test_calibrate PRIVATE CABLESIM_BINARY="$<TARGET_FILE:cablesim>")
+add_dependencies(test_calibrate cablesim)

@@ -17,3 +17,4 @@ cablesim_test(test_replay SOURCES test_replay.cc LIBS cablesim_sim LABELS mujoco
 cablesim_test(test_documented_ranges SOURCES test_documented_ranges.cc LIBS cablesim_sim)
 cablesim_test(test_fuzz_input SOURCES test_fuzz_input.cc LIBS cablesim_sim)
 cablesim_test(test_run_output SOURCES test_run_output.cc LIBS cablesim_sim)
+cablesim_test(test_backoff_plan SOURCES test_backoff_plan.cc LIBS cablesim_sim LABELS integration)
