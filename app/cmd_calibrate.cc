@@ -81,9 +81,10 @@ void print_iteration(const Iteration& it, int k) {
 
 int cmd_calibrate(const std::vector<std::string>& args_in) {
   std::vector<std::string> args = args_in;
-  std::optional<std::string> target, jobs, cap, gain;
+  std::optional<std::string> target, jobs, cap, gain, rise;
   if (!take_option(args, "--target", target) || !take_option(args, "--jobs", jobs) ||
-      !take_option(args, "--max-iterations", cap) || !take_option(args, "--gain", gain)) {
+      !take_option(args, "--max-iterations", cap) || !take_option(args, "--gain", gain) ||
+      !take_option(args, "--max-rise", rise)) {
     return 2;
   }
   CommonArgs a;
@@ -91,7 +92,8 @@ int cmd_calibrate(const std::vector<std::string>& args_in) {
   CalibrateOptions o;
   double jobs_n = 0, cap_n = o.max_iterations;
   if (!number_of(target, "--target", o.target) || !number_of(jobs, "--jobs", jobs_n) ||
-      !number_of(cap, "--max-iterations", cap_n) || !number_of(gain, "--gain", o.gain)) {
+      !number_of(cap, "--max-iterations", cap_n) || !number_of(gain, "--gain", o.gain) ||
+      !number_of(rise, "--max-rise", o.max_rise)) {
     return 2;
   }
   o.exec.jobs = static_cast<int>(jobs_n);

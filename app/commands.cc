@@ -60,7 +60,7 @@ const std::vector<Command>& commands() {
        "  --jobs N               worker processes\n"
        "  --set key.path=value   overrides one campaign key (repeatable)\n",
        cmd_falsify},
-      {"calibrate", "CAMPAIGN_OR_SCENARIO [--target P] [--out DIR] [--jobs N] [--max-iterations K] [--gain G] "
+      {"calibrate", "CAMPAIGN_OR_SCENARIO [--target P] [--out DIR] [--jobs N] [--max-iterations K] [--gain G] [--max-rise R] "
                     "[--set key.path=value ...]",
        "Finds the back-offs (nmpc.backoff) with which the simulated truth keeps every limit in a\n"
        "share P of the campaign's runs (Wilson 95 % lower bound; a scenario: its one run keeps them):\n"
@@ -71,8 +71,9 @@ const std::vector<Command>& commands() {
        "  --out DIR              the calibration's folder, one campaign folder iter-K per iteration\n"
        "                         (default out/NAME-calibrate); the same command resumes\n"
        "  --jobs N               worker processes (default: one per core)\n"
-       "  --max-iterations K     campaigns run at most (default 8)\n"
+       "  --max-iterations K     campaigns run at most (default 12)\n"
        "  --gain G               a back-off rises by G x its deficit, and one step (default 1.25)\n"
+       "  --max-rise R           but by at most R x its limit's magnitude per iteration (default 0.25)\n"
        "  --set key.path=value   a campaign: overrides one campaign key; a scenario: one scenario key\n",
        cmd_calibrate},
       {"keys", "[--update FILE.md]",

@@ -107,13 +107,23 @@ Iteration evaluate(const std::vector<RunRecord>& records, const scenario::Constr
   return it;
 }
 
+// the magnitude of each family's limit (N, N, -, N, m): tension its lower
+// end (a slack cable is its usual crossing), thrust its upper end
+FamilyValues limit_scale(const scenario::ConstraintsSpec& l) {
+  return {std::abs(l.tension.min > 0 ? l.tension.min : l.tension.max), std::abs(l.thrust.max),
+          std::abs(l.s_z_max.value), std::abs(l.sigma_max.value), std::abs(l.min_distance.value)};
+}
+
 // the back-offs after an iteration: each family whose quantile is negative
-// rises by gain x its deficit, and at least one step
-FamilyValues next_backoff(const Iteration& it, double gain) {
+// rises by gain x its deficit and at least one step, at most max_rise x its
+// limit's magnitude (a cable that went slack says little about how much
+// back-off it needs)
+FamilyValues next_backoff(const Iteration& it, const CalibrateOptions& o, const FamilyValues& scale) {
   FamilyValues b = it.backoff;
   for (int f = 0; f < kFamilies; ++f) {
     if (std::isnan(b[f]) || std::isnan(it.quantile[f]) || it.quantile[f] >= 0) continue;
-    b[f] = round_up(b[f] + gain * -it.quantile[f] + kStep[f], f);
+    const double rise = std::min(o.gain * -it.quantile[f], std::max(o.max_rise * scale[f], kStep[f]));
+    b[f] = round_up(b[f] + rise + kStep[f], f);
   }
   return b;
 }
@@ -176,6 +186,7 @@ void CalibrateOptions::validate() const {
   if (!(target > 0 && target <= 1)) throw std::invalid_argument("--target must be in (0, 1]");
   if (max_iterations < 1 || max_iterations > 100) throw std::invalid_argument("--max-iterations must be in [1, 100]");
   if (!(gain >= 1 && gain <= 10)) throw std::invalid_argument("--gain must be in [1, 10]");
+  if (!(max_rise > 0 && max_rise <= 10)) throw std::invalid_argument("--max-rise must be in (0, 10]");
 }
 
 const char* end_name(CalibrationEnd e) {
@@ -234,7 +245,7 @@ Calibration calibrate(const Campaign& base, const CalibrateOptions& opt) {
       cal.why = std::to_string(it.kept) + " of " + std::to_string(it.runs) + " runs keep every limit";
       return cal;
     }
-    const FamilyValues next = next_backoff(it, opt.gain);
+    const FamilyValues next = next_backoff(it, opt, limit_scale(limits));
     if (values_text(next) == values_text(b)) {
       cal.end = CalibrationEnd::stalled;
       cal.why = std::to_string(it.runs - it.ok) + " runs did not end ok and no family's margins ask for more back-off";

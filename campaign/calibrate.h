@@ -36,8 +36,9 @@ int runs_needed(int n, double target);
 
 struct CalibrateOptions {
   double target = 0.95;     // share of runs keeping every limit, in (0, 1]
-  int max_iterations = 8;   // campaigns run at most
-  double gain = 1.25;       // a back-off rises by gain x its family's deficit + one step
+  int max_iterations = 12;  // campaigns run at most
+  double gain = 1.25;       // a back-off rises by gain x its family's deficit + one step,
+  double max_rise = 0.25;   // and at most this share of its limit's magnitude per iteration
   ExecOptions exec;         // exec.out_dir: the calibration's folder (OUT/iter-K per iteration)
   void validate() const;    // throws std::invalid_argument
 };
