@@ -34,3 +34,9 @@ cablesim_cli_test(campaign_cli_falsify_needs_uniform EXIT 3
 cablesim_test(test_calibrate SOURCES test_calibrate.cc LIBS cablesim_campaign LABELS integration)
 target_compile_definitions(test_calibrate PRIVATE CABLESIM_BINARY="$<TARGET_FILE:cablesim>")
 add_dependencies(test_calibrate cablesim)
+cablesim_cli_test(calibrate_cli_bad_target EXIT 2
+  COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_standin.yaml --target 1.5"
+  REGEX "--target must be in")
+cablesim_cli_test(calibrate_cli_both_forms EXIT 3
+  COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_standin.yaml --set nmpc.constraints.tension=[7,40] --out ${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_both"
+  REGEX "nmpc.constraints.tension: nmpc.backoff sets")
