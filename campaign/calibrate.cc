@@ -264,9 +264,10 @@ std::string backoff_fragment(const Calibration& cal, const CalibrateOptions& opt
   if (cal.iterations.empty()) return "# cablesim calibrate: no iteration ran (" + cal.why + ")\n";
   const Iteration& it = cal.iterations.back();
   o << "# nmpc.backoff calibrated by `cablesim calibrate` on " << cal.source << ", target " << opt.target
-    << ": " << end_name(cal.end) << " after " << cal.iterations.size() << " iterations; " << it.kept << " of "
-    << it.runs << " runs keep every limit (Wilson 95 % lower bound " << it.wilson_low
-    << "), time to 20 % of the initial error " << it.time_to_20pct_median_s << " s (median)\n";
+    << ": " << end_name(cal.end) << " after " << cal.iterations.size() << " iterations; ";
+  if (it.runs == 1) o << (it.kept ? "the run keeps" : "the run does not keep") << " every limit";
+  else o << it.kept << " of " << it.runs << " runs keep every limit (Wilson 95 % lower bound " << it.wilson_low << ")";
+  o << ", time to 20 % of the initial error " << it.time_to_20pct_median_s << " s (median)\n";
   o << "nmpc:\n  backoff: {" << values_text(it.backoff) << "}\n";
   return o.str();
 }

@@ -22,17 +22,14 @@ nmpc:
   horizon: 2.0
   nodes: 20
   weights: {p: 200, v: 200, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
-  # the paper's nominal limits: tension [5, 40] N, thrust [2, 40] N, s_z <= -0.3,
-  # sigma <= -10 N, UAV-cable distance >= 1 m, jerk 50 rad/s^3. the NMPC plans
-  # with back-offs so that the simulated truth (inner-loop lag during the
-  # aggressive start) keeps its margins: tension min 5 -> 7 N (truth dipped to
-  # 0 N at 0.9 s), thrust max 40 -> 39 N (truth peaked at 40.2 N), distance
-  # 1 -> 1.03 m (truth dipped to 0.94 m at 0.55 s); s_z and sigma as in the
-  # paper. the state-only rows (s_z, distance) are enforced from 0.2 s (node 2) on
-  # (NmpcParams default constraints.state_free_time = 0.2 s).
-  constraints: {tension: [7, 40], thrust: [2, 39], s_z_max: -0.3, sigma_max: -10,
-                min_distance: 1.03, cable_jerk_max: 50}
-# the safety limits the simulated truth is judged by: the paper's values
+  # the margins the plan keeps from the limits below, calibrated by
+  # `cablesim calibrate scenarios/paper_2uav.yaml` (portable build) from no
+  # back-offs in 3 iterations: the run keeps every limit; time to 20 % of the
+  # initial error 2.33 s (docs/calibrate.md)
+  backoff: {tension: 0, thrust: 0.63, s_z: 0, sigma: 0.05, distance: 0}
+  constraints: {cable_jerk_max: 50}
+# the paper's limits, which the simulated truth is judged by and the NMPC's
+# bounds are backed off from
 limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
 inner_loop: {mode: attitude, rate: 500}
 video: {enabled: true, width: 1280, height: 720, fps: 30, camera: follow}

@@ -37,19 +37,16 @@ nmpc:
   nodes: 20
   delay: 0
   weights: {p: 200, v: 200, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
-  # the paper's nominal limits: tension [5, 40] N, thrust [2, 40] N, s_z <= -0.3,
-  # sigma <= -10 N, UAV-cable distance >= 1 m, jerk 50 rad/s^3. the slow scheme
-  # needs larger back-offs than the fast one: the NMPC bounds thrust and sigma at
-  # its nodes (0.1 s apart) only, and at 10 Hz the whole first interval is flown,
-  # along which the plan's thrust rises by up to 4.5 N past its node value. with
-  # the fast scheme's back-offs (thrust 39 N, s_z -0.3, sigma -10 N) the truth
-  # reached thrust 43.2 N, s_z -0.19 and sigma -8.4 N. here: thrust max 34 N,
-  # s_z -0.4, sigma -12 N (truth: 38.6 N, -0.311, -10.5 N); tension min 7 N and
-  # distance 1.03 m as in the fast scheme. the price is speed: peak vertical
-  # load speed 3.5 m/s instead of 4.
-  constraints: {tension: [7, 40], thrust: [2, 34], s_z_max: -0.4, sigma_max: -12,
-                min_distance: 1.03, cable_jerk_max: 50}
-# the safety limits the simulated truth is judged by: the paper's values
+  # the margins the plan keeps from the limits below, calibrated by
+  # `cablesim calibrate scenarios/paper_4uav_slow.yaml` (portable build) from no
+  # back-offs in 3 iterations: the run keeps every limit; time to 20 % of the
+  # initial error 2.26 s (docs/calibrate.md). thrust, s_z and sigma need more
+  # than in the fast scheme: the NMPC bounds them at its nodes only, 0.1 s apart,
+  # and at 10 Hz the whole first interval is flown
+  backoff: {tension: 1.26, thrust: 5.17, s_z: 0.094, sigma: 1.89, distance: 0.046}
+  constraints: {cable_jerk_max: 50}
+# the paper's limits, which the simulated truth is judged by and the NMPC's
+# bounds are backed off from
 limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
 inner_loop: {mode: position, rate: 500}
 video: {enabled: true, width: 1280, height: 720, fps: 30, camera: follow}
