@@ -77,6 +77,17 @@ TEST_P(PaperClosedLoop, TruthKeepsTheConstraintMargins) {
   EXPECT_EQ(c.slack_events, 0);
 }
 
+// with the back-offs cablesim calibrate found (nmpc.backoff), the truth keeps
+// every one of the paper's limits, not only the margins above
+TEST_P(PaperClosedLoop, TruthKeepsThePapersLimitsWithTheCalibratedBackoffs) {
+  const sim::ConstraintSummary& c = run().constraints;
+  EXPECT_GE(c.margin_min, 0.0);
+  EXPECT_GE(c.tension_min_N, 5.0);
+  EXPECT_LE(c.s_z_max, -0.3);
+  EXPECT_LE(c.sigma_max_N, -10.0);
+  EXPECT_GE(c.distance_min_m, 1.0);
+}
+
 TEST_P(PaperClosedLoop, EverySolveSucceeds) {
   EXPECT_EQ(run().nmpc_solves, GetParam().solves);
   EXPECT_EQ(run().nmpc.status_counts[static_cast<int>(nmpc::SolveStatus::success)], GetParam().solves);
@@ -84,7 +95,7 @@ TEST_P(PaperClosedLoop, EverySolveSucceeds) {
 }
 
 // the paper's figure of merit is a peak vertical speed above 4 m/s; the slow
-// scheme keeps the limits only with larger back-offs, which cost speed (3.5 m/s:
+// scheme keeps the limits only with larger back-offs, which cost speed (3.57 m/s:
 // see the scenario file and the README), so it is held to what it shows
 INSTANTIATE_TEST_SUITE_P(Schemes, PaperClosedLoop,
                          ::testing::Values(Case{"paper_4uav.yaml", 2001, 4.0},
