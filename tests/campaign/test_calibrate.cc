@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -92,6 +93,27 @@ TEST(Calibrate, TheStandInConvergesAndItsBackoffsKeepTheLimits) {
   EXPECT_EQ(calibration_csv(resumed), calibration_csv(cal));
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(again);
+}
+
+TEST(Calibrate, ACampaignIsCalibratedOnEveryRun) {
+  // 4 runs at target 0.5: the Wilson bound asks for all 4 (3 of 4 give 0.30)
+  const auto dir = fresh_dir("campaign");
+  CalibrateOptions o = options(dir);
+  o.target = 0.5;
+  o.exec.jobs = 2;
+  const Calibration cal =
+      calibrate(load_campaign(std::string(CABLESIM_SOURCE_DIR) + "/tests/campaign/calibrate_campaign.yaml"), o);
+  ASSERT_EQ(cal.end, CalibrationEnd::reached) << cal.why;
+  const Iteration& last = cal.iterations.back();
+  EXPECT_EQ(last.runs, 4);
+  EXPECT_EQ(last.needed, 4);
+  EXPECT_EQ(last.kept, 4);
+  for (int f = 0; f < kFamilies; ++f) EXPECT_GE(last.worst[f], 0) << kFamilyNames[f];
+  // the table has a row per iteration and the fragment the last back-offs
+  const std::string csv = calibration_csv(cal);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), static_cast<long>(cal.iterations.size()) + 1);
+  EXPECT_NE(backoff_fragment(cal, o).find("4 of 4 runs keep every limit"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Calibrate, AnInfeasibleTargetIsReportedNotLoopedOver) {
