@@ -222,6 +222,9 @@ Calibration calibrate(const Campaign& base, const CalibrateOptions& opt) {
   }
   scenario::ConstraintsSpec limits;
   FamilyValues b = initial_backoff(base, limits);
+  // the starting back-offs must load: an error there is the scenario's
+  // (a family given in nmpc.constraints too), thrown as it is
+  sim::check(scenario::load_string(base.scenario_text, base.scenario, fixed_of(with_backoff(base, b))));
   for (int k = 0; k < opt.max_iterations; ++k) {
     const Campaign c = with_backoff(base, b);
     if (const std::string why = load_problem(c); !why.empty()) {

@@ -40,3 +40,7 @@ cablesim_cli_test(calibrate_cli_bad_target EXIT 2
 cablesim_cli_test(calibrate_cli_both_forms EXIT 3
   COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_standin.yaml --set nmpc.constraints.tension=[7,40] --out ${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_both"
   REGEX "nmpc.constraints.tension: nmpc.backoff sets")
+# a scenario that gives its bounds in nmpc.constraints: calibrate would back them off
+cablesim_cli_test(calibrate_cli_bounds_given EXIT 3
+  COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/nmpc_hold_base.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_bounds"
+  REGEX "nmpc_hold_base.yaml[^ ]*: nmpc.constraints.tension: nmpc.backoff sets")
