@@ -32,8 +32,8 @@ class KeyCollector {
   explicit KeyCollector(std::vector<NumberKey>& out, std::string prefix = "") : out_(out), prefix_(std::move(prefix)) {}
   void number(const Key& k, double&, Applies a = {}) { add(k, a, false); }
   void integer(const Key& k, int&, Applies a = {}) { add(k, a, true); }
-  void bound(const Key& k, Bound& b) {
-    if (b.enabled) add(k, {}, false);
+  void bound(const Key& k, Bound& b, Applies a = {}) {
+    if (b.enabled) add(k, a, false);
   }
   void optional(const Key& k, std::optional<double>&) { add(k, {}, false); }
   void optional(const Key&, std::optional<Arr3>&) {}
@@ -125,6 +125,8 @@ TEST(DocumentedRanges, EveryEndOfEveryRangeIsKeptByTheLoaderAndTheLibraries) {
       {"uavs[0].arm_length=5", "the UAVs start closer than their arms"},
       {"inner_loop.rate=1e+05", "faster than the physics"},
       {"ground_height=10000", "the load starts below the floor"},
+      {"nmpc.backoff.tension=1e+05", "it empties the planned tension range"},
+      {"nmpc.backoff.thrust=1e+05", "it empties the planned thrust range"},
   };
   const std::vector<NumberKey> keys = every_key();
   ASSERT_GT(keys.size(), 60u);
