@@ -29,3 +29,18 @@ cablesim_cli_test(campaign_cli_bad_usage EXIT 2
 cablesim_cli_test(campaign_cli_falsify_needs_uniform EXIT 3
   COMMAND "$<TARGET_FILE:cablesim> falsify ${_small} --out ${CMAKE_CURRENT_BINARY_DIR}/cli_falsify"
   REGEX "small.yaml:10:3: parameters.uav.mass: falsify searches uniform parameters with lo < hi only")
+
+# cablesim calibrate: the loop on a 2 s stand-in through the cablesim binary
+cablesim_test(test_calibrate SOURCES test_calibrate.cc LIBS cablesim_campaign LABELS integration)
+target_compile_definitions(test_calibrate PRIVATE CABLESIM_BINARY="$<TARGET_FILE:cablesim>")
+add_dependencies(test_calibrate cablesim)
+cablesim_cli_test(calibrate_cli_bad_target EXIT 2
+  COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_standin.yaml --target 1.5"
+  REGEX "--target must be in")
+cablesim_cli_test(calibrate_cli_both_forms EXIT 3
+  COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/calibrate_standin.yaml --set nmpc.constraints.tension=[7,40] --out ${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_both"
+  REGEX "nmpc.constraints.tension: nmpc.backoff sets")
+# a scenario that gives its bounds in nmpc.constraints: calibrate would back them off
+cablesim_cli_test(calibrate_cli_bounds_given EXIT 3
+  COMMAND "$<TARGET_FILE:cablesim> calibrate ${CMAKE_CURRENT_SOURCE_DIR}/nmpc_hold_base.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/cli_calibrate_bounds"
+  REGEX "nmpc_hold_base.yaml[^ ]*: nmpc.constraints.tension: nmpc.backoff sets")

@@ -3,3 +3,4 @@ cablesim_test(test_description SOURCES test_description.cc LIBS cablesim_scenari
 cablesim_test(test_hostile_input SOURCES test_hostile_input.cc LIBS cablesim_scenarios)
 cablesim_test(test_reference_sources SOURCES test_reference_sources.cc LIBS cablesim_scenarios)
 cablesim_test(test_controller_key SOURCES test_controller_key.cc LIBS cablesim_scenarios)
+cablesim_test(test_backoff SOURCES test_backoff.cc LIBS cablesim_scenarios)
