@@ -39,14 +39,22 @@ std::string text(const fs::path& p) {
 }
 
 // campaign.json without its machine-dependent timing section
-JsonValue deterministic_aggregate(const fs::path& dir) {
-  JsonValue j = read_json_file((dir / "campaign.json").string());
+// without every "timing" object (the top level's and each grid value's under "by")
+void drop_timing(JsonValue& j) {
   for (size_t k = 0; k < j.keys.size(); ++k) {
     if (j.keys[k] == "timing") {
       j.keys.erase(j.keys.begin() + k);
       j.items.erase(j.items.begin() + k);
+      --k;
+    } else {
+      drop_timing(j.items[k]);
     }
   }
+}
+
+JsonValue deterministic_aggregate(const fs::path& dir) {
+  JsonValue j = read_json_file((dir / "campaign.json").string());
+  drop_timing(j);
   return j;
 }
 
