@@ -39,17 +39,16 @@ std::string text(const fs::path& p) {
 }
 
 // campaign.json without its machine-dependent timing section
-// j without its machine-dependent "timing" objects, at any depth (the
-// aggregate's and those of every grid value under "by")
+// without every "timing" object (the top level's and each grid value's under "by")
 void drop_timing(JsonValue& j) {
-  for (size_t k = 0; k < j.items.size();) {
-    if (k < j.keys.size() && j.keys[k] == "timing") {
-      j.keys.erase(j.keys.begin() + static_cast<long>(k));
-      j.items.erase(j.items.begin() + static_cast<long>(k));
-      continue;
+  for (size_t k = 0; k < j.keys.size(); ++k) {
+    if (j.keys[k] == "timing") {
+      j.keys.erase(j.keys.begin() + k);
+      j.items.erase(j.items.begin() + k);
+      --k;
+    } else {
+      drop_timing(j.items[k]);
     }
-    drop_timing(j.items[k]);
-    ++k;
   }
 }
 
