@@ -2,7 +2,7 @@
 # one concern per source: data (dims, data, solution), options, workspace
 # allocation, the stage operators, the data load, the declared structure, the
 # iterate (start, residuals, update), the Riccati recursion, the interior-point
-# iterations and the real-time step.
+# iterations, the real-time step and the count of an iteration's flops.
 set(CABLESIM_QP_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_data.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_options.cc
@@ -14,6 +14,7 @@ set(CABLESIM_QP_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_riccati.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_ipm.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_rti.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/ocp_qp_flops.cc
     CACHE INTERNAL "qp solver sources (tests compile them with EIGEN_RUNTIME_NO_MALLOC)")
 add_library(cablesim_qp ${CABLESIM_QP_SOURCES})
 target_include_directories(cablesim_qp PUBLIC ${CABLESIM_ROOT})

@@ -126,6 +126,10 @@ class OcpQpSolver {
   bool update_pending() const;
 
   const OcpQpStats& stats() const { return stats_; }
+  // the flops of one iteration of solve() on the structure of the last
+  // data loaded (by solve() or prepare(); before any, of empty stages), for
+  // benchmarks: see OcpQpFlops. allocates nothing
+  OcpQpFlops iteration_flops() const;
   const OcpQpDims& dims() const { return dims_; }
   const OcpQpOptions& options() const { return options_; }
   // throws std::invalid_argument on invalid options (configuration time only).

@@ -80,4 +80,16 @@ struct OcpQpStats {
   double step_length = 1;        // real-time mode: fraction of the Newton step (see prepare)
 };
 
+// floating-point operations (a multiply-add counts two) of one
+// interior-point iteration of solve() (predictor and corrector), as the
+// solver does them with the structure of the last data it loaded, by phase:
+// the stage hessians and the Riccati factorisation; the backward and
+// forward sweeps on the vectors (two of each); the residuals and the update
+struct OcpQpFlops {
+  double factorization = 0;
+  double sweeps = 0;
+  double residuals = 0;
+  double total() const { return factorization + sweeps + residuals; }
+};
+
 }  // namespace cablesim::qp
