@@ -2,7 +2,6 @@
 // (internal, not part of the interface). z = [u; x] (nz = nu + nx).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstddef>
@@ -133,7 +132,7 @@ struct Stage {
   double res_s = 0, res_e = 0, res_i = 0, viol = 0, comp = 0;
 
   // newton system
-  Eigen::LLT<MatrixXd> llt;    // of M_uu
+  MatrixXd L;                  // nu x nu, Cholesky factor of M_uu (lower triangle; the upper is zero)
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
   VectorXd p;                  // nx, cost-to-go gradient (its hessian P lives in Workspace::P)
   VectorXd h, l, pb;           // nz, nu, nx1
