@@ -1,0 +1,54 @@
+// tests of the flop count of an iteration (OcpQpSolver::iteration_flops):
+// the dense Riccati recursion's closed form, and fewer flops where the
+// solver takes the structure of [B A].
+#include <gtest/gtest.h>
+
+#include "controller/qp/ocp_qp.h"
+#include "tests/controller/qp/ocp_qp_test_util.h"
+
+namespace cablesim::qp::test {
+namespace {
+
+// dense [B A] without constraint rows: per stage before N, P_{k+1} [B A]
+// (2 nx^2 nz), [B A]^T P_{k+1} [B A] by the input columns (their lower
+// triangle and the state rows below) and the state columns (lower
+// triangle), the Cholesky of M_uu, the gain and P_k; stage 0 on the input
+// columns only
+TEST(OcpQpFlops, DenseRiccatiMatchesTheClosedForm) {
+  const int N = 4, nx = 6, nu = 3, nz = nx + nu;
+  const auto d = OcpQpDims::uniform(N, nx, nu, 0, 0);
+  OcpQpData qp(d);
+  Rng rng(7);
+  random_dynamics_cost(d, qp, rng, false);
+  OcpQpSolver solver(d);
+  OcpQpSolution sol(d);
+  ASSERT_EQ(solver.solve(qp, sol), OcpQpStatus::success);
+  const double lower_u = nx * nu * (nu + 1.0), lower_x = nx * nx * (nx + 1.0);
+  const double chol = nu * nu * nu / 3.0;
+  const double middle = 2.0 * nx * nx * nz + lower_u + 2.0 * nx * nu * nx + lower_x + chol + nx * nu * nu +
+                        nx * (nx + 1.0) * nu;
+  const double first = 2.0 * nx * nx * nu + lower_u + chol;
+  const OcpQpFlops f = solver.iteration_flops();
+  EXPECT_DOUBLE_EQ(f.factorization, first + (N - 1) * middle);
+  EXPECT_GT(f.sweeps, 0.0);
+  EXPECT_GT(f.residuals, 0.0);
+  EXPECT_DOUBLE_EQ(f.total(), f.factorization + f.sweeps + f.residuals);
+}
+
+// the arrow structure of the load-cable model cuts the Riccati products
+TEST(OcpQpFlops, StructuredDynamicsCountFewerFlops) {
+  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
+  OcpQpData dense(d), arrow(d);
+  Rng r1(11), r2(11);
+  random_dynamics_cost(d, dense, r1, false, false);
+  random_dynamics_cost(d, arrow, r2, false, true);
+  OcpQpSolver a(d), b(d);
+  OcpQpSolution sa(d), sb(d);
+  ASSERT_EQ(a.solve(dense, sa), OcpQpStatus::success);
+  ASSERT_EQ(b.solve(arrow, sb), OcpQpStatus::success);
+  EXPECT_LT(b.iteration_flops().factorization, 0.6 * a.iteration_flops().factorization);
+  EXPECT_LT(b.iteration_flops().sweeps, a.iteration_flops().sweeps);
+}
+
+}  // namespace
+}  // namespace cablesim::qp::test
