@@ -29,7 +29,6 @@ void side_weights(Stage& s) {
     s.Wt[d.row] += d.W * (Zp + ns) / d.V;
   }
 }
-
 // the Cholesky factor L of the leading nu x nu block of m and, below it
 // (rows nu..rows), the gain M_xu L^{-T}, in place in the first nu columns
 // (lower part): one left-looking pass over the columns, each updated by a
