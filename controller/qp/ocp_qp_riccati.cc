@@ -29,25 +29,6 @@ void side_weights(Stage& s) {
     s.Wt[d.row] += d.W * (Zp + ns) / d.V;
   }
 }
-// the Cholesky factor L of the leading nu x nu block of m and, below it
-// (rows nu..rows), the gain M_xu L^{-T}, in place in the first nu columns
-// (lower part): one left-looking pass over the columns, each updated by a
-// matrix-vector product over all its rows, so the gain needs no triangular
-// solve of its own. false if the block is not positive definite
-template <class Mat>
-bool panel_cholesky(Mat& m, int nu, int rows) {
-  for (int j = 0; j < nu; ++j) {
-    auto col = m.col(j).segment(j, rows - j);
-    if (j > 0) col.noalias() -= m.block(j, 0, rows - j, j) * m.row(j).head(j).transpose();
-    const double d = col[0];
-    if (!(d > 0.0) || !std::isfinite(d)) return false;
-    const double l = std::sqrt(d);
-    col[0] = l;
-    col.tail(rows - j - 1) /= l;
-  }
-  return true;
-}
-
 }  // namespace
 
 void OcpQpSolver::Workspace::stage_hessian(int k) {
@@ -126,9 +107,15 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
       gemm_add(M.block(c0 + w, c0, below, w), PBA.block(r0, c0 + w, len, below).transpose(),
                ba_block(s, len, w, at));
   });
-  if (!panel_cholesky(M, nu, with_x ? s.nz : nu)) return false;
-  s.L = M.topLeftCorner(nu, nu).triangularView<Eigen::Lower>();
-  if (with_x) s.Yt = M.bottomLeftCorner(nx, nu);
+  s.llt.compute(M.topLeftCorner(nu, nu));
+  if (s.llt.info() != Eigen::Success) return false;
+  if (with_x) {
+    s.Yt = M.bottomLeftCorner(nx, nu);
+    for (Eigen::Index i = 0; i < nx; i += kBlk) {
+      auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
+      s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
+    }
+  }
   if (k > 0) {
     auto Pk = P(k);
     Pk.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
@@ -166,7 +153,7 @@ void OcpQpSolver::Workspace::backward_stage(int k, bool corrector) {
   s.h = s.gn;
   bat_add(s, s.pb, s.h, 0, k > 0 ? s.nz : s.nu);
   s.l = s.h.head(s.nu);
-  s.L.triangularView<Eigen::Lower>().solveInPlace(s.l);
+  s.llt.matrixL().solveInPlace(s.l);
   if (k > 0) {
     s.p = s.h.tail(s.nx);
     s.p.noalias() -= s.Yt * s.l;
@@ -177,7 +164,7 @@ void OcpQpSolver::Workspace::prefetch_sweep(int k) const {
   const Stage& s = st[k];
   if (k < N()) {
     prefetch(s.Yt);
-    prefetch(s.L);
+    prefetch(s.llt.matrixLLT());
     prefetch(s.bav.data(), sizeof(double) * s.n_bav);
   }
   if (s.sparse_rows)
@@ -211,7 +198,7 @@ double OcpQpSolver::Workspace::forward(const VectorXd* dx0) {
       auto du = s.dz.head(s.nu);
       du = s.l;
       if (k > 0 || dx0) du.noalias() += s.Yt.transpose() * s.dz.tail(s.nx);
-      s.L.transpose().triangularView<Eigen::Upper>().solveInPlace(du);
+      s.llt.matrixU().solveInPlace(du);
       du = -du;
       auto dx1 = n1.dz.tail(n1.nx);
       dx1 = s.rb;

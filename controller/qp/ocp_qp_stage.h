@@ -2,6 +2,7 @@
 // (internal, not part of the interface). z = [u; x] (nz = nu + nx).
 #pragma once
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstddef>
@@ -132,7 +133,7 @@ struct Stage {
   double res_s = 0, res_e = 0, res_i = 0, viol = 0, comp = 0;
 
   // newton system
-  MatrixXd L;                  // nu x nu, Cholesky factor of M_uu (lower triangle; the upper is zero)
+  Eigen::LLT<MatrixXd> llt;    // of M_uu
   MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
   VectorXd p;                  // nx, cost-to-go gradient (its hessian P lives in Workspace::P)
   VectorXd h, l, pb;           // nz, nu, nx1

@@ -33,7 +33,9 @@ void Stage::allocate(int nx_, int nu_, int ng_, int nx1_) {
   z.setZero(nz);
   rz.setZero(nz);
   rb.setZero(nx1);
-  L.setIdentity(nu, nu);
+  // the factor sized by a first factorisation (the LLT(size) constructor
+  // leaves fields unset that an assignment would copy)
+  llt.compute(MatrixXd::Identity(nu, nu));
   Yt.setZero(nx, nu);
   p.setZero(nx);
   h.setZero(nz);
