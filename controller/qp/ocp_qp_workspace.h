@@ -39,8 +39,8 @@ struct OcpQpSolver::Workspace {
   // [D C] of the dense rows. shared by the stages: the per-stage storage is
   // smaller and these stay in cache from stage to stage
   Eigen::MatrixXd M, PBA, WCD;
-  // cost-to-go hessians (computed in their lower triangles, then mirrored
-  // into the upper ones: the products with P_{k+1} are plain ones): only P_{k+1} and P_k are needed at a time (by the
+  // cost-to-go hessians (lower triangles; the upper parts are never
+  // touched): only P_{k+1} and P_k are needed at a time (by the
   // factorisation of stage k), so two buffers of the largest size take
   // turns. the dual step of the dynamics is taken from the stationarity
   // instead of from P (see update), so no stage keeps its P: for long
