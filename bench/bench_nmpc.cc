@@ -23,7 +23,8 @@
 // differs from the ratio of N).
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--evict MB]
-//              [--restart-floor F] [--small-pages] [--csv FILE] [sizes ...]
+//              [--restart-floor F] [--restart-step S] [--newton-steps K] [--budget MS]
+//              [--budget-clock measured|modelled] [--small-pages] [--csv FILE] [sizes ...]
 //
 // several horizons (--nodes 20,40) fly side by side: one NMPC per horizon,
 // their steps interleaved in blocks of kBlock steps (each NMPC's memory stays
@@ -40,7 +41,10 @@
 // so a horizon whose data fit the caches finds them there from the step before.
 //
 // --restart-floor F sets solver.restart_floor (default 0: restarts from a
-// cold start).
+// cold start), --restart-step and --newton-steps theirs (0.9 and 3).
+// --budget MS bounds every step's computation (solver.budget; default 0:
+// none) on the thread cpu clock, or with --budget-clock modelled on the
+// cost model's (nmpc::StepCostModel).
 //
 // the NMPCs' memory is put in 2 MiB pages once they are built, as
 // `cablesim run` does (platform::use_huge_pages; the last table gives the
@@ -93,7 +97,8 @@ double evict(std::vector<double>& buf) {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] "
-               "[--mode rti|rti_qp|sqp] [--evict MB] [--restart-floor F] [--small-pages] [--csv FILE] "
+               "[--mode rti|rti_qp|sqp] [--evict MB] [--restart-floor F] [--restart-step S] [--newton-steps K] "
+               "[--budget MS] [--budget-clock measured|modelled] [--small-pages] [--csv FILE] "
                "[sizes 2..10 ...]\n",
                msg);
   return 2;
@@ -170,7 +175,9 @@ bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
 // the command line
 struct Options {
   int steps = 2000, rate = 100, evict_mb = 0;
-  double restart_floor = 0.0;
+  double restart_floor = 0.0, restart_step = 0.9, budget_ms = 0.0;
+  int newton_steps = 3;
+  SolverParams::BudgetClock budget_clock = SolverParams::BudgetClock::measured;
   bool huge_pages = true;
   std::vector<int> horizons = {20};
   SolverMode mode = SolverMode::rti;
@@ -183,7 +190,8 @@ struct Options {
 bool parse_valued(int argc, char** argv, int& a, Options& o, int& status) {
   const std::string arg = argv[a];
   if (arg != "--steps" && arg != "--nodes" && arg != "--rate" && arg != "--mode" && arg != "--evict" &&
-      arg != "--restart-floor" && arg != "--csv")
+      arg != "--restart-floor" && arg != "--csv" && arg != "--budget" && arg != "--budget-clock" &&
+      arg != "--restart-step" && arg != "--newton-steps")
     return false;
   status = 0;
   if (a + 1 >= argc) {
@@ -198,6 +206,15 @@ bool parse_valued(int argc, char** argv, int& a, Options& o, int& status) {
   else if (arg == "--evict" && !parse_int(v, 0, 4096, o.evict_mb)) status = usage("--evict: 0..4096 MB");
   else if (arg == "--restart-floor" && !parse_double(v, 0, 100, o.restart_floor))
     status = usage("--restart-floor: 0..100");
+  else if (arg == "--budget" && !parse_double(v, 0, 1e4, o.budget_ms)) status = usage("--budget: 0..10000 ms");
+  else if (arg == "--restart-step" && !parse_double(v, 0, 1, o.restart_step)) status = usage("--restart-step: 0..1");
+  else if (arg == "--newton-steps" && !parse_int(v, 1, 100, o.newton_steps)) status = usage("--newton-steps: 1..100");
+  if (arg == "--budget-clock") {
+    const std::string c = v;
+    if (c == "modelled") o.budget_clock = SolverParams::BudgetClock::modelled;
+    else if (c == "measured") o.budget_clock = SolverParams::BudgetClock::measured;
+    else status = usage("--budget-clock: modelled or measured");
+  }
   if (arg == "--csv") o.csv_path = v;
   if (arg == "--mode") {
     const std::string m = v;
@@ -235,6 +252,11 @@ void print_header(const Options& o) {
     std::printf("caches evicted before every timed step: %d MB written and read (untimed)\n", o.evict_mb);
   if (o.restart_floor > 0)
     std::printf("restarts from the multipliers raised to %g (solver.restart_floor)\n", o.restart_floor);
+  if (o.restart_step != 0.9 || o.newton_steps != 3)
+    std::printf("solver.restart_step %g, solver.newton_steps %d\n", o.restart_step, o.newton_steps);
+  if (o.budget_ms > 0)
+    std::printf("budget %g ms per step (solver.budget) on the %s clock\n", o.budget_ms,
+                o.budget_clock == SolverParams::BudgetClock::measured ? "thread cpu" : "modelled");
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: "
               "steps with one Newton system, median and share; ratio: medians of step and "
@@ -257,6 +279,10 @@ Loops make_loops(int n, const Options& o) {
     p.nodes = nodes;
     p.solver.mode = o.mode;
     p.solver.restart_floor = o.restart_floor;
+    p.solver.restart_step = o.restart_step;
+    p.solver.newton_steps = o.newton_steps;
+    p.solver.budget = 1e-3 * o.budget_ms;
+    p.solver.budget_clock = o.budget_clock;
     loops.push_back(std::make_unique<Loop>(p, n));
     Loop& l = *loops.back();
     l.nmpc.prepare(l.ref);

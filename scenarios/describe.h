@@ -184,6 +184,9 @@ void describe(V& v, SolverSpec& o) {
             o.newton_steps);
   v.number({"restart_floor", "", {0, 100}, "rti: 0 restarts cold; > 0 warm, multipliers raised to it"},
            o.restart_floor);
+  v.number({"budget", "", {0, 100}, "rti: a step's computation at most this share of the period (timing measured "
+                                    "or modelled); 0: none"},
+           o.budget);
 }
 
 template <class V>

@@ -187,6 +187,7 @@ struct SolverSpec {
   double restart_step = 0.9;
   int newton_steps = 3;
   double restart_floor = 0.0;
+  double budget = 0.9;                // of the control period (timing measured or modelled); 0: none
 };
 
 struct NmpcSpec {

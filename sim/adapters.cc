@@ -120,6 +120,15 @@ nmpc::NmpcParams nmpc_params(const scenario::Scenario& s) {
   p.weights = weight_params(s.nmpc.weights);
   p.constraints = constraint_params(s.nmpc.constraints, s.nmpc.slack);
   p.solver = solver_params(s.nmpc.solver);
+  // the budget binds only where the computation takes simulated time, on
+  // the clock that charges it
+  if (s.timing.mode != scenario::TimingMode::ideal) {
+    p.solver.budget = s.nmpc.solver.budget / s.nmpc.rate;
+    p.solver.budget_clock = s.timing.mode == scenario::TimingMode::measured
+                                ? nmpc::SolverParams::BudgetClock::measured
+                                : nmpc::SolverParams::BudgetClock::modelled;
+    p.solver.budget_scale = s.timing.cpu_scale;
+  }
   return p;
 }
 

@@ -149,7 +149,9 @@ void ClosedLoop::feed_back(const mjData* d) {
   const double fb_cost = timing_.cost(cpu, model);
   last_solve_.t = t;
   last_solve_.start_t = timing_.step_start();
-  last_solve_.end_t = timing_.fed_back(t, fb_cost);
+  // an NMPC with a budget prepares the next step within what is left of it
+  const double budget = nmpc_->params().solver.budget;
+  last_solve_.end_t = timing_.fed_back(t, fb_cost, budget > 0 ? budget - fb_cost : 1e300);
   last_solve_.compute_s = prep_cost_ + fb_cost;
   last_solve_.cpu_s = prep_cpu_ + cpu;
   last_solve_.model_s = prep_model_ + model;

@@ -37,6 +37,8 @@ bool ComputeTiming::due(double t) {
 
 void ComputeTiming::prepared(double t, double cost_s) {
   pending_ = true;
+  // the period's work on one core: the last feedback and this preparation
+  if (steps_ > 0 && last_feedback_ + cost_s > period_ + kEps) ++overruns_;
   prepared_at_ = t;
   prepare_cost_ = cost_s;
   // as late as it can to end at t, not before the processor is free
@@ -49,11 +51,11 @@ bool ComputeTiming::ready(double t) {
   return ok;
 }
 
-double ComputeTiming::fed_back(double t, double cost_s) {
+double ComputeTiming::fed_back(double t, double cost_s, double next_prepare_max) {
   pending_ = false;
   ++steps_;
-  if (prepare_cost_ + cost_s > period_ + kEps) ++overruns_;
-  next_prepare_ = prepare_cost_;
+  last_feedback_ = cost_s;
+  next_prepare_ = std::min(prepare_cost_, std::max(0.0, next_prepare_max));
   last_tick_ = t;
   free_at_ = t + cost_s;
   return free_at_;

@@ -49,13 +49,17 @@ class ComputeTiming {
   bool ready(double t);
   // the feedback at tick t, costing cost_s (a preparation made again for
   // this tick included): the time its computation ends, when its plan can
-  // take effect
-  double fed_back(double t, double cost_s);
+  // take effect. the next preparation is predicted to cost as much as the
+  // last one, at most next_prepare_max (s: a controller that bounds its
+  // work per period says how much is left for it)
+  double fed_back(double t, double cost_s, double next_prepare_max = 1e300);
 
   // simulated start of the pending (or last) step's preparation
   double step_start() const { return start_; }
-  // steps fed back, steps whose preparation and feedback together took
-  // longer than the period, control ticks skipped (not due or not ready)
+  // steps fed back; overruns: control periods whose work on the core (a
+  // step's feedback and the next step's preparation) took longer than the
+  // period, so that the next step missed its tick; control ticks skipped
+  // (not due or not ready)
   long steps() const { return steps_; }
   long overruns() const { return overruns_; }
   long skipped_ticks() const { return skipped_; }
@@ -67,7 +71,7 @@ class ComputeTiming {
   double free_at_ = -1e300;      // end of the last feedback
   double last_tick_ = -1e300;    // tick of the last feedback
   double next_prepare_ = 0;      // predicted cost of the next preparation (the last one's)
-  double start_ = 0, prepared_at_ = 0, prepare_cost_ = 0;
+  double start_ = 0, prepared_at_ = 0, prepare_cost_ = 0, last_feedback_ = 0;
   long steps_ = 0, overruns_ = 0, skipped_ = 0;
 };
 

@@ -99,7 +99,7 @@ struct TimingSummary {
   std::string mode;               // ideal, measured or modelled
   double cpu_scale = 1;
   long steps = 0;                 // steps fed back (= nmpc solves)
-  long overruns = 0;              // steps whose preparation and feedback took longer than the period
+  long overruns = 0;              // periods whose feedback and next preparation took longer than the period
   long skipped_ticks = 0;         // control ticks that passed while the processor was busy
   double effective_rate_hz = 0;   // steps per simulated second
   Quantiles compute_ms;           // ms, a step's computation on the simulated clock (0 under ideal)

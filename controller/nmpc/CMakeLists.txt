@@ -15,6 +15,7 @@ set(CABLESIM_NMPC_SOURCES
     ${CMAKE_CURRENT_SOURCE_DIR}/paper_problem.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/consistent_reference.cc
     ${CMAKE_CURRENT_SOURCE_DIR}/step_cost.cc
+    ${CMAKE_CURRENT_SOURCE_DIR}/nmpc_budget.cc
     CACHE INTERNAL "nmpc sources (tests compile them with EIGEN_RUNTIME_NO_MALLOC)")
 add_library(cablesim_nmpc ${CABLESIM_NMPC_SOURCES})
 target_include_directories(cablesim_nmpc PUBLIC ${CABLESIM_ROOT})

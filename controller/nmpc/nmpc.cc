@@ -94,6 +94,8 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   NmpcCore& m = *impl_;
   const auto t0 = Clock::now();
   m.lin_count = m.newton_count = 0;
+  m.start_budget(false);
+  m.stats.budget_limited = false;
   const auto counted = [&] {
     m.stats.prepare_linearizations = m.lin_count;
     m.stats.prepare_newton = m.newton_count;
@@ -128,7 +130,9 @@ SolveStats Nmpc::feedback(const Eigen::Ref<const VectorXd>& x) {
   st.sqp_iterations = st.qp_iterations = st.qp_status = 0;
   st.qp_time_s = 0.0;
   m.lin_count = m.newton_count = 0;
+  m.start_budget(true);
   const auto done = [&](SolveStats& s) {
+    m.end_budget_phase();
     s.feedback_linearizations = m.lin_count;
     s.feedback_newton = m.newton_count;
     m.lin_count = m.newton_count = 0;

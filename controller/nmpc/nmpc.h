@@ -80,6 +80,9 @@ struct SolveStats {
   // prepare() and of this feedback()
   int prepare_linearizations = 0, prepare_newton = 0;
   int feedback_linearizations = 0, feedback_newton = 0;
+  // rti: the step stopped at its budget (SolverParams::budget): it took a
+  // short Newton step or a QP's iterate short of convergence
+  bool budget_limited = false;
 };
 
 // reference over the horizon, ambient state layout (layout.h) per node.

@@ -38,6 +38,7 @@
 #include "controller/nmpc/cost.h"
 #include "controller/nmpc/model.h"
 #include "controller/nmpc/nmpc.h"
+#include "controller/nmpc/step_cost.h"
 #include "controller/qp/ocp_qp.h"
 
 namespace cablesim::nmpc::detail {
@@ -114,6 +115,8 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   void shift_multipliers(int nodes);
   void clear_multipliers();
   bool take_qp(qp::OcpQpStatus qs);
+  // the QP solver's iteration cap (the budget's, or qp_max_iterations back)
+  void set_qp_iterations(int k);
   bool solve_qp();
 
   // --- the real-time step (nmpc_rti.cc) ---
@@ -127,8 +130,25 @@ struct NmpcCore final : qp::OcpQpStageWriter {
     int failed_iterations = 0;   // of a failed first try
     double failed_time_s = 0.0;  // its wall time
   };
+  // a restart within the budget: solve_restart() with the QP's iterations
+  // capped at what the budget affords after `lin` more linearisations and
+  // `after` more Newton systems; an iterate stopped there is taken (status
+  // success, stats.budget_limited). false: not even one iteration fits
+  bool budgeted_restart(int lin, int after, RestartSolve& r);
   RestartSolve solve_restart();
   bool real_time_step();
+
+  // --- the budget of a step (nmpc_budget.cc) ---
+  // s spent in the budget's window so far (a feedback and the preparation
+  // after it) on the budget's clock
+  double spent() const;
+  // Newton systems the budget still affords after `lin` linearisations
+  // (a large number without a budget); a feedback keeps the least
+  // preparation of the next step for it
+  int affordable(int lin) const;
+  // at the start of a phase (a feedback opens a window), at its end
+  void start_budget(bool feedback_phase);
+  void end_budget_phase();
 
   NmpcParams p;
   int n, N;
@@ -197,6 +217,11 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   // work since the start of the current phase (prepare or feedback):
   // linearisations and Newton systems factorised (SolveStats counts)
   int lin_count = 0, newton_count = 0;
+  // the budget (SolverParams::budget): the unit costs, the thread CPU time at
+  // the start of the phase, what the window's earlier phase spent, the phase
+  StepCostModel unit_cost;
+  double budget_cpu0 = 0.0, window_spent = 0.0;
+  bool in_feedback = false;
   SolveStats stats;
 };
 

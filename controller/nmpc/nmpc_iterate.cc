@@ -98,6 +98,12 @@ bool NmpcCore::take_qp(qp::OcpQpStatus qs) {
   return true;
 }
 
+void NmpcCore::set_qp_iterations(int k) {
+  qp::OcpQpOptions o = solver.options();
+  o.max_iterations = k;
+  solver.set_options(o);
+}
+
 // one QP at the current linearisation with the measured state (dx0)
 bool NmpcCore::solve_qp() {
   data.x0 = dx0;
@@ -106,8 +112,21 @@ bool NmpcCore::solve_qp() {
     sol.x[0] = dx0;
   }
   write_data();
-  const qp::OcpQpStatus qs = solver.solve(data, sol);
+  // rti with a budget (the first step, after a failure): the QP's iterations
+  // capped at what the budget affords, at least one; an iterate stopped at
+  // the cap is taken
+  const int full = solver.options().max_iterations;
+  const int cap = p.solver.mode == SolverMode::rti ? std::max(1, affordable(0)) : full;
+  if (cap < full) set_qp_iterations(cap);
+  qp::OcpQpStatus qs = solver.solve(data, sol);
   newton_count += solver.stats().iterations;
+  if (cap < full) {
+    set_qp_iterations(full);
+    if (qs == qp::OcpQpStatus::max_iterations) {
+      stats.budget_limited = true;
+      qs = qp::OcpQpStatus::success;
+    }
+  }
   return take_qp(qs);
 }
 

@@ -42,13 +42,24 @@ void NmpcCore::prepare_step(bool fused) {
     ++prepared.newton;
     if (prepared.status != qp::OcpQpStatus::success) break;
     if (solver.stats().step_length >= p.solver.restart_step) return;
+    // at the budget (another Newton system needs the data rebuilt, and the
+    // restart after the last one more): the short step as it is
+    if (affordable(1) < 2) {
+      stats.budget_limited = true;
+      return;
+    }
     if (prepared.newton >= p.solver.newton_steps) break;
     // take the predicted step and prepare again from there
     if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
     write_data();
   }
   prepared.restarted = true;
-  const RestartSolve r = solve_restart();  // its time is part of the preparation's
+  RestartSolve r{qp::OcpQpStatus::success};  // its time is part of the preparation's
+  // the restart's QP and the step prepared from its iterate
+  if (!budgeted_restart(1, 1, r)) {
+    prepared.status = qp::OcpQpStatus::max_iterations;
+    return;
+  }
   prepared.status = r.status;
   prepared.newton += r.failed_iterations + solver.stats().iterations;
   if (prepared.status != qp::OcpQpStatus::success) return;
@@ -58,12 +69,36 @@ void NmpcCore::prepare_step(bool fused) {
   stats.factor_time_s += solver.stats().factor_time_s;
 }
 
+bool NmpcCore::budgeted_restart(int lin, int after, RestartSolve& r) {
+  const int cap = affordable(lin) - after;
+  if (cap < 1) {
+    stats.budget_limited = true;
+    return false;
+  }
+  const int full = p.solver.qp_max_iterations;
+  const bool capped = cap < full;
+  if (capped) set_qp_iterations(cap);
+  r = solve_restart();
+  if (capped) {
+    set_qp_iterations(full);
+    // an interior iterate stopped by the budget is what the step has
+    if (r.status == qp::OcpQpStatus::max_iterations) {
+      stats.budget_limited = true;
+      r.status = qp::OcpQpStatus::success;
+    }
+  }
+  return true;
+}
+
 NmpcCore::RestartSolve NmpcCore::solve_restart() {
   write_data();
   zero_primal();
   RestartSolve r{solver.solve(data, sol)};
   newton_count += solver.stats().iterations;
   if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
+  // with a budget: an iterate at the iteration cap is taken, and the cold
+  // start's retry made only if the budget leaves room for it
+  if (p.solver.budget > 0 && (r.status == qp::OcpQpStatus::max_iterations || affordable(0) < 2)) return r;
   r.failed_iterations = solver.stats().iterations;
   r.failed_time_s = solver.stats().solve_time_s;
   r.status = solver.solve_cold(data, sol);
@@ -82,15 +117,19 @@ bool NmpcCore::real_time_step() {
   if (qs == qp::OcpQpStatus::success) {
     qs = solver.feedback(dx0, sol);
     st.step_length = solver.stats().step_length;
-    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step) {
+    // (at the budget the short step as it is)
+    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && affordable(1) >= 1) {
       st.restarted = true;
       st.qp_iterations += solver.stats().iterations;
       st.qp_time_s += solver.stats().solve_time_s;
       data.x0 = dx0;
-      const RestartSolve r = solve_restart();
+      RestartSolve r{qp::OcpQpStatus::success};
+      budgeted_restart(1, 0, r);
       qs = r.status;
       st.qp_iterations += r.failed_iterations;
       st.qp_time_s += r.failed_time_s;
+    } else if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step) {
+      st.budget_limited = true;
     }
   }
   return take_qp(qs);  // the step consumed: the QP data stale

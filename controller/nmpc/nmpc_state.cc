@@ -94,7 +94,8 @@ NmpcCore::NmpcCore(const NmpcParams& params)
       eq_M(n, n),
       eq_rhs(n),
       eq_t(n),
-      eq_llt(n) {
+      eq_llt(n),
+      unit_cost(StepCostModel::calibrated(n, N)) {
   for (int k = 0; k <= N; ++k) g.emplace_back(con.rows(k == N));
   const Reference ref(p);
   for (int k = 0; k <= N; ++k) xr[k] = ref.x[k];

@@ -129,6 +129,20 @@ struct SolverParams {
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.
   int fallback_steps = 3;
+  // rti: a budget on the computation of one control step (prepare() and the
+  // feedback() after it, s) on the clock budget_clock says, times
+  // budget_scale (the simulated computer's speed, timing.cpu_scale); 0: none.
+  // at the budget the step takes what it has: a preparation stops with its
+  // last Newton step, however short, instead of more Newton systems or a
+  // restart; a restart's QP stops after the iterations it can afford and its
+  // iterate is taken; the next steps go on from there. a step that has
+  // nothing to take (a failed factorisation) fails and falls back.
+  double budget = 0.0;
+  // modelled: the counted work times StepCostModel::calibrated (the same
+  // figure timing: modelled charges); measured: the thread CPU time
+  enum class BudgetClock { modelled, measured };
+  BudgetClock budget_clock = BudgetClock::modelled;
+  double budget_scale = 1.0;
   void validate() const;
 };
 

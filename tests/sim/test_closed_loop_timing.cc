@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "scenarios/scenario.h"
+#include "controller/nmpc/layout.h"
 #include "sim/closed_loop.h"
 #include "sim/physics.h"
 
@@ -26,11 +28,14 @@ struct Flight {
   bool plan_followed = true;    // the plan in effect was the newest one whose time had come
 };
 
-// the closed loop of the 2-UAV paper scenario over `duration` with the given settings
-Flight fly(const std::vector<std::string>& sets, double duration) {
+// the closed loop of a paper scenario over `duration` with the given
+// settings; seen: called after every solve with the NMPC
+using Seen = std::function<void(const nmpc::Nmpc&)>;
+Flight fly(const std::vector<std::string>& sets, double duration, const char* file = "paper_2uav.yaml",
+           const Seen& seen = {}) {
   std::vector<std::string> all = sets;
   all.push_back("duration=" + std::to_string(duration));
-  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_2uav.yaml", all);
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/" + file, all);
   sim::Physics phys(s);
   sim::ClosedLoop loop(s, phys);
   mjData* d = phys.data();
@@ -41,7 +46,10 @@ Flight fly(const std::vector<std::string>& sets, double duration) {
     EXPECT_EQ(phys.forward(), sim::StepStatus::ok);
     if (loop.step(d)) EXPECT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
     if (k % every == 0) ++f.ticks;
-    if (const sim::SolveRecord* r = loop.new_solve()) f.solves.push_back(*r);
+    if (const sim::SolveRecord* r = loop.new_solve()) {
+      f.solves.push_back(*r);
+      if (seen) seen(loop.nmpc());
+    }
     // the newest plan whose time has come is the one the UAVs fly
     double expected = -1;
     for (const auto& r : f.solves)
@@ -69,9 +77,9 @@ TEST(ClosedLoopTiming, IdealStepsAtEveryTickAndAppliesAtOnce) {
 }
 
 TEST(ClosedLoopTiming, AModelledStepDelaysItsPlanAndSkipsTheTicksItCovers) {
-  // ten times slower than the calibration: the start's restarts cost far
-  // more than a period
-  const Flight f = fly({"timing.mode=modelled", "timing.cpu_scale=10"}, 1.0);
+  // ten times slower than the calibration and without a budget: the start's
+  // restarts cost far more than a period
+  const Flight f = fly({"timing.mode=modelled", "timing.cpu_scale=10", "nmpc.solver.budget=0"}, 1.0);
   ASSERT_GT(f.solves.size(), 5u);
   long covered = 0;  // ticks that fell inside a step's computation or its successor's preparation
   for (size_t k = 0; k < f.solves.size(); ++k) {
@@ -112,6 +120,43 @@ TEST(ClosedLoopTiming, ModelledRunsAreIdentical) {
     EXPECT_EQ(a.solves[k].stats.qp_iterations, b.solves[k].stats.qp_iterations);
   }
   EXPECT_EQ(a.skipped, b.skipped);
+}
+
+TEST(ClosedLoopTiming, TheBudgetHoldsInEveryPeriodOfTheManoeuvre) {
+  // the aggressive start of the 4-UAV manoeuvre, where today's scheme
+  // restarts with full QPs; budget 0.9 of the period (the default)
+  const double budget = 0.9 * kPeriod;
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml");
+  const auto& c = s.nmpc.constraints;
+  long limited = 0, outside = 0, nonfinite = 0;
+  const Flight f = fly({"timing.mode=modelled"}, 3.0, "paper_4uav.yaml", [&](const nmpc::Nmpc& m) {
+    limited += m.stats().budget_limited;
+    const int n = m.num_cables();
+    (void)n;
+    for (int k = 0; k < m.nodes(); ++k) {
+      const Eigen::VectorXd& u = m.input(k);
+      nonfinite += !u.allFinite();
+      for (int i = 0; i < n; ++i) {
+        // the cable jerks and tensions within their (soft) bounds, to 1 %
+        for (int j = 0; j < 3; ++j) outside += std::abs(u[nmpc::layout::c(i) + j]) > 1.01 * c.cable_jerk_max.value;
+        const double t = u[nmpc::layout::t(i)];
+        outside += t < 0.99 * c.tension.min || t > 1.01 * c.tension.max;
+      }
+    }
+  });
+  ASSERT_GT(f.solves.size(), 250u);
+  // the work of every period: a step's feedback and the next preparation
+  for (size_t k = 0; k + 1 < f.solves.size(); ++k) {
+    const sim::SolveRecord& a = f.solves[k];
+    const sim::SolveRecord& b = f.solves[k + 1];
+    const double feedback = a.end_t - a.t, preparation = b.compute_s - (b.end_t - b.t);
+    EXPECT_LE(feedback + preparation, budget + 1e-12) << "period after the step at " << a.t << " s";
+  }
+  EXPECT_GT(limited, 0);  // the budget did bind
+  EXPECT_EQ(nonfinite, 0);
+  EXPECT_EQ(outside, 0);
+  EXPECT_EQ(f.overruns, 0);
+  for (const auto& r : f.solves) EXPECT_EQ(r.stats.status, nmpc::SolveStatus::success) << r.t;
 }
 
 }  // namespace

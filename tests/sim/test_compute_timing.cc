@@ -97,4 +97,20 @@ TEST(ComputeTiming, AStepOfExactlyThePeriodIsNotAnOverrun) {
   EXPECT_EQ(c.skipped_ticks(), 0);
 }
 
+TEST(ComputeTiming, ABoundedPreparationIsPredictedWithinItsBound) {
+  sim::ComputeTiming c = make(TimingMode::modelled);
+  c.prepared(0.0, 0.008);
+  ASSERT_TRUE(c.ready(0.0));
+  // a 5 ms feedback: the last preparation (8 ms) would end at 0.013, but
+  // the controller bounds the next one to the 4 ms left of its 9 ms
+  EXPECT_DOUBLE_EQ(c.fed_back(0.0, 0.005, 0.004), 0.005);
+  EXPECT_TRUE(c.due(0.01));
+  sim::ComputeTiming u = make(TimingMode::modelled);
+  u.prepared(0.0, 0.008);
+  ASSERT_TRUE(u.ready(0.0));
+  u.fed_back(0.0, 0.005);
+  EXPECT_FALSE(u.due(0.01));
+  EXPECT_TRUE(u.due(0.02));
+}
+
 }  // namespace
