@@ -44,10 +44,11 @@ int NmpcCore::affordable(int lin) const {
   const SolverParams& sp = p.solver;
   if (!(sp.budget > 0)) return INT_MAX / 2;
   const StepCostModel& u = unit_cost;
-  // a feedback keeps the least preparation of the next step for it: its
-  // fixed part, a linearisation and a Newton system
-  const double reserve =
-      in_feedback ? sp.budget_scale * (u.prepare_s + u.linearization_s + u.newton_s) : 0.0;
+  // a feedback keeps the least preparation of the next step for it (its
+  // fixed part, a linearisation and a Newton system), a preparation its
+  // step's feedback (the forward sweep)
+  const double reserve = sp.budget_scale * (in_feedback ? u.prepare_s + u.linearization_s + u.newton_s
+                                                        : u.feedback_s);
   const double left = sp.budget - spent() - reserve - sp.budget_scale * u.linearization_s * lin;
   return left > 0 ? static_cast<int>(std::floor(left / (sp.budget_scale * u.newton_s))) : 0;
 }

@@ -1,7 +1,9 @@
 // the paper's 4-UAV manoeuvre in closed loop (NMPC, inner loops, MuJoCo
 // truth), in its fast scheme (100 Hz NMPC, attitude loops) and its slow one
 // (10 Hz NMPC, position loops): tracking and the truth's constraint figures of
-// the run's summary. integration test (about a minute of wall time).
+// the run's summary; each also with its computation charged to the simulated
+// clock (timing: modelled, the NMPC's budget binding). integration test
+// (about two minutes of wall time).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -20,29 +22,30 @@ namespace {
 // a scenario and what its run must show beyond the common thresholds
 struct Case {
   const char* file;
-  long solves;                // NMPC updates in 20 s
+  long solves;                // NMPC ticks in 20 s (each a solve, or skipped while one computes)
   double min_vertical_speed;  // m/s
+  const char* timing = "ideal";  // timing.mode: modelled charges the computation to the clock
 };
 
-void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file << " " << c.timing; }
 
 class PaperClosedLoop : public ::testing::TestWithParam<Case> {
  protected:
   // one run per scenario and process (ctest runs each test in its own process, in parallel)
   static const sim::RunSummary& run() {
     static std::map<std::string, sim::RunSummary> runs;
-    const std::string file = GetParam().file;
-    auto it = runs.find(file);
+    const std::string file = GetParam().file, timing = GetParam().timing;
+    auto it = runs.find(file + timing);
     if (it != runs.end()) return it->second;
     // the whole manoeuvre: the late-time stability of the final pose is part of the test
     const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/" + file,
-                                       {"video.enabled=false"});
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("cablesim_test_paper_closed_loop_" + std::to_string(getpid()) + "_" + file);
+                                       {"video.enabled=false", "timing.mode=" + timing});
+    const auto dir = std::filesystem::temp_directory_path() / ("cablesim_test_paper_closed_loop_" +
+                                                               std::to_string(getpid()) + "_" + timing + "_" + file);
     std::filesystem::remove_all(dir);
     sim::RunOptions o;
     o.out_dir = dir.string();
-    return runs.emplace(file, sim::run_scenario(s, o)).first->second;
+    return runs.emplace(file + timing, sim::run_scenario(s, o)).first->second;
   }
 };
 
@@ -78,9 +81,13 @@ TEST_P(PaperClosedLoop, TruthKeepsTheConstraintMargins) {
 }
 
 TEST_P(PaperClosedLoop, EverySolveSucceeds) {
-  EXPECT_EQ(run().nmpc_solves, GetParam().solves);
-  EXPECT_EQ(run().nmpc.status_counts[static_cast<int>(nmpc::SolveStatus::success)], GetParam().solves);
+  ASSERT_TRUE(run().timing.has_value());
+  const long skipped = run().timing->skipped_ticks;
+  EXPECT_EQ(run().nmpc_solves + skipped, GetParam().solves);
+  EXPECT_EQ(run().nmpc.status_counts[static_cast<int>(nmpc::SolveStatus::success)], run().nmpc_solves);
   EXPECT_EQ(run().nmpc.fallbacks, 0);
+  // the computation keeps the rate: at most 1 % of the ticks skipped
+  EXPECT_LE(skipped, GetParam().solves / 100);
 }
 
 // the paper's figure of merit is a peak vertical speed above 4 m/s; the slow
@@ -88,6 +95,8 @@ TEST_P(PaperClosedLoop, EverySolveSucceeds) {
 // see the scenario file and the README), so it is held to what it shows
 INSTANTIATE_TEST_SUITE_P(Schemes, PaperClosedLoop,
                          ::testing::Values(Case{"paper_4uav.yaml", 2001, 4.0},
-                                           Case{"paper_4uav_slow.yaml", 201, 3.4}));
+                                           Case{"paper_4uav_slow.yaml", 201, 3.4},
+                                           Case{"paper_4uav.yaml", 2001, 4.0, "modelled"},
+                                           Case{"paper_4uav_slow.yaml", 201, 3.4, "modelled"}));
 
 }  // namespace
