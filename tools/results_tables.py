@@ -259,6 +259,23 @@ def late_steps():
                   "late: 2 or more Newton systems", "late: one Newton system", "one-Newton step median (ms)"], rows)
 
 
+def flight_phases(name):
+    """the step over the first 2 s of the manoeuvre and over the rest, of a
+    bench_nmpc --csv file in results/bench_nmpc/ (its steps in flight order)"""
+    rows = []
+    for (n, _nodes), rs in sorted(loops(read_bench_csv(RESULTS / "bench_nmpc" / name)).items()):
+        first = 2 * rs[0]["rate_hz"]
+        period = 1e3 / rs[0]["rate_hz"]
+        cells = [str(n)]
+        for part in (rs[:first], rs[first:]):
+            v = [r["step_ms"] for r in part]
+            late = sum(x > period for x in v) / len(v)
+            cells += [f"{f(median(v), 2)} / {f(quantile(v, 0.99), 1)} / {f(max(v), 1)}", pct(late)]
+        rows.append(cells)
+    return table(["UAVs", "first 2 s: median / p99 / max (ms)", "late, first 2 s",
+                  "after 2 s: median / p99 / max (ms)", "late, after 2 s"], rows)
+
+
 def horizon_ratio():
     rows = []
     for build in ("portable", "native"):
@@ -342,7 +359,8 @@ def campaign():
 
 TABLES = {"closed_loop": closed_loop, "tracking": tracking, "nmpc_speed": nmpc_speed,
           "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
-          "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign}
+          "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign,
+          "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz")}
 
 BEGIN = re.compile(r"^<!-- begin table (\w+) \(tools/results_tables\.py\) -->$")
 
