@@ -97,6 +97,7 @@ SolveStatus Nmpc::prepare(const Reference& ref) {
   m.start_budget(false);
   m.stats.budget_limited = false;
   const auto counted = [&] {
+    m.end_budget_phase();
     m.stats.prepare_linearizations = m.lin_count;
     m.stats.prepare_newton = m.newton_count;
     m.lin_count = m.newton_count = 0;

@@ -139,8 +139,8 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   bool real_time_step();
 
   // --- the budget of a step (nmpc_budget.cc) ---
-  // s spent in the budget's window so far (a feedback and the preparation
-  // after it) on the budget's clock
+  // s spent in the budget's window so far on its clock (the phase's work
+  // and the other phase of its window)
   double spent() const;
   // Newton systems the budget still affords after `lin` linearisations
   // (a large number without a budget); a feedback keeps the least
@@ -221,7 +221,8 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   // the start of the phase, what the window's earlier phase spent, the phase
   StepCostModel unit_cost;
   double budget_cpu0 = 0.0, window_spent = 0.0;
-  bool in_feedback = false;
+  double last_prepare_cost = 0.0, last_feedback_cost = 0.0;  // s, on the budget's clock
+  bool in_feedback = false, prepared_since_feedback = false;
   SolveStats stats;
 };
 

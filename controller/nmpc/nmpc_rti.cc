@@ -117,14 +117,14 @@ bool NmpcCore::real_time_step() {
   if (qs == qp::OcpQpStatus::success) {
     qs = solver.feedback(dx0, sol);
     st.step_length = solver.stats().step_length;
-    // with a budget the short step as it is: a restart here would be in the
-    // latency, and cut by the budget anyway
-    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && !(p.solver.budget > 0)) {
+    // (within the budget; at it the short step as it is)
+    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && affordable(1) >= 1) {
       st.restarted = true;
       st.qp_iterations += solver.stats().iterations;
       st.qp_time_s += solver.stats().solve_time_s;
       data.x0 = dx0;
-      const RestartSolve r = solve_restart();
+      RestartSolve r{qp::OcpQpStatus::success};
+      budgeted_restart(1, 0, r);
       qs = r.status;
       st.qp_iterations += r.failed_iterations;
       st.qp_time_s += r.failed_time_s;

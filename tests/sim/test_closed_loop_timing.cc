@@ -145,12 +145,15 @@ TEST(ClosedLoopTiming, TheBudgetHoldsInEveryPeriodOfTheManoeuvre) {
     }
   });
   ASSERT_GT(f.solves.size(), 250u);
-  // the work of every period: a step's feedback and the next preparation
-  for (size_t k = 0; k + 1 < f.solves.size(); ++k) {
+  // the work of every step (its preparation and feedback) and of every
+  // period (a step's feedback and the next preparation)
+  for (size_t k = 0; k < f.solves.size(); ++k) {
     const sim::SolveRecord& a = f.solves[k];
+    EXPECT_LE(a.compute_s, budget + 1e-12) << "the step at " << a.t << " s";
+    if (k + 1 == f.solves.size()) break;
     const sim::SolveRecord& b = f.solves[k + 1];
     const double feedback = a.end_t - a.t, preparation = b.compute_s - (b.end_t - b.t);
-    EXPECT_LE(feedback + preparation, budget + 1e-12) << "period after the step at " << a.t << " s";
+    EXPECT_LE(feedback + preparation, budget + 1e-12) << "the period after the step at " << a.t << " s";
   }
   EXPECT_GT(limited, 0);  // the budget did bind
   EXPECT_EQ(nonfinite, 0);
