@@ -111,7 +111,9 @@ void ClosedLoop::feed_back(double t) {
   const StepCost fb = ctl_->step(in_, p);
   const double fb_cost = timing_.cost(again.cpu_s + fb.cpu_s, again.model_s + fb.model_s);
   const double start = timing_.step_start();
-  const double end = timing_.fed_back(t, fb_cost);
+  // a controller with a budget prepares the next step within what is left of it
+  const double budget = ctl_->budget_s();
+  const double end = timing_.fed_back(t, fb_cost, budget > 0 ? budget - fb_cost : 1e300);
   p.t0 = t;
   p.apply_t = (in_.timed ? end : t) + fb.delay_s;
   last_cost_.cpu_s = prep_.cpu_s + again.cpu_s + fb.cpu_s;

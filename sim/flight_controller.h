@@ -73,6 +73,9 @@ class FlightController {
   virtual double node_dt() const = 0;
   // the longest delay (s) a step may report: sizes the plans waiting for theirs
   virtual double max_delay() const = 0;
+  // s of simulated computation the controller bounds its work per control
+  // period to (a feedback and the next preparation); 0: unbounded
+  virtual double budget_s() const { return 0; }
   // the part of a step that needs no measurement, run before step() for the
   // same tick (again if the step waits for a later tick); in.meas is the
   // measurement of the tick it was run at. default: none

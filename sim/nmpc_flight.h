@@ -42,6 +42,8 @@ class NmpcFlight : public FlightController {
   // shift, reference and linearisation for the tick in.t (the real-time
   // iteration's preparation); step() embeds the measurement and solves
   StepCost prepare(const ControlInput& in) override;
+  // nmpc.solver.budget (s), where the computation takes simulated time
+  double budget_s() const override { return nmpc_->params().solver.budget; }
   StepCost step(const ControlInput& in, Plan& plan) override;
 
   const nmpc::Nmpc& nmpc() const { return *nmpc_; }
