@@ -213,7 +213,9 @@ Campaign scenario_campaign(const std::string& path, const std::vector<std::strin
 Calibration calibrate(const Campaign& base, const CalibrateOptions& opt) {
   opt.validate();
   Calibration cal;
-  cal.source = base.file + " (" + std::to_string(base.runs) + (base.runs == 1 ? " run)" : " runs)");
+  cal.source = base.file + " (" + std::to_string(base.runs) + (base.runs == 1 ? " run" : " runs");
+  for (const auto& [key, value] : base.sets) cal.source += ", " + key + "=" + value;
+  cal.source += ")";
   if (runs_needed(base.runs, opt.target) < 0) {
     cal.end = CalibrationEnd::unreachable;
     cal.why = "even " + std::to_string(base.runs) + " of " + std::to_string(base.runs) +

@@ -39,11 +39,13 @@ nmpc:
   weights: {p: 200, v: 200, q: 500, w: 50, s: 50, r: 100, rdot: 10, c: 1, t: 1}
   # the margins the plan keeps from the limits below, calibrated by
   # `cablesim calibrate scenarios/paper_4uav_slow.yaml` (portable build) from no
-  # back-offs in 3 iterations: the run keeps every limit; time to 20 % of the
-  # initial error 2.26 s (docs/calibrate.md). thrust, s_z and sigma need more
-  # than in the fast scheme: the NMPC bounds them at its nodes only, 0.1 s apart,
-  # and at 10 Hz the whole first interval is flown
-  backoff: {tension: 1.26, thrust: 5.17, s_z: 0.094, sigma: 1.89, distance: 0.046}
+  # back-offs, then once more with `--set timing.mode=modelled` (the NMPC's
+  # computation charged to the clock delays each plan; thrust +0.58, s_z
+  # +0.005): the run keeps every limit under both timings; time to 20 % of the
+  # initial error 2.28 s (docs/calibrate.md). thrust, s_z and sigma need more
+  # than in the fast scheme: the NMPC bounds them at its nodes only, 0.1 s
+  # apart, and at 10 Hz the whole first interval is flown
+  backoff: {tension: 1.26, thrust: 5.75, s_z: 0.099, sigma: 1.89, distance: 0.046}
   constraints: {cable_jerk_max: 50}
 # the paper's limits, which the simulated truth is judged by and the NMPC's
 # bounds are backed off from

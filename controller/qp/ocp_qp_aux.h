@@ -19,6 +19,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // throws std::invalid_argument("OcpQp: " + msg) unless ok (configuration only)
 void require(bool ok, const std::string& msg);
+// the same for a fixed message: no string is made unless it fails (the
+// options' checks run in the loop when a caller changes them there)
+inline void require(bool ok, const char* msg) {
+  if (!ok) require(false, std::string(msg));
+}
 
 inline bool finite(double v) { return std::isfinite(v); }
 

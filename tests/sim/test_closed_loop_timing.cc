@@ -48,7 +48,7 @@ Flight fly(const std::vector<std::string>& sets, double duration, const char* fi
     if (k % every == 0) ++f.ticks;
     if (const sim::SolveRecord* r = loop.new_solve()) {
       f.solves.push_back(*r);
-      if (seen) seen(loop.nmpc());
+      if (seen) seen(*loop.nmpc());
     }
     // the newest plan whose time has come is the one the UAVs fly
     double expected = -1;
