@@ -348,7 +348,8 @@ std::vector<RunRecord> read_records(const std::string& out_dir, const std::strin
 
 bool is_machine_metric(const std::string& name) {
   return name == "wall_time" || name == "real_time_factor" || name.rfind("nmpc.time_ms.", 0) == 0 ||
-         name.rfind("controller.step_cpu_ms.", 0) == 0 || name.rfind("memory.", 0) == 0;
+         name.rfind("controller.step_cpu_ms.", 0) == 0 || name.rfind("timing.cpu_ms.", 0) == 0 ||
+         name.rfind("memory.", 0) == 0;
 }
 
 Interval wilson95(int k, int n) {

@@ -38,7 +38,7 @@ std::vector<RunRecord> read_records(const std::string& out_dir, const std::strin
 void write_record(const std::string& out_dir, const RunRecord& r);
 
 // summary fields that measure the machine, not the simulation (wall_time,
-// real_time_factor, nmpc.time_ms.*, memory.*): in the CSV, and in
+// real_time_factor, nmpc.time_ms.*, controller.step_cpu_ms.*, timing.cpu_ms.*, memory.*): in the CSV, and in
 // campaign.json's "timing" section only (memory.*: the CSV only), so the
 // rest is a pure function of the campaign
 bool is_machine_metric(const std::string& name);

@@ -8,7 +8,7 @@ import os
 import re
 import sys
 
-MACHINE = re.compile(r"^(wall_time|real_time_factor|nmpc\.time_ms\..*|controller\.step_cpu_ms\..*|memory\..*)$")
+MACHINE = re.compile(r"^(wall_time|real_time_factor|nmpc\.time_ms\..*|controller\.step_cpu_ms\..*|timing\.cpu_ms\..*|memory\..*)$")
 
 
 def aggregate(d):
