@@ -259,11 +259,13 @@ def late_steps():
                   "late: 2 or more Newton systems", "late: one Newton system", "one-Newton step median (ms)"], rows)
 
 
-def flight_phases(name):
-    """the step over the first 2 s of the manoeuvre and over the rest, of a
-    bench_nmpc --csv file in results/bench_nmpc/ (its steps in flight order)"""
+def phase_rows(name, sizes=None):
+    """per size of a bench_nmpc --csv file in results/bench_nmpc/ (its steps in
+    flight order): the step over the first 2 s of the manoeuvre and over the rest"""
     rows = []
     for (n, _nodes), rs in sorted(loops(read_bench_csv(RESULTS / "bench_nmpc" / name)).items()):
+        if sizes and n not in sizes:
+            continue
         first = 2 * rs[0]["rate_hz"]
         period = 1e3 / rs[0]["rate_hz"]
         cells = [str(n)]
@@ -272,8 +274,23 @@ def flight_phases(name):
             late = sum(x > period for x in v) / len(v)
             cells += [f"{f(median(v), 2)} / {f(quantile(v, 0.99), 1)} / {f(max(v), 1)}", pct(late)]
         rows.append(cells)
-    return table(["UAVs", "first 2 s: median / p99 / max (ms)", "late, first 2 s",
-                  "after 2 s: median / p99 / max (ms)", "late, after 2 s"], rows)
+    return rows
+
+
+PHASE_HEADER = ["first 2 s: median / p99 / max (ms)", "late, first 2 s",
+                "after 2 s: median / p99 / max (ms)", "late, after 2 s"]
+
+
+def flight_phases(name):
+    return table(["UAVs"] + PHASE_HEADER, phase_rows(name))
+
+
+def flight_phases_summary():
+    """today's restarts (run 1 of the sizes) against the per-step budget of 9 ms
+    on the modelled clock (bench_nmpc --budget 9 --budget-clock modelled)"""
+    rows = [["unbounded"] + r for r in phase_rows("sizes_run1.csv.gz", (2, 4, 10))]
+    rows += [["budget 9 ms"] + r for r in phase_rows("budget_modelled.csv.gz")]
+    return table(["work per step", "UAVs"] + PHASE_HEADER, rows)
 
 
 def horizon_ratio():
@@ -360,7 +377,8 @@ def campaign():
 TABLES = {"closed_loop": closed_loop, "tracking": tracking, "nmpc_speed": nmpc_speed,
           "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
           "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign,
-          "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz")}
+          "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz"),
+          "nmpc_phases_summary": flight_phases_summary}
 
 BEGIN = re.compile(r"^<!-- begin table (\w+) \(tools/results_tables\.py\) -->$")
 
