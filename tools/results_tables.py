@@ -28,7 +28,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "results"
-DOCS = {"README.md": ROOT / "README.md", "docs/speed.md": ROOT / "docs" / "speed.md"}
+DOCS = {"README.md": ROOT / "README.md", "docs/speed.md": ROOT / "docs" / "speed.md",
+        "docs/campaign.md": ROOT / "docs" / "campaign.md"}
 
 PAPER_SCENARIOS = ["paper_2uav", "paper_3uav", "paper_4uav", "paper_4uav_slow", "paper_6uav", "paper_8uav",
                    "paper_10uav"]
@@ -374,11 +375,29 @@ def campaign():
     return table(["figure", "result"], rows)
 
 
+def compare_controllers():
+    """the controllers through the same draws: campaign.json's "by" each
+    controller of campaigns/compare_controllers.yaml"""
+    path = RESULTS / "campaign" / "compare_controllers.json"
+    n = str(path.relative_to(ROOT))
+    by = get(read_json(path), "by.controller", n)
+    rows = []
+    for name, v in by.items():
+        g = lambda p: get(v, p, n)  # noqa: E731
+        rate = lambda p: f"{g(p)['count']} / {g(p)['of']} ({pct(g(p)['ci95_low'])} to {pct(g(p)['ci95_high'])})"  # noqa: E731
+        rows.append([f"`{name.split(',')[0].replace('{type: ', '')}`", rate("success"),
+                     " / ".join(str(g(f"constraints.{c}.violated")["count"]) for c in ("tension", "thrust", "s_z", "sigma", "distance")),
+                     f"{f(g('tracking.position_error_m.t10')['p50'], 3)} m, {f(g('tracking.attitude_error_deg.t10')['p50'], 2)}°",
+                     f"{f(g('timing.step_cpu_ms_median')['p50'], 4)} ms"])
+    return table(["controller", "runs keeping every limit", "runs crossing tension / thrust / s_z / sigma / distance",
+                  "error at 10 s, median", "step CPU time, median of the medians"], rows)
+
+
 TABLES = {"closed_loop": closed_loop, "tracking": tracking, "nmpc_speed": nmpc_speed,
           "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
           "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign,
           "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz"),
-          "nmpc_phases_summary": flight_phases_summary}
+          "nmpc_phases_summary": flight_phases_summary, "compare_controllers": compare_controllers}
 
 BEGIN = re.compile(r"^<!-- begin table (\w+) \(tools/results_tables\.py\) -->$")
 
