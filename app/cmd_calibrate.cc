@@ -19,29 +19,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace cablesim::campaign;
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-
-// removes "--name VALUE" or "--name=VALUE" from args; false if the value is missing
-bool take_option(std::vector<std::string>& args, const std::string& name, std::optional<std::string>& value) {
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == name && i + 1 < args.size()) {
-      value = args[i + 1];
-      args.erase(args.begin() + i, args.begin() + i + 2);
-      return true;
-    }
-    if (args[i] == name) {
-      std::fprintf(stderr, "cablesim: %s needs a value\n", name.c_str());
-      return false;
-    }
-    if (args[i].rfind(name + "=", 0) == 0) {
-      value = args[i].substr(name.size() + 1);
-      args.erase(args.begin() + i);
-      return true;
-    }
-  }
-  return true;
-}
 
 // a number from an option's text; false (and a message) if it is not one
 bool number_of(const std::optional<std::string>& text, const char* name, double& out) {
@@ -82,9 +59,9 @@ void print_iteration(const Iteration& it, int k) {
 int cmd_calibrate(const std::vector<std::string>& args_in) {
   std::vector<std::string> args = args_in;
   std::optional<std::string> target, jobs, cap, gain, rise;
-  if (!take_option(args, "--target", target) || !take_option(args, "--jobs", jobs) ||
-      !take_option(args, "--max-iterations", cap) || !take_option(args, "--gain", gain) ||
-      !take_option(args, "--max-rise", rise)) {
+  if (!take_value(args, "--target", target) || !take_value(args, "--jobs", jobs) ||
+      !take_value(args, "--max-iterations", cap) || !take_value(args, "--gain", gain) ||
+      !take_value(args, "--max-rise", rise)) {
     return 2;
   }
   CommonArgs a;
@@ -108,9 +85,7 @@ int cmd_calibrate(const std::vector<std::string>& args_in) {
   const Campaign c = is_campaign_file(a.file) ? load_campaign(a.file, a.sets) : scenario_campaign(a.file, a.sets);
   o.exec.out_dir = a.out.empty() ? "out/" + c.name + "-calibrate" : a.out;
   o.exec.exe = self_executable();
-  o.exec.stop = &g_stop;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  o.exec.stop = stop_on_signals();
   const Calibration cal = calibrate(c, o);
   for (size_t k = 0; k < cal.iterations.size(); ++k) print_iteration(cal.iterations[k], static_cast<int>(k));
   fs::create_directories(o.exec.out_dir);

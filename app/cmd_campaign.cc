@@ -22,34 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace cablesim::campaign;
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-
-void catch_signals() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-}
-
-// removes "--name VALUE" or "--name=VALUE" from args; false if the value is missing
-bool take_value(std::vector<std::string>& args, const std::string& name, std::optional<std::string>& value) {
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == name) {
-      if (i + 1 >= args.size()) {
-        std::fprintf(stderr, "cablesim: %s needs a value\n", name.c_str());
-        return false;
-      }
-      value = args[i + 1];
-      args.erase(args.begin() + i, args.begin() + i + 2);
-      return true;
-    }
-    if (args[i].rfind(name + "=", 0) == 0) {
-      value = args[i].substr(name.size() + 1);
-      args.erase(args.begin() + i);
-      return true;
-    }
-  }
-  return true;
-}
 
 // a whole number in [lo, hi]
 bool to_int(const std::string& s, int lo, int hi, const char* what, int& out) {
@@ -169,11 +141,10 @@ int cmd_campaign(const std::vector<std::string>& args_in) {
                              : "out/" + c.name;
   o.exe = self_executable();
   o.keep_logs = has_flag(a, "--keep-logs");
-  o.stop = &g_stop;
+  o.stop = stop_on_signals();
   o.on_run = [](const RunRecord& r, int done, int total) {
     std::fprintf(stderr, "[%d/%d] run %d: %s\n", done, total, r.run, outcome_of(r).c_str());
   };
-  catch_signals();
   const CampaignOutcome res = run_campaign(c, o);
   write_campaign_source(o.out_dir, a.file, a.sets);
   std::fprintf(stderr, "campaign %s: %d of %d runs recorded (%d now, %d before)%s; results in %s\n", c.name.c_str(),
@@ -202,12 +173,11 @@ int cmd_falsify(const std::vector<std::string>& args_in) {
   const Campaign c = load_campaign(a.file, a.sets);
   o.out_dir = a.out.empty() ? "out/" + c.name + "-falsify" : a.out;
   o.exe = self_executable();
-  o.stop = &g_stop;
+  o.stop = stop_on_signals();
   o.on_run = [](const std::string& phase, const RunRecord& r, double m) {
     std::fprintf(stderr, "%s %d: margin %.6g, %s; %s\n", phase.c_str(), r.run, m, outcome_of(r).c_str(),
                  values_of(r).c_str());
   };
-  catch_signals();
   const FalsifyReport rep = falsify(c, o);
   write_campaign_source(o.out_dir, a.file, a.sets);
   if (rep.search.best >= 0) {

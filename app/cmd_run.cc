@@ -13,8 +13,6 @@ namespace cablesim::app {
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
 
 }  // namespace
 
@@ -35,10 +33,8 @@ int cmd_run(const std::vector<std::string>& args) {
   sim::RunOptions opt;
   opt.out_dir = a.out.empty() ? "out/" + s.name : a.out;
   opt.progress = true;
-  opt.stop = &g_stop;
+  opt.stop = stop_on_signals();
   opt.huge_pages = !flag("--small-pages");
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
   const auto r = sim::run_scenario(s, opt);
   std::fprintf(stderr, "%s: %s%s%s, %.2f s simulated in %.2f s, %d MuJoCo warnings, results in %s\n",
                s.name.c_str(), sim::status_name(r.status), r.reason.empty() ? "" : " (",

@@ -2,6 +2,7 @@
 #include "app/report.h"
 
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 
 namespace cablesim::app {
@@ -120,6 +121,37 @@ bool parse_common(const std::vector<std::string>& args, const std::vector<std::s
   }
   if (a.file.empty()) std::fprintf(stderr, "cablesim: missing FILE\n");
   return !a.file.empty();
+}
+
+bool take_value(std::vector<std::string>& args, const std::string& name, std::optional<std::string>& value) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == name) {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "cablesim: %s needs a value\n", name.c_str());
+        return false;
+      }
+      value = args[i + 1];
+      args.erase(args.begin() + i, args.begin() + i + 2);
+      return true;
+    }
+    if (args[i].rfind(name + "=", 0) == 0) {
+      value = args[i].substr(name.size() + 1);
+      args.erase(args.begin() + i);
+      return true;
+    }
+  }
+  return true;
+}
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+const std::atomic<bool>* stop_on_signals() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return &g_stop;
 }
 
 }  // namespace cablesim::app

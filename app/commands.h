@@ -4,6 +4,8 @@
 // file that cannot be written before or after the run), 130 interrupted.
 #pragma once
 
+#include <atomic>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,12 @@ struct CommonArgs {
 };
 bool parse_common(const std::vector<std::string>& args, const std::vector<std::string>& known_flags,
                   CommonArgs& out);
+// removes "--name VALUE" or "--name=VALUE" from args into value; false (and
+// a message) if the value is missing
+bool take_value(std::vector<std::string>& args, const std::string& name, std::optional<std::string>& value);
+// from now on Ctrl-C and SIGTERM set the returned flag (runs poll it and end
+// interrupted, keeping what they wrote)
+const std::atomic<bool>* stop_on_signals();
 
 int cmd_run(const std::vector<std::string>& args);
 int cmd_check(const std::vector<std::string>& args);
