@@ -393,11 +393,31 @@ def compare_controllers():
                   "error at 10 s, median", "step CPU time, median of the medians"], rows)
 
 
+def timing_measured():
+    """closed loops with the NMPC's measured computation on the simulated clock
+    (results/timing/NAME_measured_xS.json: timing.cpu_scale S)"""
+    rows = []
+    for name in ("paper_4uav", "paper_10uav"):
+        for scale in (1, 10):
+            path = RESULTS / "timing" / f"{name}_measured_x{scale}.json"
+            s = read_json(path)
+            n = str(path.relative_to(ROOT))
+            g = lambda p: get(s, p, n)  # noqa: E731
+            status = g("status") if g("status") == "ok" else f"{g('status')} at {f(g('simulated_time'), 2)} s"
+            rows.append([f"`{name}`", f"×{scale}", status, f(g("timing.effective_rate_hz"), 1),
+                         str(int(g("timing.overruns"))),
+                         f"{f(g('timing.compute_ms.median'), 2)} / {f(g('timing.compute_ms.p99'), 1)}",
+                         f(g("constraints.margin_min"), 3)])
+    return table(["scenario", "cpu_scale", "status", "effective rate (Hz)", "overruns",
+                  "computation per step, median / p99 (ms)", "margin min"], rows)
+
+
 TABLES = {"closed_loop": closed_loop, "tracking": tracking, "nmpc_speed": nmpc_speed,
           "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
           "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign,
           "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz"),
-          "nmpc_phases_summary": flight_phases_summary, "compare_controllers": compare_controllers}
+          "nmpc_phases_summary": flight_phases_summary, "compare_controllers": compare_controllers,
+          "timing_measured": timing_measured}
 
 BEGIN = re.compile(r"^<!-- begin table (\w+) \(tools/results_tables\.py\) -->$")
 
