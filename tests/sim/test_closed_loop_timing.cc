@@ -44,7 +44,9 @@ Flight fly(const std::vector<std::string>& sets, double duration, const char* fi
   const long every = std::lround(kPeriod / s.physics.timestep);
   for (long k = 0; k <= steps; ++k) {
     EXPECT_EQ(phys.forward(), sim::StepStatus::ok);
-    if (loop.step(d)) EXPECT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    if (loop.step(d)) {
+      EXPECT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    }
     if (k % every == 0) ++f.ticks;
     if (const sim::SolveRecord* r = loop.new_solve()) {
       f.solves.push_back(*r);

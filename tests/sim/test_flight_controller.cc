@@ -62,7 +62,9 @@ void drive(sim::Physics& phys, sim::ClosedLoop& loop, int n, F&& f) {
   mjData* d = phys.data();
   for (int k = 0; k < n; ++k) {
     ASSERT_EQ(phys.forward(), sim::StepStatus::ok);
-    if (loop.step(d)) ASSERT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    if (loop.step(d)) {
+      ASSERT_EQ(phys.refresh_acceleration(), sim::StepStatus::ok);
+    }
     f(k, loop, d);
     ASSERT_EQ(phys.integrate(), sim::StepStatus::ok);
   }
