@@ -133,6 +133,19 @@ inline double summary_number(const std::string& json, const std::string& section
   return summary_number(json, path + "." + key);
 }
 
+// a minimal valid scenario: four UAVs on 4 m cables under a 4 kg box, the rest defaults
+inline const char* kFourUavScenario = R"(name: t
+duration: 1.0
+load:
+  mass: 4.0
+  shape: {type: box, size: [1.414, 1.414, 0.2]}
+uavs:
+  - {attach: [0.707, 0.707, 0], cable_length: 4.0}
+  - {attach: [-0.707, 0.707, 0], cable_length: 4.0}
+  - {attach: [-0.707, -0.707, 0], cable_length: 4.0}
+  - {attach: [0.707, -0.707, 0], cable_length: 4.0}
+)";
+
 // the error of loading yaml (named s.yaml) with overrides; fails the test if it loads
 inline scenario::ScenarioError error_of(const std::string& yaml, const std::vector<std::string>& sets = {}) {
   try {

@@ -12,18 +12,8 @@ using cablesim::testing::error_of;
 
 namespace {
 
-const char* kBase = R"(name: t
-duration: 1.0
-load:
-  mass: 4.0
-  shape: {type: box, size: [1.414, 1.414, 0.2]}
-uavs:
-  - {attach: [0.707, 0.707, 0], cable_length: 4.0}
-  - {attach: [-0.707, 0.707, 0], cable_length: 4.0}
-  - {attach: [-0.707, -0.707, 0], cable_length: 4.0}
-  - {attach: [0.707, -0.707, 0], cable_length: 4.0}
-limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}
-)";
+const std::string kBase = std::string(cablesim::testing::kFourUavScenario) +
+                          "limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}\n";
 
 std::string with(const std::string& extra) { return std::string(kBase) + extra; }
 

@@ -10,17 +10,7 @@ using namespace cablesim::scenario;
 
 namespace {
 
-const char* kBase = R"(name: t
-duration: 1.0
-load:
-  mass: 4.0
-  shape: {type: box, size: [1.414, 1.414, 0.2]}
-uavs:
-  - {attach: [0.707, 0.707, 0], cable_length: 4.0}
-  - {attach: [-0.707, 0.707, 0], cable_length: 4.0}
-  - {attach: [-0.707, -0.707, 0], cable_length: 4.0}
-  - {attach: [0.707, -0.707, 0], cable_length: 4.0}
-)";
+const char* kBase = cablesim::testing::kFourUavScenario;
 
 // the error of loading yaml (with overrides); fails the test if it loads
 using cablesim::testing::error_of;
