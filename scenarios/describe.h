@@ -166,6 +166,9 @@ void describe(V& v, ConstraintsSection s) {
   if (!s.planning) return;
   v.bound({"cable_jerk_max", "rad/s³", {0, 1e6, true}, "every component of the cable angular jerk, or false"},
           k.cable_jerk_max);
+  v.bound({"tension_rate_max", "N/s", {0, 1e7, true},
+           "how fast a new plan may move the commanded tension from the plan in effect, or false"},
+          k.tension_rate_max);
   v.number({"state_free_time", "s", {0, 100}, "the state-only rows are free on the nodes before it"},
            k.state_free_time);
 }

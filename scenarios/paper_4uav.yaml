@@ -46,7 +46,10 @@ nmpc:
   # back-offs in 4 iterations: the run keeps every limit; time to 20 % of the
   # initial error 2.23 s (docs/calibrate.md)
   backoff: {tension: 2.61, thrust: 0.4, s_z: 0.031, sigma: 0.58, distance: 0.089}
-  constraints: {cable_jerk_max: 50}
+  # the plans' first tension moves at most 2 N per step from the plan in
+  # effect: a step of the commanded tension rings an elastic cable (down to
+  # 2.7 N of a 5 N limit at the start on 50 kN/m cables)
+  constraints: {cable_jerk_max: 50, tension_rate_max: 200}
 # the paper's limits, which the simulated truth is judged by and the NMPC's
 # bounds are backed off from
 limits: {tension: [5, 40], thrust: [2, 40], s_z_max: -0.3, sigma_max: -10, min_distance: 1.0}

@@ -23,9 +23,13 @@ namespace cablesim::scenario {
 
 namespace {
 
-// a soft constraint given as a value, a [min, max] pair, or off
-bool constraint_on(MapReader& r, const std::string& key) {
-  if (!r.has(key)) return true;
+// a soft constraint given as a value, a [min, max] pair, or off (absent: as
+// its default)
+bool constraint_on(MapReader& r, const std::string& key, bool absent) {
+  if (!r.has(key)) {
+    r.take(key);
+    return absent;
+  }
   const YAML::Node n = r.node()[key];
   if (n.IsScalar()) {
     bool b = true;
@@ -147,12 +151,12 @@ class Reader {
   // `false` switches a constraint off (its bounds keep their defaults)
   void bounds(const Key& k, BoundPair& b, Applies a = {}) {
     if (!applies(k, a)) return;
-    b.enabled = constraint_on(r_, k.name);
+    b.enabled = constraint_on(r_, k.name, b.enabled);
     if (b.enabled) read_bounds(r_, k, b.min, b.max);
   }
   void bound(const Key& k, Bound& b, Applies a = {}) {
     if (!applies(k, a)) return;
-    b.enabled = constraint_on(r_, k.name);
+    b.enabled = constraint_on(r_, k.name, b.enabled);
     if (b.enabled) b.value = number_in(k, b.value);
   }
   void optional(const Key& k, std::optional<double>& x) {

@@ -235,6 +235,11 @@ void check_read(MapReader& r, const InScenario<NmpcSpec>& n) {
   }
   const ModelOverrides& o = n.x.model;
   if (o.load_inertia) check_triangle(m, "load_inertia", *o.load_inertia);
+  const ConstraintsSpec& c = n.x.constraints;
+  if (c.tension_rate_max.enabled && !c.tension.enabled) {
+    MapReader cr(r.source(), r.take("constraints"), r.path_of("constraints"));
+    cr.fail_at("tension_rate_max", "bounds the step of the planned tension: needs the tension constraint");
+  }
   if (o.any() && n.s.controller == ControllerKind::hover) {
     fail(r.source(), model, m.path(), "the hover controller has no NMPC model to change");
   }

@@ -171,8 +171,8 @@ struct Bound {
 };
 
 // the constraint keys shared by nmpc.constraints (what the NMPC plans with)
-// and limits (what the truth is judged by); cable_jerk_max and
-// state_free_time only plan
+// and limits (what the truth is judged by); cable_jerk_max,
+// tension_rate_max and state_free_time only plan
 struct ConstraintsSpec {
   BoundPair tension{true, 5.0, 40.0};   // N, cable tension
   BoundPair thrust{true, 2.0, 40.0};    // N, collective thrust of each UAV
@@ -180,6 +180,7 @@ struct ConstraintsSpec {
   Bound sigma_max{true, -10.0};         // N, thrust along the cable, < 0
   Bound min_distance{true, 1.0};        // m, UAV to every other cable
   Bound cable_jerk_max{true, 50.0};     // rad/s^3, planning only
+  Bound tension_rate_max{false, 0.0};   // N/s, planning only
   double state_free_time = 0.2;         // s, planning only
 };
 

@@ -96,6 +96,8 @@ nmpc::ConstraintParams constraint_params(const scenario::ConstraintsSpec& k, con
   c.distance.min_distance = k.min_distance.value;
   c.cable_jerk.enabled = k.cable_jerk_max.enabled;
   c.cable_jerk.max = k.cable_jerk_max.value;
+  c.tension_rate.enabled = k.tension_rate_max.enabled;
+  c.tension_rate.max = k.tension_rate_max.value;
   c.state_free_time = k.state_free_time;
   nmpc::SlackPenalty pen;
   pen.l1 = slack.l1;
@@ -119,6 +121,7 @@ nmpc::NmpcParams nmpc_params(const scenario::Scenario& s) {
   p.nodes = s.nmpc.nodes;
   p.weights = weight_params(s.nmpc.weights);
   p.constraints = constraint_params(s.nmpc.constraints, s.nmpc.slack);
+  p.constraints.tension_rate.period = 1.0 / s.nmpc.rate;
   p.solver = solver_params(s.nmpc.solver);
   // the budget binds only where the computation takes simulated time, on
   // the clock that charges it

@@ -30,6 +30,8 @@ class Constraints {
     return terminal ? 0 : rows_stage_ - rows_input_ - rows_terminal_;
   }
   int state_rows() const { return rows_terminal_; }
+  // the input rows (tension, then jerk) end a stage's rows
+  int rows_input() const { return rows_input_; }
 
   // replaces bounds and slack penalties (the enabled flags of the construction
   // are kept). no validation: see bounds_consistent().

@@ -168,6 +168,7 @@ void Nmpc::shift(double d) {
   if (m.output == detail::OutputState::plan) {
     m.shift_trajectory(m.out_x, m.out_u, d);
     m.build_uav_references();
+    m.hold_tension_step(m.out_u, d);
   }
 }
 

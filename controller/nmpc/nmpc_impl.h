@@ -103,6 +103,10 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   void linearize_timed();
   void write_stage(int k) override;
   void release_state_rows(int k);
+  // constraints.tension_rate: the tensions node 0 keeps near (those of U[0],
+  // d s after their plan's measurement), and their bounds on node 0
+  void hold_tension_step(const std::vector<Eigen::VectorXd>& U, double d);
+  void bound_tension_step();
   double kkt_residual(int k);
   double path_violation();
   void measure_point(SolvePoint& at);
@@ -187,6 +191,11 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   Eigen::VectorXd dlam_s, dlam_t;  // lam_ug - lam_lg of a node
   // output
   std::vector<Eigen::VectorXd> out_x, out_u;
+  // constraints.tension_rate: node 0's tensions stay within step_delta (N)
+  // of step_tension, when step_held
+  Eigen::VectorXd step_tension;
+  double step_delta = 0.0;
+  bool step_held = false;
   std::vector<std::vector<UavReference>> uav_refs;
   // static tensions of the hold trajectory
   Eigen::Matrix<double, 6, Eigen::Dynamic> eq_A;

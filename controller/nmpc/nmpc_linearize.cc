@@ -128,6 +128,7 @@ void NmpcCore::linearize_node(int k) {
   cost_prepared += node_blocks_at_iterate(k);
   data.lg[k] = (term ? lower_t : lower_s) - g[k];
   data.ug[k] = (term ? upper_t : upper_s) - g[k];
+  if (k == 0) bound_tension_step();
   release_state_rows(k);
   kkt_prepared = std::max(kkt_prepared, kkt_residual(k));
 }
@@ -170,6 +171,28 @@ void NmpcCore::release_state_rows(int k) {
   const int b = con.state_rows_begin(k == N), m = con.state_rows();
   data.lg[k].segment(b, m).setConstant(-std::numeric_limits<double>::infinity());
   data.ug[k].segment(b, m).setConstant(std::numeric_limits<double>::infinity());
+}
+
+void NmpcCore::hold_tension_step(const std::vector<VectorXd>& U, double d) {
+  if (!p.constraints.tension_rate.enabled) return;
+  for (int i = 0; i < n; ++i) step_tension[i] = U[0][t(i)];
+  step_delta = p.constraints.tension_rate.max * d;
+  step_held = true;
+}
+
+// node 0's tension rows (the first input rows) tightened to the step's
+// window, where it meets their range (else the range alone)
+void NmpcCore::bound_tension_step() {
+  if (!step_held) return;
+  const int b = con.rows(false) - con.rows_input();
+  for (int i = 0; i < n; ++i) {
+    const int r = b + i;
+    const double lo = std::max(lower_s[r], step_tension[i] - step_delta);
+    const double hi = std::min(upper_s[r], step_tension[i] + step_delta);
+    if (!(lo < hi)) continue;
+    data.lg[0][r] = lo - g[0][r];
+    data.ug[0][r] = hi - g[0][r];
+  }
 }
 
 // inf-norm of the first-order optimality conditions of the soft-constrained

@@ -89,6 +89,7 @@ NmpcCore::NmpcCore(const NmpcParams& params)
       dlam_t(con.rows(true)),
       out_x(N + 1, VectorXd::Zero(nx(n))),
       out_u(N, VectorXd::Zero(nu(n))),
+      step_tension(n),
       uav_refs(n, std::vector<UavReference>(N + 1)),
       eq_A(6, n),
       eq_M(n, n),
@@ -176,6 +177,8 @@ void NmpcCore::set_output_from_iterate() {
 // the iterate at the load held at rest at the pose of x (normalised)
 void NmpcCore::init_from(const VectorXd& x) {
   hold_trajectory(x, xs, us);
+  // with no plan in effect the team hovers on the static tensions
+  if (output != OutputState::plan) hold_tension_step(us, p.constraints.tension_rate.period);
   clear_multipliers();
   iterate = IterateState::valid;
   qp = QpState::stale;

@@ -71,6 +71,12 @@ void ConstraintParams::validate() const {
           "must be > tension.min");
   require(finite(cable_jerk.max) && cable_jerk.max > 0, "constraints.cable_jerk.max",
           "must be > 0");
+  if (tension_rate.enabled) {
+    require(tension.enabled, "constraints.tension_rate", "needs the tension constraint");
+    require(finite(tension_rate.max) && tension_rate.max > 0, "constraints.tension_rate.max", "must be > 0 (N/s)");
+    require(finite(tension_rate.period) && tension_rate.period > 0, "constraints.tension_rate.period",
+            "must be > 0 (s)");
+  }
   require(finite(state_free_time) && state_free_time >= 0, "constraints.state_free_time", "must be >= 0 (s)");
   thrust.slack.validate("thrust");
   distance.slack.validate("distance");

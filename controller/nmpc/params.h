@@ -64,6 +64,13 @@ struct ConstraintParams {
   struct Tension { bool enabled = true; double min = 5.0, max = 40.0; SlackPenalty slack; } tension;
   // every component of the cable angular jerk c_i in [-max, max] (rad/s^3)
   struct CableJerk { bool enabled = true; double max = 50.0; SlackPenalty slack; } cable_jerk;
+  // the tension of node 0 of a plan within max d (N/s times s) of the plan in
+  // effect at its measurement, d the time since that plan's measurement (the
+  // shift; period for the first plan, from the static tensions the team
+  // hovers with): a bound on the step of the commanded tension, which an
+  // elastic cable answers with an oscillation of about its size. the tension
+  // rows' slack penalty; off unless enabled (then tension must be enabled)
+  struct TensionRate { bool enabled = false; double max = 0.0, period = 0.01; } tension_rate;
 
   // time from which the state-only rows (cable_z, distance) are enforced (s):
   // they are left free on the nodes k with k dt < state_free_time. node 0 is

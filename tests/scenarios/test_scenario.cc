@@ -173,6 +173,22 @@ TEST(Scenario, NmpcStateFreeTime) {
   EXPECT_EQ(error_of(with("limits: {state_free_time: 0.2}\n")).key, "limits.state_free_time");
 }
 
+// the bound on the step of the planned tension: off by default, read, kept by
+// the resolved scenario, range-checked, planning only, and only with the
+// tension constraint it bounds
+TEST(Scenario, NmpcTensionRate) {
+  EXPECT_FALSE(load_string(kBase, "s.yaml").nmpc.constraints.tension_rate_max.enabled);
+  const Scenario s = load_string(with("nmpc:\n  constraints: {tension_rate_max: 250}\n"), "s.yaml");
+  EXPECT_TRUE(s.nmpc.constraints.tension_rate_max.enabled);
+  EXPECT_DOUBLE_EQ(s.nmpc.constraints.tension_rate_max.value, 250);
+  EXPECT_EQ(to_yaml(load_string(to_yaml(s), "resolved.yaml")), to_yaml(s));
+  EXPECT_EQ(error_of(with("nmpc: {constraints: {tension_rate_max: 0}}\n")).key, "nmpc.constraints.tension_rate_max");
+  EXPECT_EQ(error_of(with("limits: {tension_rate_max: 100}\n")).key, "limits.tension_rate_max");
+  const ScenarioError e = error_of(with("nmpc: {constraints: {tension: false, tension_rate_max: 100}}\n"));
+  EXPECT_EQ(e.key, "nmpc.constraints.tension_rate_max");
+  EXPECT_NE(std::string(e.what()).find("needs the tension constraint"), std::string::npos) << e.what();
+}
+
 TEST(Scenario, NmpcSolverModesAndRealTimeSettings) {
   const Scenario s = load_string(with("nmpc:\n  solver: {mode: rti_qp, barrier_min: 1e-6, restart_step: 0.5, "
                                       "newton_steps: 2, restart_floor: 0.5}\n"),

@@ -54,6 +54,7 @@ TEST(Adapters, TheScenariosDefaultsAreTheLibrariesDefaults) {
   EXPECT_EQ(k.distance.min_distance, dk.distance.min_distance);
   EXPECT_EQ(k.cable_jerk.max, dk.cable_jerk.max);
   EXPECT_EQ(k.state_free_time, dk.state_free_time);
+  EXPECT_EQ(k.tension_rate.enabled, dk.tension_rate.enabled);
   EXPECT_EQ(k.tension.slack.l1, dk.tension.slack.l1);
   EXPECT_EQ(k.tension.slack.quadratic, dk.tension.slack.quadratic);
   const auto& o = p.solver;
@@ -83,8 +84,9 @@ TEST(Adapters, TheScenariosDefaultsAreTheLibrariesDefaults) {
 
 TEST(Adapters, SettingsReachTheParameters) {
   const scenario::Scenario s = scenario::load_string(
-      std::string(kBase) + "nmpc: {horizon: 1.5, nodes: 15, weights: {q: 300}, slack: {l1: 500},\n"
-                           "  constraints: {s_z_max: false, tension: [6, 30]}, solver: {mode: sqp}}\n"
+      std::string(kBase) + "nmpc: {horizon: 1.5, nodes: 15, rate: 50, weights: {q: 300}, slack: {l1: 500},\n"
+                           "  constraints: {s_z_max: false, tension: [6, 30], tension_rate_max: 250},\n"
+                           "  solver: {mode: sqp}}\n"
                            "inner_loop: {mode: position, gains: {kx: 10}}\n",
       "s.yaml");
   const nmpc::NmpcParams p = sim::nmpc_params(s);
@@ -95,6 +97,9 @@ TEST(Adapters, SettingsReachTheParameters) {
   EXPECT_FALSE(p.constraints.cable_z.enabled);
   EXPECT_EQ(p.constraints.tension.min, 6);
   EXPECT_EQ(p.constraints.tension.max, 30);
+  EXPECT_TRUE(p.constraints.tension_rate.enabled);
+  EXPECT_EQ(p.constraints.tension_rate.max, 250);
+  EXPECT_DOUBLE_EQ(p.constraints.tension_rate.period, 0.02);  // 1 / nmpc.rate
   EXPECT_EQ(p.solver.mode, nmpc::SolverMode::sqp);
   EXPECT_EQ(p.model.num_cables(), 3);
   const controller::Params il = sim::inner_loop_params(s, 2);
