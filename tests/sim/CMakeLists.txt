@@ -22,3 +22,5 @@ cablesim_test(test_run_output SOURCES test_run_output.cc LIBS cablesim_sim)
 cablesim_test(test_compute_timing SOURCES test_compute_timing.cc LIBS cablesim_sim)
 cablesim_test(test_closed_loop_timing SOURCES test_closed_loop_timing.cc LIBS cablesim_sim)
 cablesim_test(test_backoff_plan SOURCES test_backoff_plan.cc LIBS cablesim_sim LABELS integration)
+# nmpc.constraints.tension_rate_max keeps the tension limit on elastic cables
+cablesim_test(test_tension_rate_closed_loop SOURCES test_tension_rate_closed_loop.cc LIBS cablesim_sim LABELS integration)
