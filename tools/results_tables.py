@@ -29,7 +29,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 RESULTS = ROOT / "results"
 DOCS = {"README.md": ROOT / "README.md", "docs/speed.md": ROOT / "docs" / "speed.md",
-        "docs/campaign.md": ROOT / "docs" / "campaign.md"}
+        "docs/campaign.md": ROOT / "docs" / "campaign.md", "docs/calibrate.md": ROOT / "docs" / "calibrate.md"}
 
 PAPER_SCENARIOS = ["paper_2uav", "paper_3uav", "paper_4uav", "paper_4uav_slow", "paper_6uav", "paper_8uav",
                    "paper_10uav"]
@@ -412,7 +412,28 @@ def timing_measured():
                   "computation per step, median / p99 (ms)", "margin min"], rows)
 
 
-TABLES = {"closed_loop": closed_loop, "tracking": tracking, "nmpc_speed": nmpc_speed,
+def calibration():
+    """the iterations of `cablesim calibrate` on the robustness campaign (its calibration.csv)"""
+    path = RESULTS / "calibrate" / "paper_robustness.csv"
+    try:
+        rows_in = list(csv.DictReader(io.StringIO(path.read_text())))
+    except FileNotFoundError:
+        raise ResultError(f"missing result file {path.relative_to(ROOT)}")
+    fams = ["tension", "thrust", "s_z", "sigma", "distance"]
+    rows = []
+    for r in rows_in:
+        try:
+            backoffs = " / ".join(sig(float(r[f"backoff_{k}"])) for k in fams)
+            worst = " / ".join(sig(float(r[f"worst_{k}"])) for k in fams)
+            kept = f"{r['kept']} / {r['runs']} (Wilson low {pct(float(r['wilson_low']))})"
+            rows.append([r["iteration"], backoffs, kept, worst, f(float(r["time_to_20pct_median_s"]), 2)])
+        except KeyError as e:
+            raise ResultError(f"{path.relative_to(ROOT)}: no column {e}")
+    return table(["iteration", "back-offs tension / thrust / s_z / sigma / distance", "runs keeping every limit",
+                  "worst margins", "time to 20 %, median (s)"], rows)
+
+
+TABLES = {"closed_loop": closed_loop, "calibration": calibration, "tracking": tracking, "nmpc_speed": nmpc_speed,
           "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
           "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign,
           "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz"),
