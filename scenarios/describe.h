@@ -459,6 +459,27 @@ void describe(V& v, GeometricSpec& g) {
   v.section("gains", "", g.gains);
 }
 
+// the keys of controller: {type: python, ...} besides type
+template <class V>
+void describe(V& v, PythonSpec& p) {
+  v.word({"module", "", {}, "the Python module of the controller (a dotted name)", kRequired}, p.module);
+  v.word({"class", "", {}, "its class: made with the controller's info dict, its step(obs) returns the commands",
+          kRequired},
+         p.class_name);
+  v.word({"path", "", {}, "folder put first on Python's path, relative to the scenario file",
+          "the scenario file's folder"},
+         p.path);
+  v.number({"rate", "Hz", {1, 10000}, "steps of the controller"}, p.rate);
+  v.choice({"mode", "", {}, "its commands: position (p, v, a, cable force) or attitude (thrust, attitude, body "
+                            "rate, cable force)"},
+           p.mode, kCommandKinds);
+  v.number({"delay", "s", {0, 1}, "from the measurement (timing measured or modelled: from the end of the "
+                                  "computation) to the command taking effect"},
+           p.delay);
+  v.integer({"preview", "", {1, 1000}, "nodes of the reference window given to each step"}, p.preview);
+  v.number({"preview_dt", "s", {1e-4, 10}, "spacing of the reference window's nodes"}, p.preview_dt);
+}
+
 template <class V>
 void describe(V& v, Scenario& s) {
   v.word({"name", "", {}, "a word (letters, digits, no / or spaces): names the default output folder out/NAME/"},
@@ -480,7 +501,8 @@ void describe(V& v, Scenario& s) {
   v.section("log", "", s.log);
   v.custom({"controller", "", {}, "`nmpc` (the NMPC and the inner loops), `hover` (every UAV holding its hover "
                                   "thrust), `geometric` (docs/geometric_controller.md), or {type: WORD, ...} with "
-                                  "that controller's settings (controller.geometric below)", "nmpc"},
+                                  "that controller's settings (controller.geometric, controller.python below)",
+            "nmpc"},
            ControllerField{s});
   v.custom({"reference", "", {}, "the load's set point, waypoints, CSV file or shape, see below", "hold the initial pose"},
            ReferenceField{s});

@@ -154,6 +154,7 @@ std::string key_table(const std::string& section) {
   if (section == "timing") return table_of(s.timing);
   if (section == "video") return table_of(s.video);
   if (section == "controller.geometric") return table_of(s.geometric);
+  if (section == "controller.python") return table_of(s.python);
   if (section == "nmpc") {
     // the keys of the section itself; its subsections have their own tables
     DocTable t("", false);
@@ -175,7 +176,7 @@ const std::vector<std::string>& described_sections() {
       "nmpc.backoff",   "nmpc.constraints", "nmpc.slack",  "nmpc.solver", "nmpc.integral",
       "nmpc.model",     "timing",        "limits",        "inner_loop",  "disturbances.actuators",
       "disturbances.aerodynamics", "disturbances.sensing", "disturbances.computation", "video",
-      "controller.geometric"};
+      "controller.geometric", "controller.python"};
   return all;
 }
 

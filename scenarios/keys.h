@@ -56,7 +56,8 @@ struct Names {
 inline constexpr Names<Integrator, 3> kIntegrators{{"Euler", "RK4", "implicit"}};
 inline constexpr Names<LoadShape, 3> kLoadShapes{{"box", "cylinder", "sphere"}};
 inline constexpr Names<CableModel, 3> kCableModels{{"rigid", "elastic", "rope"}};
-inline constexpr Names<ControllerKind, 3> kControllers{{"nmpc", "hover", "geometric"}};
+inline constexpr Names<ControllerKind, 4> kControllers{{"nmpc", "hover", "geometric", "python"}};
+inline constexpr Names<CommandKind, 2> kCommandKinds{{"position", "attitude"}};
 inline constexpr Names<SolverMode, 3> kSolverModes{{"rti", "rti_qp", "sqp"}};
 inline constexpr Names<TimingMode, 3> kTimingModes{{"ideal", "measured", "modelled"}};
 inline constexpr Names<InnerLoopMode, 2> kInnerLoopModes{{"position", "attitude"}};

@@ -131,7 +131,9 @@ class Reader {
     if (applies(k, a)) x = r_.integer(k.name, x, static_cast<int>(k.range.lo), static_cast<int>(k.range.hi));
   }
   void flag(const Key& k, bool& x) { x = r_.boolean(k.name, x); }
-  void word(const Key& k, std::string& x) { x = r_.text(k.name, x); }
+  void word(const Key& k, std::string& x) {
+    if (applies(k, {})) x = r_.text(k.name, x);
+  }
   void vec3(const Key& k, Arr3& x, Applies a = {}) {
     if (applies(k, a)) x = r_.vec3(k.name, x, k.range.lo, k.range.hi);
   }
@@ -332,12 +334,24 @@ void read_field(MapReader& top, const Key& k, ReferenceField f) {
   read_reference(r, f.s);
 }
 
+// the Python controller's folder, absolute: relative to the scenario file's
+void resolve_python_path(const MapReader& r, PythonSpec& p) {
+  const std::filesystem::path file_dir = std::filesystem::path(r.source().file).parent_path();
+  std::filesystem::path dir(p.path);
+  if (dir.empty()) dir = file_dir.empty() ? std::filesystem::path(".") : file_dir;
+  else if (dir.is_relative()) dir = file_dir / dir;
+  p.path = std::filesystem::absolute(dir).lexically_normal().string();
+}
+
 // controller: a word, or {type: WORD, ...} with that controller's settings
-// (only the geometric controller has any)
+// (the geometric and the Python controller have any; a Python controller
+// needs its module and class)
 void read_field(MapReader& top, const Key& k, ControllerField f) {
   const std::vector<std::string> allowed(kControllers.words.begin(), kControllers.words.end());
   if (!top.has(k.name) || top.node()[k.name].IsScalar()) {
     kControllers.parse(top.choice(k.name, kControllers(f.s.controller), allowed), f.s.controller);
+    if (f.s.controller == ControllerKind::python)
+      top.fail_at(k.name, "a Python controller needs {type: python, module: NAME, class: NAME}");
     return;
   }
   MapReader r(top.source(), top.take(k.name), top.path_of(k.name));
@@ -346,6 +360,9 @@ void read_field(MapReader& top, const Key& k, ControllerField f) {
   kControllers.parse(r.choice("type", "", allowed), f.s.controller);
   if (f.s.controller == ControllerKind::geometric) {
     Reader::read_section(r, f.s.geometric);
+  } else if (f.s.controller == ControllerKind::python) {
+    Reader::read_section(r, f.s.python);
+    resolve_python_path(r, f.s.python);
   } else {
     r.finish();  // nmpc and hover take no settings here
   }

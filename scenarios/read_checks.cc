@@ -4,8 +4,10 @@
 // it is about (file, line, column and key path).
 #include "scenarios/read_checks.h"
 
+#include <cctype>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 #include "scenarios/geometry.h"
 
@@ -177,6 +179,27 @@ void check_triangle(MapReader& r, const std::string& key, const Arr3& j) {
   if (j[0] + j[1] < j[2] - 1e-12 || j[1] + j[2] < j[0] - 1e-12 || j[0] + j[2] < j[1] - 1e-12) {
     r.fail_at(key, "principal moments violate the triangle inequality");
   }
+}
+
+namespace {
+
+// a Python identifier of ASCII letters, digits and underscores, not starting with a digit
+bool identifier(std::string_view w) {
+  if (w.empty() || std::isdigit(static_cast<unsigned char>(w[0]))) return false;
+  for (char c : w)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+  return true;
+}
+
+}  // namespace
+
+void check_read(MapReader& r, const PythonSpec& p) {
+  for (size_t a = 0, b = 0; b != std::string::npos; a = b + 1) {
+    b = p.module.find('.', a);
+    if (!identifier(std::string_view(p.module).substr(a, b == std::string::npos ? b : b - a)))
+      r.fail_at("module", "expected a Python module's dotted name, not '" + p.module + "'");
+  }
+  if (!identifier(p.class_name)) r.fail_at("class", "expected a Python class's name, not '" + p.class_name + "'");
 }
 
 void check_read(MapReader& r, const LoadSpec& l) {

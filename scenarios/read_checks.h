@@ -17,6 +17,7 @@ void check_read(MapReader& r, const LoadSpec& l);
 void check_read(MapReader& r, const UavSection& u);
 void check_read(MapReader& r, const CableSpec& c);
 void check_read(MapReader& r, const VideoSpec& v);
+void check_read(MapReader& r, const PythonSpec& p);
 void check_read(MapReader& r, const InScenario<InnerLoopSpec>& il);
 void check_read(MapReader& r, const InScenario<NmpcSpec>& n);
 void check_read(MapReader& r, const InScenario<ActuatorDisturbances>& a);

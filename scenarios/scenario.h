@@ -63,8 +63,9 @@ struct LogSpec {
 // how the UAVs are flown: the closed loop of the NMPC and the geometric inner
 // loops, the open-loop hover stand-in (each UAV holds its static hover
 // thrust), or the cooperative geometric controller of the load
-// (docs/geometric_controller.md) over the inner loops in position mode
-enum class ControllerKind { nmpc, hover, geometric };
+// (docs/geometric_controller.md) over the inner loops in position mode, or
+// a Python class (docs/python.md) over the inner loops in the mode it names
+enum class ControllerKind { nmpc, hover, geometric, python };
 
 // the settings of the cooperative geometric controller (controller: {type:
 // geometric, ...}); its load and cables are the NMPC's nominal model (nmpc.model)
@@ -80,6 +81,26 @@ struct GeometricSpec {
   double rate = 100;                  // Hz, steps of the controller
   double tension_floor = 5;           // N, least vertical pull of every cable
   GeometricGainsSpec gains;
+};
+
+// which commands a Python controller returns, and so which inner loop flies them
+enum class CommandKind { position, attitude };
+
+// the settings of a Python controller (controller: {type: python, ...}) and
+// of the lockstep loop's (docs/python.md): an object of class class_name of
+// module, stepped at rate with the measured state, the reference over a
+// preview window and the time, returning one command per UAV
+struct PythonSpec {
+  std::string module;                 // the module imported (a dotted name)
+  std::string class_name;             // key `class`: made with the controller's info dict
+  // the folder put first on Python's path (absolute once read: given
+  // relative to the scenario file's folder, which is the default)
+  std::string path;
+  double rate = 100;                  // Hz, steps of the controller
+  CommandKind mode = CommandKind::position;
+  double delay = 0;                   // s, from the measurement (or the computation's end) to the command taking effect
+  int preview = 1;                    // nodes of the reference window, at t + k preview_dt
+  double preview_dt = 0.1;            // s
 };
 
 // a pose of the load's centre of mass to reach at time t (world), with the
@@ -377,6 +398,7 @@ struct Scenario {
   LogSpec log;
   ControllerKind controller = ControllerKind::nmpc;
   GeometricSpec geometric;            // controller: geometric only
+  PythonSpec python;                  // controller: python (and the lockstep loop)
   ReferenceSpec reference;
   NmpcSpec nmpc;
   TimingSpec timing;

@@ -241,14 +241,28 @@ void describe(V& v, TypedGeometric t) {
   describe(v, t.g);
 }
 
-// a word, or the geometric controller with its settings
+// the Python controller's settings after its type
+struct TypedPython {
+  std::string type;
+  PythonSpec& p;
+};
+
+template <class V>
+void describe(V& v, TypedPython t) {
+  v.word({"type", "", {}, ""}, t.type);
+  describe(v, t.p);
+}
+
+// a word, or the geometric or Python controller with its settings
 void write_field(YAML::Emitter& e, const Key& k, ControllerField f) {
   e << YAML::Key << k.name << YAML::Value;
-  if (f.s.controller != ControllerKind::geometric) {
+  if (f.s.controller == ControllerKind::geometric) {
+    Writer::write_section(e, TypedGeometric{kControllers(f.s.controller), f.s.geometric}, 1);
+  } else if (f.s.controller == ControllerKind::python) {
+    Writer::write_section(e, TypedPython{kControllers(f.s.controller), f.s.python}, 1);
+  } else {
     e << kControllers(f.s.controller);
-    return;
   }
-  Writer::write_section(e, TypedGeometric{kControllers(f.s.controller), f.s.geometric}, 1);
 }
 
 }  // namespace

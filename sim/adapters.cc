@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "sim/flight_controller.h"
+
 namespace cablesim::sim {
 
 namespace {
@@ -147,6 +149,8 @@ controller::Params inner_loop_params(const scenario::Scenario& s, int i) {
 }
 
 void check(const scenario::Scenario& s) {
+  if (s.controller == scenario::ControllerKind::python && !python_maker())
+    located(s, "controller", [] { throw std::invalid_argument(kNoPython); });
   located(s, "nmpc", [&] { nmpc_params(s).validate(); });
   located(s, "limits", [&] { constraint_params(s.limits, s.nmpc.slack).validate(); });
   for (size_t i = 0; i < s.uavs.size(); ++i) {

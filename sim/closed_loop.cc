@@ -87,7 +87,11 @@ void ClosedLoop::schedule(const mjData* d) {
     prep_cost_ = timing_.cost(prep_.cpu_s, prep_.model_s);
     timing_.prepared(t, prep_cost_);
   }
-  if (timing_.ready(t)) feed_back(t);
+  if (!timing_.ready(t)) return;
+  // a preparation that missed its tick is made again for this one
+  again_ = periods_since_step_ > 0 ? prepare(t) : StepCost{};
+  due_ = true;
+  due_t_ = t;
 }
 
 StepCost ClosedLoop::prepare(double t) {
@@ -102,8 +106,7 @@ StepCost ClosedLoop::prepare(double t) {
 }
 
 void ClosedLoop::feed_back(double t) {
-  // a preparation that missed its tick is made again for this one
-  const StepCost again = periods_since_step_ > 0 ? prepare(t) : StepCost{};
+  const StepCost& again = again_;
   // store the plan; it takes effect once its computation and delay are over
   newest_ = (newest_ + 1) % static_cast<int>(plans_.size());
   stored_ = std::min(stored_ + 1, static_cast<int>(plans_.size()));
@@ -181,14 +184,30 @@ bool ClosedLoop::fly(mjData* d) {
   return true;
 }
 
-bool ClosedLoop::step(mjData* d) {
+bool ClosedLoop::sense(const mjData* d) {
   stepped_ = false;
+  due_ = false;
   measure(d);
   schedule(d);
+  return due_;
+}
+
+void ClosedLoop::control() {
+  if (!due_) return;
+  due_ = false;
+  feed_back(due_t_);
+}
+
+bool ClosedLoop::act(mjData* d) {
   activate(d->time);
   const bool changed = fly(d);
   ++step_;
   return changed;
+}
+
+bool ClosedLoop::step(mjData* d) {
+  if (sense(d)) control();
+  return act(d);
 }
 
 }  // namespace cablesim::sim

@@ -36,7 +36,21 @@ class ClosedLoop {
   // called once per physics step after Physics::forward(), before integrating;
   // writes the rotor commands into d->ctrl. returns true if ctrl changed (the
   // caller then refreshes accelerations). never allocates, never throws.
+  // it is sense(), control() when due, then act()
   bool step(mjData* d);
+  // the step in its three parts, for a caller that sets the controller's
+  // commands between them (the lockstep loop, sim/stepper.h): the
+  // measurement and the schedule; true if the controller steps in this
+  // physics step (its input: control_input())
+  bool sense(const mjData* d);
+  // the controller's step, its plan stored to take effect after its
+  // computation and delay (only after a sense() that returned true)
+  void control();
+  // the plan in effect flown: the inner loops (or the rotors); true if ctrl changed
+  bool act(mjData* d);
+  // what the controller's step of this physics step sees (after a sense()
+  // that returned true)
+  const ControlInput& control_input() const { return in_; }
 
   // the latest measurement the controllers saw (valid after the first step)
   const bridge::Measurement& measurement() const { return meas_; }
@@ -70,9 +84,9 @@ class ClosedLoop {
   void schedule(const mjData* d);
   // the controller's preparation for tick t (in_ made for it)
   StepCost prepare(double t);
-  // the step's feedback at tick t (prepared again first if its preparation
-  // was made for an earlier tick), its plan stored to take effect after its
-  // computation and delay
+  // the step's feedback at tick t (its preparation made again for t first
+  // by schedule() if it was made for an earlier tick: again_), its plan
+  // stored to take effect after its computation and delay
   void feed_back(double t);
   // the newest stored plan whose delay has passed takes effect
   void activate(double t);
@@ -104,6 +118,9 @@ class ClosedLoop {
   ComputeTiming timing_;
   ControlInput in_;               // of the last preparation
   StepCost prep_;                 // its cost
+  StepCost again_;                // of the preparation made again for the tick it is fed back at
+  bool due_ = false;              // the controller steps in this physics step (sense())
+  double due_t_ = 0;              // s, at that tick
   double prep_cost_ = 0;          // s, simulated
   bool stepped_ = false;
   StepCost last_cost_;            // of the last step: preparation and feedback

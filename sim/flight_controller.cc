@@ -1,5 +1,7 @@
 #include "sim/flight_controller.h"
 
+#include <stdexcept>
+
 #include "sim/geometric_flight.h"
 #include "sim/nmpc_flight.h"
 
@@ -27,10 +29,19 @@ class HoverFlight : public FlightController {
   std::vector<double> thrust_;
 };
 
+PythonMaker g_python_maker = nullptr;
+
 }  // namespace
+
+void set_python_maker(PythonMaker maker) { g_python_maker = maker; }
+
+PythonMaker python_maker() { return g_python_maker; }
 
 std::unique_ptr<FlightController> make_flight_controller(const scenario::Scenario& s) {
   switch (s.controller) {
+    case scenario::ControllerKind::python:
+      if (!g_python_maker) throw std::invalid_argument(kNoPython);
+      return g_python_maker(s);
     case scenario::ControllerKind::hover: return std::make_unique<HoverFlight>(s);
     case scenario::ControllerKind::geometric: return std::make_unique<GeometricFlight>(s);
     case scenario::ControllerKind::nmpc: break;

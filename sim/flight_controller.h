@@ -83,10 +83,27 @@ class FlightController {
   // one step: fills plan.uav (sized plan_nodes() per UAV) from in; never
   // allocates, never throws
   virtual StepCost step(const ControlInput& in, Plan& plan) = 0;
+  // why the controller cannot go on (its last step failed: a Python
+  // controller raised or returned a bad command), or null; the run then ends
+  // with status crashed. default: never
+  virtual const char* failure() const { return nullptr; }
 };
 
 // the controller the scenario names (throws std::invalid_argument on settings
-// the controller refuses)
+// the controller refuses, and for a Python controller without a maker)
 std::unique_ptr<FlightController> make_flight_controller(const scenario::Scenario& s);
+
+// what makes the Python controllers (controller: {type: python}): set by a
+// program or module that has Python (pyctl/, linked by the cablesim program
+// built with Python support and by the Python package); none by default.
+// the maker throws std::runtime_error when the module or class cannot be
+// imported or made
+using PythonMaker = std::unique_ptr<FlightController> (*)(const scenario::Scenario& s);
+void set_python_maker(PythonMaker maker);
+// the error of a Python controller in a program without Python support
+inline constexpr char kNoPython[] =
+    "controller: python needs cablesim built with Python support (CMake option CABLESIM_PYTHON_MODULE, "
+    "Debian's pybind11-dev and python3-dev)";
+PythonMaker python_maker();
 
 }  // namespace cablesim::sim

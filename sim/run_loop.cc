@@ -32,7 +32,9 @@ bool crashed(const mjModel* m, const mjData* d, const models::ModelIndex& ix, st
 
 }  // namespace
 
-RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics)
+RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics) : RunLoop(s, physics, nullptr) {}
+
+RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics, std::unique_ptr<FlightController> controller)
     : s_(s),
       phys_(physics),
       wind_(s.disturbances.aerodynamics, s.seed, s.physics.timestep),
@@ -44,8 +46,9 @@ RunLoop::RunLoop(const scenario::Scenario& s, Physics& physics)
       reference_(s.reference),
       steps_(std::lround(s.duration / s.physics.timestep)),
       log_every_(std::max(1L, std::lround(1.0 / (s.log.rate * s.physics.timestep)))) {
-  // how the UAVs fly: the controller the scenario names, in the closed loop
-  loop_ = std::make_unique<ClosedLoop>(s, physics);
+  // how the UAVs fly: the controller the scenario names (or the caller's), in the closed loop
+  loop_ = controller ? std::make_unique<ClosedLoop>(s, physics, std::move(controller))
+                     : std::make_unique<ClosedLoop>(s, physics);
   view_.m = physics.model();
   view_.d = physics.data();
   view_.truth_meas = &truth_meas_;
@@ -58,17 +61,26 @@ void RunLoop::start(const std::filesystem::path& dir) {
   for (RunObserver* o : observers_) o->on_start(c);
 }
 
-StepStatus RunLoop::advance() {
+StepStatus RunLoop::advance_sense() {
   mjData* d = phys_.data();
   if (wind_.varies()) {
     const Vec3& w = wind_.step(d->time);
     phys_.set_wind(w[0], w[1], w[2]);
   }
-  StepStatus st = phys_.forward();
+  const StepStatus st = phys_.forward();
   if (st != StepStatus::ok) return st;
+  due_ = loop_->sense(d);
+  return st;
+}
+
+StepStatus RunLoop::advance_act() {
+  mjData* d = phys_.data();
   // new commands from the closed loop, then the actuator faults between
   // them and the motors
-  const bool fresh = loop_->step(d);
+  if (due_) loop_->control();
+  due_ = false;
+  const bool fresh = loop_->act(d);
+  StepStatus st = StepStatus::ok;
   const bool faulted = faults_.apply(d->time, fresh, d);
   if (fresh || faulted) st = phys_.refresh_acceleration();
   return st;
@@ -97,9 +109,19 @@ bool RunLoop::finish(RunStatus s, const char* what) {
   return false;
 }
 
-bool RunLoop::step(const std::atomic<bool>* stop) {
+bool RunLoop::step(const std::atomic<bool>* stop) { return begin_step() && end_step(stop); }
+
+bool RunLoop::begin_step() {
   if (ended_) return false;
-  if (advance() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state or acceleration");
+  if (advance_sense() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state or acceleration");
+  return true;
+}
+
+bool RunLoop::end_step(const std::atomic<bool>* stop) {
+  if (ended_) return false;
+  if (advance_act() != StepStatus::ok) return finish(RunStatus::diverged, "non-finite state or acceleration");
+  // a controller that cannot go on (a Python controller that raised) ends the run
+  if (const char* why = loop_->controller().failure()) return finish(RunStatus::crashed, why);
   observe();
   if (write_failed()) return false;
   if (crashed(phys_.model(), phys_.data(), phys_.index(), reason_)) {

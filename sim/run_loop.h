@@ -29,6 +29,8 @@ class RunLoop {
   // configuration: the controls, the disturbances, the truth's measurement
   // (throws on an invalid scenario)
   RunLoop(const scenario::Scenario& s, Physics& physics);
+  // with a controller of the caller's in place of the scenario's (null: the scenario's)
+  RunLoop(const scenario::Scenario& s, Physics& physics, std::unique_ptr<FlightController> controller);
   RunLoop(const RunLoop&) = delete;
   RunLoop& operator=(const RunLoop&) = delete;
 
@@ -39,6 +41,19 @@ class RunLoop {
   // one physics step and its notifications; stop (may be null) is polled
   // once a step. false once the run has ended (its status and reason: report)
   bool step(const std::atomic<bool>* stop);
+  // step() in two halves, for a caller that sets the controller's commands
+  // in between (the lockstep loop, sim/stepper.h): begin_step() runs the
+  // step up to the controller's (wind, forward dynamics, the closed loop's
+  // measurement and schedule) and returns false if the run has ended;
+  // control_due() then says whether the controller steps in it;
+  // end_step() makes that step, flies, notifies the observers and
+  // integrates (false once the run has ended)
+  bool begin_step();
+  bool control_due() const { return due_; }
+  bool end_step(const std::atomic<bool>* stop);
+  // ends the run from outside (a lockstep caller's bad command): status s,
+  // reason why at the current time
+  void end_run(RunStatus s, const std::string& why) { finish(s, why.c_str()); }
   // after the last step: every observer's on_close (its files closed; a
   // failure there makes the run's status io_error)
   void close();
@@ -51,8 +66,10 @@ class RunLoop {
   const ClosedLoop* closed_loop() const { return loop_.get(); }
 
  private:
-  // the step: wind, forward dynamics, new controls, actuator faults
-  StepStatus advance();
+  // the step's halves: wind, forward dynamics and the measurement; the
+  // controller's step, new controls and actuator faults
+  StepStatus advance_sense();
+  StepStatus advance_act();
   // the truth of this instant into view_, then the observers
   void observe();
   bool finish(RunStatus s, const char* what);
@@ -76,6 +93,7 @@ class RunLoop {
   RunStatus status_ = RunStatus::ok;
   std::string reason_;
   bool ended_ = false;
+  bool due_ = false;  // the controller steps in the step begun
 };
 
 }  // namespace cablesim::sim

@@ -72,3 +72,40 @@ TEST(ControllerKey, WrittenScenarioLoadsAgain) {
     EXPECT_EQ(to_yaml(again), yaml) << c;
   }
 }
+
+TEST(ControllerKey, PythonControllerTakesItsModuleClassAndSettings) {
+  const Scenario s = load_string(
+      with("controller: {type: python, module: pkg.pd, class: Pd, path: ctl, rate: 50, mode: attitude, delay: 0.01, "
+           "preview: 5, preview_dt: 0.2}\n"),
+      "/some/where/s.yaml");
+  EXPECT_EQ(s.controller, ControllerKind::python);
+  EXPECT_EQ(s.python.module, "pkg.pd");
+  EXPECT_EQ(s.python.class_name, "Pd");
+  EXPECT_EQ(s.python.path, "/some/where/ctl");  // relative to the scenario file
+  EXPECT_EQ(s.python.rate, 50);
+  EXPECT_EQ(s.python.mode, CommandKind::attitude);
+  EXPECT_EQ(s.python.delay, 0.01);
+  EXPECT_EQ(s.python.preview, 5);
+  EXPECT_EQ(s.python.preview_dt, 0.2);
+  // the default folder is the scenario file's
+  EXPECT_EQ(load_string(with("controller: {type: python, module: m, class: C}\n"), "/a/b/s.yaml").python.path, "/a/b");
+  // written with its absolute folder, it loads again as it was
+  const std::string yaml = to_yaml(s);
+  const Scenario again = load_string(yaml, "/elsewhere/again.yaml");
+  EXPECT_EQ(again.python.path, "/some/where/ctl");
+  EXPECT_EQ(to_yaml(again), yaml);
+}
+
+TEST(ControllerKey, PythonControllerRefusals) {
+  // a word alone names no class
+  EXPECT_EQ(error_of(with("controller: python\n")).key, "controller");
+  EXPECT_EQ(error_of(with("controller: {type: python, class: C}\n")).key, "controller.module");
+  EXPECT_EQ(error_of(with("controller: {type: python, module: m}\n")).key, "controller.class");
+  EXPECT_EQ(error_of(with("controller: {type: python, module: a..b, class: C}\n")).key, "controller.module");
+  EXPECT_EQ(error_of(with("controller: {type: python, module: m, class: 1C}\n")).key, "controller.class");
+  EXPECT_EQ(error_of(with("controller: {type: python, module: m, class: C, mode: rates}\n")).key, "controller.mode");
+  EXPECT_EQ(error_of(with("controller: {type: python, module: m, class: C, preview: 0}\n")).key,
+            "controller.preview");
+  EXPECT_EQ(error_of(with("controller: {type: python, module: m, class: C, tension_floor: 3}\n")).key,
+            "controller.tension_floor");
+}
