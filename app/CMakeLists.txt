@@ -3,3 +3,8 @@ add_executable(cablesim main.cc commands.cc cmd_run.cc cmd_render.cc cmd_campaig
 target_include_directories(cablesim PRIVATE ${CABLESIM_ROOT})
 target_compile_definitions(cablesim PRIVATE CABLESIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cablesim PRIVATE cablesim_sim cablesim_scenarios cablesim_render cablesim_campaign cablesim_mujoco)
+# with Python support: Python controllers named in a scenario (pyctl/embed.h)
+if(TARGET cablesim_pyembed)
+  target_link_libraries(cablesim PRIVATE cablesim_pyembed)
+  target_compile_definitions(cablesim PRIVATE CABLESIM_WITH_PYTHON)
+endif()

@@ -8,6 +8,9 @@
 
 #include "app/commands.h"
 #include "scenarios/scenario.h"
+#ifdef CABLESIM_WITH_PYTHON
+#include "pyctl/embed.h"
+#endif
 
 #ifndef CABLESIM_VERSION
 #error "CABLESIM_VERSION (the project version) must be defined by the build"
@@ -37,6 +40,9 @@ int version() {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef CABLESIM_WITH_PYTHON
+  cablesim::pyctl::enable_embedded_python();
+#endif
   if (argc < 2) return usage();
   const std::string name = argv[1];
   if (name == "-h" || name == "--help" || name == "help") {

@@ -6,9 +6,16 @@ it and get its summary as a dict, run a campaign.
     summary = cablesim.run(s)                 # the summary.json of the run, as a dict
     result = cablesim.campaign("campaigns/compare_controllers.yaml", "out/c", jobs=2,
                                overrides={"runs": 4})   # its campaign.json
+
+    sim = cablesim.Simulation(s, out_dir="out/lockstep")   # the lockstep loop
+    obs = sim.reset()
+    while obs is not None:
+        obs = sim.step(command_of(obs))        # float64 (uavs, 12) in position mode
+    summary = sim.close()                      # the run folder written
 """
 import json
 import os
+import shutil
 import subprocess
 import tempfile
 
@@ -66,3 +73,72 @@ def campaign(path, out_dir, jobs=1, overrides=None):
         raise RuntimeError(f"cablesim campaign failed ({p.returncode}): {p.stderr.strip()}")
     with open(os.path.join(out_dir, "campaign.json")) as f:
         return json.load(f)
+
+
+class Simulation:
+    """The lockstep loop: the scenario's run, its controller the caller.
+
+    reset(seed=None) starts a run (closing the one before) and returns the
+    observation of its first control tick; step(command) flies the command to
+    the next tick (the physics and the inner loops run in C++, without the
+    GIL) and returns that tick's observation, or None once the run has ended.
+    The ticks, the commands' mode, delay and the reference window are the
+    scenario's controller.python settings (info: the controller's info dict).
+    A bad command (type, dtype, shape, not finite) raises ValueError and ends
+    the run, status crashed. close() writes the run folder (the logs and
+    summary of `cablesim run`; video.mp4 with the cablesim program when the
+    scenario asks for one, video=None, and out_dir is given) and returns the
+    summary as a dict; summary() is close()'s result. out_dir=None: a
+    temporary folder, removed by close(). See docs/python.md.
+    """
+
+    def __init__(self, scenario, out_dir=None, video=None):
+        self._tmp = None if out_dir is not None else tempfile.mkdtemp(prefix="cablesim_")
+        self.out_dir = os.fspath(out_dir) if out_dir is not None else os.path.join(self._tmp, "run")
+        self._video = scenario.video if video is None else bool(video)
+        self._sim = _cablesim._Simulation(scenario, self.out_dir)
+        self._summary = None
+
+    @property
+    def info(self):
+        return self._sim.info
+
+    @property
+    def done(self):
+        """True before reset() and once the run has ended."""
+        return self._sim.done
+
+    @property
+    def t(self):
+        """The time of the current control tick (s)."""
+        return self._sim.t
+
+    def reset(self, seed=None):
+        self._summary = None
+        return self._sim.reset(seed)
+
+    def step(self, command):
+        return self._sim.step(command)
+
+    def close(self):
+        if self._summary is not None:
+            return self._summary
+        summary = self._sim.close()
+        if summary is None:
+            return None
+        if self._tmp is not None:
+            shutil.rmtree(self._tmp, ignore_errors=True)
+        elif self._video:
+            subprocess.run([cablesim_program, "render", self.out_dir], check=True, capture_output=True)
+        self._summary = summary
+        return summary
+
+    def summary(self):
+        """The summary of the run as a dict (the run closed first)."""
+        return self.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

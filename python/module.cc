@@ -5,14 +5,19 @@
 
 #include <filesystem>
 #include <map>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "pyctl/convert.h"
+#include "pyctl/python_flight.h"
 #include "scenarios/keys.h"
 #include "scenarios/scenario.h"
 #include "sim/adapters.h"
 #include "sim/run_summary.h"
 #include "sim/runner.h"
+#include "sim/stepper.h"
 
 namespace py = pybind11;
 using namespace cablesim;
@@ -49,6 +54,81 @@ py::object run(const scenario::Scenario& s, const std::string& out_dir, bool vid
   return summary_dict(r);
 }
 
+// the lockstep loop (sim/stepper.h) from Python: reset() starts a run and
+// returns the first tick's observation, step(command) flies it to the next
+// tick (without the GIL) and returns its observation, None once the run has
+// ended; close() writes the run folder
+class Simulation {
+ public:
+  Simulation(const scenario::Scenario& s, std::string out_dir) : s_(s), out_dir_(std::move(out_dir)) {}
+
+  py::object reset(std::optional<unsigned> seed) {
+    close();
+    scenario::Scenario s = s_;
+    if (seed) s.seed = *seed;
+    sim::RunOptions o;
+    o.out_dir = out_dir_;
+    stepper_ = std::make_unique<sim::Stepper>(s, o);
+    ticks_ = 0;
+    bool at = false;
+    {
+      py::gil_scoped_release release;
+      at = stepper_->advance();
+    }
+    return at ? tick_observation() : py::none();
+  }
+
+  py::object step(py::handle command) {
+    if (!stepper_ || stepper_->closed()) throw std::runtime_error("no run: call reset() first");
+    if (!stepper_->at_tick()) throw std::runtime_error("the run has ended (" + reason() + "): call close() or reset()");
+    const std::string wrong = pyctl::read_command(command, stepper_->scenario().python.mode, stepper_->controller().command());
+    if (!wrong.empty()) {
+      char at[64];
+      std::snprintf(at, sizeof at, "step %ld (t = %.6g s)", ticks_, stepper_->input().t);
+      const std::string why = std::string("the lockstep controller's command of ") + at + ": " + wrong;
+      stepper_->fail(why);
+      throw py::value_error(why);
+    }
+    ++ticks_;
+    bool at = false;
+    {
+      py::gil_scoped_release release;
+      at = stepper_->step();
+    }
+    return at ? tick_observation() : py::none();
+  }
+
+  // the summary of the run (closing it first)
+  py::object close() {
+    if (!stepper_) return summary_;
+    if (!stepper_->closed()) {
+      sim::RunSummary r;
+      {
+        py::gil_scoped_release release;
+        r = stepper_->close();
+      }
+      summary_ = summary_dict(r);
+    }
+    return summary_;
+  }
+
+  bool done() const { return !stepper_ || !stepper_->at_tick(); }
+  double time() const { return stepper_ && stepper_->at_tick() ? stepper_->input().t : 0.0; }
+  py::dict info() const { return pyctl::controller_info(s_); }
+
+ private:
+  py::object tick_observation() const {
+    return pyctl::observation(stepper_->input(), stepper_->scenario().python, ticks_);
+  }
+  std::string reason() const { return stepper_->ended() ? "ended" : "running"; }
+
+  const scenario::Scenario s_;
+  const std::string out_dir_;
+  std::unique_ptr<sim::Stepper> stepper_;
+  long ticks_ = 0;
+  py::object summary_ = py::none();
+};
+
 }  // namespace
 
 PYBIND11_MODULE(_cablesim, m) {
@@ -71,6 +151,7 @@ PYBIND11_MODULE(_cablesim, m) {
       .def_property_readonly("source", [](const scenario::Scenario& s) { return s.source; })
       .def_property_readonly("duration", [](const scenario::Scenario& s) { return s.duration; })
       .def_property_readonly("uavs", [](const scenario::Scenario& s) { return s.uavs.size(); })
+      .def_property_readonly("video", [](const scenario::Scenario& s) { return s.video.enabled; })
       .def_property_readonly("controller",
                              [](const scenario::Scenario& s) { return std::string(scenario::kControllers(s.controller)); })
       .def("to_yaml", [](const scenario::Scenario& s) { return scenario::to_yaml(s); },
@@ -89,5 +170,15 @@ PYBIND11_MODULE(_cablesim, m) {
       },
       py::arg("text"), py::arg("name"), py::arg("overrides") = py::dict());
   m.def("_run", &run, py::arg("scenario"), py::arg("out_dir"), py::arg("video") = false);
+  py::class_<Simulation>(m, "_Simulation")
+      .def(py::init<const scenario::Scenario&, std::string>(), py::arg("scenario"), py::arg("out_dir"))
+      .def("reset", &Simulation::reset, py::arg("seed") = py::none())
+      .def("step", &Simulation::step, py::arg("command"))
+      .def("close", &Simulation::close)
+      .def_property_readonly("done", &Simulation::done)
+      .def_property_readonly("t", &Simulation::time)
+      .def_property_readonly("info", &Simulation::info);
+  // Python controllers named in a scenario run in this interpreter
+  sim::set_python_maker(&pyctl::make_python_flight);
   m.def("mujoco_version", [] { return std::string(mj_versionString()); });
 }

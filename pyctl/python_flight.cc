@@ -1,0 +1,78 @@
+#include "pyctl/python_flight.h"
+
+#include <cstdio>
+#include <stdexcept>
+
+#include "pyctl/convert.h"
+#include "sim/stepper.h"
+
+namespace cablesim::pyctl {
+
+namespace {
+
+// the controller's object: its module imported from spec.path, its class made with info
+py::object make_object(const scenario::Scenario& s) {
+  const scenario::PythonSpec& p = s.python;
+  py::list path = py::module_::import("sys").attr("path");
+  if (path.empty() || std::string(py::str(path[0])) != p.path) path.insert(0, p.path);
+  const py::object module = py::module_::import("importlib").attr("import_module")(p.module);
+  return module.attr(p.class_name.c_str())(controller_info(s));
+}
+
+}  // namespace
+
+PythonFlight::PythonFlight(const scenario::Scenario& s)
+    : spec_(s.python), label_("'" + s.python.module + "." + s.python.class_name + "'"), cmd_(s.uavs.size()) {
+  py::gil_scoped_acquire gil;
+  try {
+    object_ = make_object(s);
+    if (!py::hasattr(object_, "step")) throw std::runtime_error("it has no step method");
+  } catch (const std::exception& e) {
+    object_ = py::object();
+    throw std::runtime_error("controller " + label_ + " (from " + spec_.path + ") cannot be made: " + e.what());
+  }
+}
+
+PythonFlight::~PythonFlight() {
+  py::gil_scoped_acquire gil;
+  object_ = py::object();
+}
+
+sim::CommandMode PythonFlight::mode() const { return sim::command_mode(spec_.mode); }
+
+void PythonFlight::fail(const sim::ControlInput& in, const std::string& what) {
+  failed_ = true;
+  char at[64];
+  std::snprintf(at, sizeof at, "step %ld (t = %.6g s)", steps_, in.t);
+  failure_ = "controller " + label_ + " " + at + ": " + what;
+}
+
+sim::StepCost PythonFlight::step(const sim::ControlInput& in, sim::Plan& plan) {
+  const double cpu0 = sim::thread_cpu_seconds();
+  if (!failed_) {
+    py::gil_scoped_acquire gil;
+    try {
+      const py::object cmd = object_.attr("step")(observation(in, spec_, steps_));
+      const std::string wrong = read_command(cmd, spec_.mode, cmd_);
+      if (!wrong.empty()) fail(in, wrong);
+    } catch (py::error_already_set& e) {
+      fail(in, std::string("raised ") + e.what());
+    } catch (const std::exception& e) {
+      fail(in, e.what());
+    }
+  }
+  if (!failed_) {
+    for (size_t i = 0; i < plan.uav.size(); ++i) plan.uav[i][0] = cmd_[i];
+  }
+  ++steps_;
+  sim::StepCost cost;
+  cost.cpu_s = sim::thread_cpu_seconds() - cpu0;
+  cost.delay_s = spec_.delay;
+  return cost;
+}
+
+std::unique_ptr<sim::FlightController> make_python_flight(const scenario::Scenario& s) {
+  return std::make_unique<PythonFlight>(s);
+}
+
+}  // namespace cablesim::pyctl
