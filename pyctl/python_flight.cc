@@ -1,6 +1,5 @@
 #include "pyctl/python_flight.h"
 
-#include <cstdio>
 #include <stdexcept>
 
 #include "pyctl/convert.h"
@@ -40,11 +39,9 @@ PythonFlight::~PythonFlight() {
 
 sim::CommandMode PythonFlight::mode() const { return sim::command_mode(spec_.mode); }
 
-void PythonFlight::fail(const sim::ControlInput& in, const std::string& what) {
+void PythonFlight::fail(const std::string& what) {
   failed_ = true;
-  char at[64];
-  std::snprintf(at, sizeof at, "step %ld (t = %.6g s)", steps_, in.t);
-  failure_ = "controller " + label_ + " " + at + ": " + what;
+  failure_ = "controller " + label_ + " step " + std::to_string(steps_) + ": " + what;
 }
 
 sim::StepCost PythonFlight::step(const sim::ControlInput& in, sim::Plan& plan) {
@@ -54,11 +51,12 @@ sim::StepCost PythonFlight::step(const sim::ControlInput& in, sim::Plan& plan) {
     try {
       const py::object cmd = object_.attr("step")(observation(in, spec_, steps_));
       const std::string wrong = read_command(cmd, spec_.mode, cmd_);
-      if (!wrong.empty()) fail(in, wrong);
+      if (!wrong.empty()) fail(wrong);
     } catch (py::error_already_set& e) {
-      fail(in, std::string("raised ") + e.what());
+      // the exception's type and message (its traceback is the controller's to print)
+      fail("raised " + std::string(py::str(e.type().attr("__name__"))) + ": " + std::string(py::str(e.value())));
     } catch (const std::exception& e) {
-      fail(in, e.what());
+      fail(e.what());
     }
   }
   if (!failed_) {

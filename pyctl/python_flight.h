@@ -39,7 +39,8 @@ class PythonFlight : public sim::FlightController {
   const char* failure() const override { return failed_ ? failure_.c_str() : nullptr; }
 
  private:
-  void fail(const sim::ControlInput& in, const std::string& what);
+  // the run ends: the controller, the step and what went wrong (the run loop adds the time)
+  void fail(const std::string& what);
 
   scenario::PythonSpec spec_;
   std::string label_;  // "'module.Class'"

@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -84,10 +85,10 @@ class Simulation {
     const std::string wrong = pyctl::read_command(command, stepper_->scenario().python.mode, stepper_->controller().command());
     if (!wrong.empty()) {
       char at[64];
-      std::snprintf(at, sizeof at, "step %ld (t = %.6g s)", ticks_, stepper_->input().t);
-      const std::string why = std::string("the lockstep controller's command of ") + at + ": " + wrong;
+      std::snprintf(at, sizeof at, " (t = %.6g s)", stepper_->input().t);
+      const std::string why = "the lockstep controller step " + std::to_string(ticks_) + ": " + wrong;
       stepper_->fail(why);
-      throw py::value_error(why);
+      throw py::value_error(why + at);
     }
     ++ticks_;
     bool at = false;
