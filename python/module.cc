@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -130,6 +131,29 @@ class Simulation {
   py::object summary_ = py::none();
 };
 
+// the lockstep loop driven from C++ with one constant command (the bench's
+// reference, bench/python_lockstep.py): the wall time of every control
+// period (s), from a tick to the next
+std::vector<double> constant_command_times(const scenario::Scenario& s, const std::string& out_dir, py::handle command) {
+  sim::RunOptions o;
+  o.out_dir = out_dir;
+  sim::Stepper st(s, o);
+  std::vector<sim::CommandNode> cmd(s.uavs.size());
+  const std::string wrong = pyctl::read_command(command, s.python.mode, cmd);
+  if (!wrong.empty()) throw py::value_error(wrong);
+  std::vector<double> times;
+  times.reserve(static_cast<size_t>(s.duration * s.python.rate) + 2);
+  py::gil_scoped_release release;
+  for (bool at = st.advance(); at;) {
+    const auto t0 = std::chrono::steady_clock::now();
+    st.controller().command() = cmd;
+    at = st.step();
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  st.close();
+  return times;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_cablesim, m) {
@@ -179,6 +203,8 @@ PYBIND11_MODULE(_cablesim, m) {
       .def_property_readonly("done", &Simulation::done)
       .def_property_readonly("t", &Simulation::time)
       .def_property_readonly("info", &Simulation::info);
+  m.def("_constant_command_times", &constant_command_times, py::arg("scenario"), py::arg("out_dir"),
+        py::arg("command"));
   // Python controllers named in a scenario run in this interpreter
   sim::set_python_maker(&pyctl::make_python_flight);
   m.def("mujoco_version", [] { return std::string(mj_versionString()); });
