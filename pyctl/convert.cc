@@ -77,7 +77,7 @@ void add_reference(py::dict& o, const sim::ReferenceTrajectory& ref, double t, c
 
 const char* columns_text(scenario::CommandKind mode) {
   return mode == scenario::CommandKind::position ? "position mode: p, v, a, cable_force"
-                                                   : "attitude mode: thrust, q (w x y z), omega, cable_force";
+                                                   : "attitude mode: thrust, q (w x y z), omega";
 }
 
 // one row of a command in its mode into c; false if its quaternion is zero
@@ -95,7 +95,6 @@ bool read_row(const double* r, long stride, scenario::CommandKind mode, sim::Com
   if (q.norm() < 1e-9) return false;
   c.q = q / q.norm();
   c.omega = Vec3(at(5), at(6), at(7));
-  c.cable_force = Vec3(at(8), at(9), at(10));
   return true;
 }
 
@@ -110,7 +109,7 @@ py::dict observation(const sim::ControlInput& in, const scenario::PythonSpec& sp
   return o;
 }
 
-int command_columns(scenario::CommandKind mode) { return mode == scenario::CommandKind::position ? 12 : 11; }
+int command_columns(scenario::CommandKind mode) { return mode == scenario::CommandKind::position ? 12 : 8; }
 
 py::dict controller_info(const scenario::Scenario& s) {
   const nmpc::ModelParams m = sim::nmpc_params(s).model;

@@ -29,7 +29,7 @@ py::dict observation(const sim::ControlInput& in, const scenario::PythonSpec& sp
 // command's columns
 py::dict controller_info(const scenario::Scenario& s);
 
-// the columns of a command row in a mode (position: 12, attitude: 11)
+// the columns of a command row in a mode (position: 12, attitude: 8)
 int command_columns(scenario::CommandKind mode);
 
 // reads the commands of every UAV from cmd (a float64 array of shape

@@ -471,7 +471,7 @@ void describe(V& v, PythonSpec& p) {
          p.path);
   v.number({"rate", "Hz", {1, 10000}, "steps of the controller"}, p.rate);
   v.choice({"mode", "", {}, "its commands: position (p, v, a, cable force) or attitude (thrust, attitude, body "
-                            "rate, cable force)"},
+                            "rate)"},
            p.mode, kCommandKinds);
   v.number({"delay", "s", {0, 1}, "from the measurement (timing measured or modelled: from the end of the "
                                   "computation) to the command taking effect"},

@@ -50,3 +50,17 @@ class WrongDtype(_Bad):
 class List(_Bad):
     def wrong(self, cmd):
         return cmd.tolist()
+
+
+class LevelHover:
+    """attitude mode: every UAV level, with the thrust of its weight and its share of the load's"""
+
+    def __init__(self, info):
+        g = -info["gravity"][2]
+        share = info["load_mass"] / info["uavs"]
+        self.cmd = np.zeros((info["uavs"], 8))
+        self.cmd[:, 0] = (np.asarray(info["uav_mass"]) + share) * g
+        self.cmd[:, 1] = 1.0  # q = (1, 0, 0, 0)
+
+    def step(self, obs):
+        return self.cmd

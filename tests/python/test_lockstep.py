@@ -89,6 +89,46 @@ class Observation(unittest.TestCase):
         self.assertEqual(sim.close()["status"], "ok")
 
 
+class AttitudeMode(unittest.TestCase):
+    def test_thrust_attitude_and_rate_commands(self):
+        s = cablesim.load_scenario(PAPER, overrides={"duration": 0.5, "controller": python_controller(
+            "controllers", "LevelHover", HERE, mode="attitude")})
+        with cablesim.Simulation(s) as sim:
+            self.assertEqual(sim.info["columns"], 8)
+            ctl = controllers.LevelHover(sim.info)
+            obs = sim.reset()
+            while obs is not None:
+                last = obs
+                obs = sim.step(ctl.step(obs))
+            # level UAVs holding the team's weight: the load barely moves in 0.5 s
+            self.assertLess(np.linalg.norm(last["load_v"]), 0.5)
+            np.testing.assert_allclose(np.abs(last["uav_q"][:, 0]), 1, atol=1e-2)
+            self.assertEqual(sim.close()["status"], "ok")
+
+    def test_a_position_command_is_refused(self):
+        s = cablesim.load_scenario(PAPER, overrides={"duration": 0.5, "controller": python_controller(
+            "controllers", "LevelHover", HERE, mode="attitude")})
+        with cablesim.Simulation(s) as sim:
+            sim.reset()
+            with self.assertRaises(ValueError) as c:
+                sim.step(np.zeros((4, 12)))
+            self.assertIn("shape is (4, 12), expected a float64 array of shape (4, 8)", str(c.exception))
+            self.assertEqual(sim.close()["status"], "crashed")
+
+
+class MeasuredTiming(unittest.TestCase):
+    def test_the_python_step_is_charged_to_the_clock(self):
+        # a computer a thousand times slower: the PD's step of some 0.1 ms
+        # then takes tens of simulated ms, and its commands come later
+        ctl = json.dumps(python_controller("pd_controller", "PdController", EXAMPLES))
+        with tempfile.TemporaryDirectory() as tmp:
+            ideal, slow = os.path.join(tmp, "ideal"), os.path.join(tmp, "slow")
+            self.assertEqual(cli_run(ideal, "duration=1", "controller=" + ctl), 0)
+            cli_run(slow, "duration=1", "controller=" + ctl, "timing.mode=measured", "timing.cpu_scale=1000")
+            self.assertNotEqual(pathlib.Path(ideal, "log.csv").read_bytes(), pathlib.Path(slow, "log.csv").read_bytes())
+            self.assertGreater(summary_of(slow)["controller"]["step_cpu_ms"]["median"], 0)
+
+
 class SameLogBothWays(unittest.TestCase):
     def test_lockstep_matches_cablesim_run(self):
         overrides = {"duration": 2, "video.enabled": False}
