@@ -68,6 +68,9 @@ def main():
         for c50, c90, p50, p90 in rows:
             print(f"  {c50 * 1e6:8.1f} / {c90 * 1e6:8.1f}   {p50 * 1e6:8.1f} / {p90 * 1e6:8.1f}   "
                   f"{(p50 - c50) * 1e6:7.1f} / {(p90 - c90) * 1e6:7.1f}")
+        med = [statistics.median(r[k] for r in rows) for k in range(4)]
+        print(f"medians of the {a.pairs} pairs (µs): C++ {med[0] * 1e6:.1f} / {med[1] * 1e6:.1f}, "
+              f"Python {med[2] * 1e6:.1f} / {med[3] * 1e6:.1f}")
         over50 = statistics.median(p50 - c50 for c50, _, p50, _ in rows)
         over90 = statistics.median(p90 - c90 for _, c90, _, p90 in rows)
         print(f"overhead of the Python loop per step, median of {a.pairs} pairs: median {over50 * 1e6:.1f} µs, "
