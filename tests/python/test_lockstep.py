@@ -89,6 +89,33 @@ class Observation(unittest.TestCase):
         self.assertEqual(sim.close()["status"], "ok")
 
 
+class Folder(unittest.TestCase):
+    def test_close_writes_the_folder_and_the_video_the_scenario_asks_for(self):
+        s = cablesim.load_scenario(PAPER, overrides={"duration": 0.2, "video.enabled": True})
+        with tempfile.TemporaryDirectory() as tmp:
+            for video, name in ((None, "asked"), (False, "refused")):
+                out = os.path.join(tmp, name)
+                with cablesim.Simulation(s, out_dir=out, video=video) as sim:
+                    ctl = controllers.Hold(sim.info)
+                    obs = sim.reset(seed=7)
+                    while obs is not None:
+                        obs = sim.step(ctl.step(obs))
+                files = set(os.listdir(out))
+                self.assertLessEqual({"scenario.yaml", "model.xml", "log.csv", "qpos.csv", "summary.json"}, files)
+                self.assertEqual("video.mp4" in files, video is None, name)
+                self.assertIn("seed: 7", pathlib.Path(out, "scenario.yaml").read_text())
+
+    def test_a_temporary_folder_is_removed(self):
+        s = cablesim.load_scenario(PAPER, overrides={"duration": 0.05})
+        sim = cablesim.Simulation(s)
+        folder = os.path.dirname(sim.out_dir)
+        obs = sim.reset()
+        while obs is not None:
+            obs = sim.step(controllers.Hold(sim.info).step(obs))
+        self.assertEqual(sim.close()["status"], "ok")
+        self.assertFalse(os.path.exists(folder))
+
+
 class AttitudeMode(unittest.TestCase):
     def test_thrust_attitude_and_rate_commands(self):
         s = cablesim.load_scenario(PAPER, overrides={"duration": 0.5, "controller": python_controller(
