@@ -98,6 +98,7 @@ class Simulation:
         self._video = scenario.video if video is None else bool(video)
         self._sim = _cablesim._Simulation(scenario, self.out_dir)
         self._summary = None
+        self._started = False
 
     @property
     def info(self):
@@ -114,10 +115,17 @@ class Simulation:
         return self._sim.t
 
     def reset(self, seed=None):
+        """Starts a run (the one before closed: its folder written); seed
+        replaces the scenario's. Returns the first tick's observation."""
+        if self._started:
+            self.close()
         self._summary = None
+        self._started = True
         return self._sim.reset(seed)
 
     def step(self, command):
+        """Flies command (float64, (uavs, 12) in position mode, (uavs, 8) in
+        attitude mode) to the next tick; its observation, or None at the end."""
         return self._sim.step(command)
 
     def close(self):
@@ -136,6 +144,13 @@ class Simulation:
     def summary(self):
         """The summary of the run as a dict (the run closed first)."""
         return self.close()
+
+    def __del__(self):
+        # a run never closed still writes its folder; a temporary one is removed
+        try:
+            self.close()
+        except Exception:
+            pass
 
     def __enter__(self):
         return self
