@@ -247,6 +247,19 @@ class BadControllers(unittest.TestCase):
             self.assertIn("No module named", p.stderr)
 
 
+class Campaign(unittest.TestCase):
+    def test_a_campaign_of_a_python_controller(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            ctl = json.dumps(python_controller("pd_controller", "PdController", EXAMPLES))
+            path = pathlib.Path(tmp, "c.yaml")
+            path.write_text(f"name: c\nscenario: {PAPER}\nruns: 2\nseed: 3\nset:\n  duration: 0.5\n"
+                            f"  video.enabled: false\n  controller: {ctl}\n"
+                            "parameters:\n  load.mass: {uniform: [-0.3, 0.3], relative: true}\n")
+            d = cablesim.campaign(path, os.path.join(tmp, "out"), jobs=1)
+            self.assertEqual(d["finished"], 2)
+            self.assertEqual(d["ended_ok"]["count"], 2)
+
+
 class Example(unittest.TestCase):
     def test_pd_example_flies_the_paper_manoeuvre(self):
         with tempfile.TemporaryDirectory() as tmp:
