@@ -82,7 +82,7 @@ class Simulation {
 
   py::object step(py::handle command) {
     if (!stepper_ || stepper_->closed()) throw std::runtime_error("no run: call reset() first");
-    if (!stepper_->at_tick()) throw std::runtime_error("the run has ended (" + reason() + "): call close() or reset()");
+    if (!stepper_->at_tick()) throw std::runtime_error("the run has ended: call close() or reset()");
     const std::string wrong = pyctl::read_command(command, stepper_->scenario().python.mode, stepper_->controller().command());
     if (!wrong.empty()) {
       char at[64];
@@ -122,7 +122,6 @@ class Simulation {
   py::object tick_observation() const {
     return pyctl::observation(stepper_->input(), stepper_->scenario().python, ticks_);
   }
-  std::string reason() const { return stepper_->ended() ? "ended" : "running"; }
 
   const scenario::Scenario s_;
   const std::string out_dir_;

@@ -6,8 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
 #include <vector>
 
+#include "sim/adapters.h"
 #include "sim/closed_loop.h"
 #include "sim/physics.h"
 
@@ -163,6 +165,27 @@ TEST(FlightController, TheScenarioNamesTheController) {
     const auto s = paper({std::string("controller=") + name});
     EXPECT_STREQ(sim::make_flight_controller(s)->name(), name);
   }
+}
+
+// a Python controller needs a program that makes them: without one the
+// scenario is refused at its controller key, and the maker set is the one used
+TEST(FlightController, APythonControllerNeedsAMaker) {
+  const auto s = paper({"controller={type: python, module: m, class: C}"});
+  ASSERT_EQ(sim::python_maker(), nullptr);
+  EXPECT_THROW(sim::make_flight_controller(s), std::invalid_argument);
+  try {
+    sim::check(s);
+    ADD_FAILURE() << "checked without a maker";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_EQ(e.key, "controller");
+    EXPECT_NE(std::string(e.what()).find("Python support"), std::string::npos) << e.what();
+  }
+  sim::set_python_maker([](const scenario::Scenario&) -> std::unique_ptr<sim::FlightController> {
+    return std::make_unique<Scripted>(50, sim::CommandMode::position, 0, 1);
+  });
+  EXPECT_NO_THROW(sim::check(s));
+  EXPECT_STREQ(sim::make_flight_controller(s)->name(), "scripted");
+  sim::set_python_maker(nullptr);
 }
 
 }  // namespace
