@@ -3,7 +3,8 @@
 // truth (wind, actuator faults); then the loop measures the truth once and
 // shows the step to its observers, and ends the run on a divergence, a crash,
 // the end of the scenario or a stop request. everything is allocated at
-// construction and in start(); step() never allocates and never throws.
+// construction and in start(); step() (and its halves, begin_step() and
+// end_step()) never allocates and never throws.
 #pragma once
 
 #include <atomic>
