@@ -24,3 +24,5 @@ cablesim_test(test_closed_loop_timing SOURCES test_closed_loop_timing.cc LIBS ca
 cablesim_test(test_backoff_plan SOURCES test_backoff_plan.cc LIBS cablesim_sim LABELS integration)
 # nmpc.constraints.tension_rate_max keeps the tension limit on elastic cables
 cablesim_test(test_tension_rate_closed_loop SOURCES test_tension_rate_closed_loop.cc LIBS cablesim_sim LABELS integration)
+cablesim_test(test_stepper SOURCES test_stepper.cc LIBS cablesim_sim)
+cablesim_count_allocations(test_stepper)
