@@ -24,6 +24,7 @@
 //
 //   bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] [--mode rti|rti_qp|sqp] [--evict MB]
 //              [--restart-floor F] [--restart-step S] [--newton-steps K] [--budget MS]
+//              [--restart-iterations K]
 //              [--budget-clock measured|modelled] [--small-pages] [--csv FILE] [sizes ...]
 //
 // several horizons (--nodes 20,40) fly side by side: one NMPC per horizon,
@@ -41,7 +42,8 @@
 // so a horizon whose data fit the caches finds them there from the step before.
 //
 // --restart-floor F sets solver.restart_floor (default 0: restarts from a
-// cold start), --restart-step and --newton-steps theirs (0.9 and 3).
+// cold start), --restart-step and --newton-steps theirs (0.9 and 3),
+// --restart-iterations solver.restart_iterations (2; binds with a budget).
 // --budget MS bounds every step's computation (solver.budget; default 0:
 // none) on the thread cpu clock, or with --budget-clock modelled on the
 // cost model's (nmpc::StepCostModel).
@@ -98,7 +100,7 @@ int usage(const char* msg) {
   std::fprintf(stderr,
                "bench_nmpc: %s\nusage: bench_nmpc [--steps S] [--nodes N[,N2...]] [--rate HZ] "
                "[--mode rti|rti_qp|sqp] [--evict MB] [--restart-floor F] [--restart-step S] [--newton-steps K] "
-               "[--budget MS] [--budget-clock measured|modelled] [--small-pages] [--csv FILE] "
+               "[--budget MS] [--budget-clock measured|modelled] [--restart-iterations K] [--small-pages] [--csv FILE] "
                "[sizes 2..10 ...]\n",
                msg);
   return 2;
@@ -176,7 +178,7 @@ bool parse_list(const char* s, int lo, int hi, std::vector<int>& out) {
 struct Options {
   int steps = 2000, rate = 100, evict_mb = 0;
   double restart_floor = 0.0, restart_step = 0.9, budget_ms = 0.0;
-  int newton_steps = 3;
+  int newton_steps = 3, restart_iterations = 2;
   SolverParams::BudgetClock budget_clock = SolverParams::BudgetClock::measured;
   bool huge_pages = true;
   std::vector<int> horizons = {20};
@@ -191,7 +193,7 @@ bool parse_valued(int argc, char** argv, int& a, Options& o, int& status) {
   const std::string arg = argv[a];
   if (arg != "--steps" && arg != "--nodes" && arg != "--rate" && arg != "--mode" && arg != "--evict" &&
       arg != "--restart-floor" && arg != "--csv" && arg != "--budget" && arg != "--budget-clock" &&
-      arg != "--restart-step" && arg != "--newton-steps")
+      arg != "--restart-step" && arg != "--newton-steps" && arg != "--restart-iterations")
     return false;
   status = 0;
   if (a + 1 >= argc) {
@@ -209,6 +211,8 @@ bool parse_valued(int argc, char** argv, int& a, Options& o, int& status) {
   else if (arg == "--budget" && !parse_double(v, 0, 1e4, o.budget_ms)) status = usage("--budget: 0..10000 ms");
   else if (arg == "--restart-step" && !parse_double(v, 0, 1, o.restart_step)) status = usage("--restart-step: 0..1");
   else if (arg == "--newton-steps" && !parse_int(v, 1, 100, o.newton_steps)) status = usage("--newton-steps: 1..100");
+  else if (arg == "--restart-iterations" && !parse_int(v, 1, 1000, o.restart_iterations))
+    status = usage("--restart-iterations: 1..1000");
   if (arg == "--budget-clock") {
     const std::string c = v;
     if (c == "modelled") o.budget_clock = SolverParams::BudgetClock::modelled;
@@ -255,8 +259,10 @@ void print_header(const Options& o) {
   if (o.restart_step != 0.9 || o.newton_steps != 3)
     std::printf("solver.restart_step %g, solver.newton_steps %d\n", o.restart_step, o.newton_steps);
   if (o.budget_ms > 0)
-    std::printf("budget %g ms per step (solver.budget) on the %s clock\n", o.budget_ms,
-                o.budget_clock == SolverParams::BudgetClock::measured ? "thread cpu" : "modelled");
+    std::printf("budget %g ms per step (solver.budget) on the %s clock, restarts of at most %d iterations per step "
+                "(solver.restart_iterations)\n",
+                o.budget_ms, o.budget_clock == SolverParams::BudgetClock::measured ? "thread cpu" : "modelled",
+                o.restart_iterations);
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: "
               "steps with one Newton system, median and share; ratio: medians of step and "
@@ -281,6 +287,7 @@ Loops make_loops(int n, const Options& o) {
     p.solver.restart_floor = o.restart_floor;
     p.solver.restart_step = o.restart_step;
     p.solver.newton_steps = o.newton_steps;
+    p.solver.restart_iterations = o.restart_iterations;
     p.solver.budget = 1e-3 * o.budget_ms;
     p.solver.budget_clock = o.budget_clock;
     loops.push_back(std::make_unique<Loop>(p, n));

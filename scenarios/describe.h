@@ -201,8 +201,12 @@ void describe(V& v, SolverSpec& o) {
   v.number({"restart_step", "", {0, 1}, "rti: a shorter Newton step restarts"}, o.restart_step);
   v.integer({"newton_steps", "", {1, 100}, "rti: Newton systems of a preparation before a restart"},
             o.newton_steps);
-  v.number({"restart_floor", "", {0, 100}, "rti: 0 restarts cold; > 0 warm, multipliers raised to it"},
+  v.number({"restart_floor", "", {0, 100}, "rti: 0 restarts cold (with a budget warm from 0.1); > 0 warm, "
+                                           "multipliers raised to it"},
            o.restart_floor);
+  v.integer({"restart_iterations", "", {1, 1000}, "rti, under a budget: a restart's interior-point iterations per "
+                                                  "step, the rest in the next steps"},
+            o.restart_iterations);
   v.number({"budget", "", {0, 100}, "rti: a step's computation at most this share of the period (timing measured "
                                     "or modelled); 0: none"},
            o.budget);

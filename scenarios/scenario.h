@@ -218,6 +218,7 @@ struct SolverSpec {
   double restart_step = 0.9;
   int newton_steps = 3;
   double restart_floor = 0.0;
+  int restart_iterations = 2;         // per step, under a budget
   double budget = 0.9;                // of the control period (timing measured or modelled); 0: none
 };
 

@@ -31,6 +31,7 @@ nmpc::SolverParams solver_params(const scenario::SolverSpec& o) {
   p.restart_step = o.restart_step;
   p.newton_steps = o.newton_steps;
   p.restart_floor = o.restart_floor;
+  p.restart_iterations = o.restart_iterations;
   return p;
 }
 

@@ -132,7 +132,8 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   };
   // a restart within the budget: solve_restart() with the QP's iterations
   // capped at what the budget affords after `lin` more linearisations and
-  // `after` more Newton systems; an iterate stopped there is taken (status
+  // `after` more Newton systems, and at solver.restart_iterations; an
+  // iterate stopped there is taken (status
   // success, stats.budget_limited). false: not even one iteration fits
   bool budgeted_restart(int lin, int after, RestartSolve& r);
   RestartSolve solve_restart();

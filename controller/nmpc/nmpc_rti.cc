@@ -70,7 +70,9 @@ void NmpcCore::prepare_step(bool fused) {
 }
 
 bool NmpcCore::budgeted_restart(int lin, int after, RestartSolve& r) {
-  const int cap = affordable(lin) - after;
+  // (and, under a budget, at restart_iterations: the rest in the next steps)
+  int cap = affordable(lin) - after;
+  if (p.solver.budget > 0) cap = std::min(cap, p.solver.restart_iterations);
   if (cap < 1) {
     stats.budget_limited = true;
     return false;

@@ -17,9 +17,13 @@ qp::OcpQpOptions qp_options(const SolverParams& s) {
   o.tol_stationarity = o.tol_equality = o.tol_inequality = o.tol_complementarity = s.qp_tol;
   o.regularization = s.qp_regularization;
   o.warm_start = s.qp_warm_start;
-  if (s.mode == SolverMode::rti && s.restart_floor > 0) {
+  // rti: restarts warm from restart_floor, or under a budget from its
+  // continuation floor (a capped restart's iterate is where the next one
+  // goes on, see SolverParams::restart_floor)
+  const double floor = s.restart_floor > 0 ? s.restart_floor : s.budget > 0 ? kBudgetRestartFloor : 0.0;
+  if (s.mode == SolverMode::rti && floor > 0) {
     o.warm_start = true;
-    o.warm_start_min = s.restart_floor;
+    o.warm_start_min = floor;
   }
   // rti: the QPs of (re)starts stop at the barrier floor of the real-time
   // steps that follow them, a well-centred start for those

@@ -102,6 +102,7 @@ void SolverParams::validate() const {
   require(restart_step >= 0 && restart_step <= 1, "solver.restart_step", "must be in [0, 1]");
   require(newton_steps >= 1, "solver.newton_steps", "must be >= 1");
   require(finite(restart_floor) && restart_floor >= 0, "solver.restart_floor", "must be >= 0");
+  require(restart_iterations >= 1, "solver.restart_iterations", "must be >= 1");
   require(finite(budget) && budget >= 0, "solver.budget", "must be >= 0");
   require(finite(budget_scale) && budget_scale > 0, "solver.budget_scale", "must be > 0");
 }

@@ -89,6 +89,10 @@ struct ConstraintParams {
 enum class SolverMode { rti, rti_qp, sqp };
 const char* to_string(SolverMode m);
 
+// multipliers of the scaled constraint rows: the start of every restart under
+// a budget where restart_floor is 0 (see there)
+inline constexpr double kBudgetRestartFloor = 0.1;
+
 struct SolverParams {
   SolverMode mode = SolverMode::rti;
   int max_iterations = 50;         // SQP iterations (sqp mode)
@@ -124,8 +128,19 @@ struct SolverParams {
   // once more from a cold start. units of the multipliers of the
   // scaled constraint rows; replaces qp_warm_start in rti mode when > 0.
   // with 0.1 the shipped scenarios took 7 to 29 % fewer Newton systems, but
-  // the results differ slightly (docs/scenario.md), so it is not the default.
+  // the results differ slightly (docs/scenario.md), so it is not the default
+  // without a budget. with a budget (see there) 0 means kBudgetRestartFloor:
+  // restarts are then always warm, so a restart that the budget stopped
+  // short of convergence is continued by the next step's restart from its
+  // iterate (multipliers and slacks, shifted by a node) instead of begun
+  // again from a cold start (docs/speed.md, "Bounded work per step").
   double restart_floor = 0.0;
+  // rti, with a budget: interior-point iterations a restart's QP may take in
+  // one step (besides what the budget affords). a restart stopped there is
+  // continued by the next steps (see restart_floor): the work of a
+  // converged solve spreads over several steps, and the real-time steps in
+  // between often make the rest of it unnecessary. no effect without a budget.
+  int restart_iterations = 2;
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.
   int fallback_steps = 3;

@@ -70,6 +70,7 @@ TEST(Adapters, TheScenariosDefaultsAreTheLibrariesDefaults) {
   EXPECT_EQ(o.restart_step, dO.restart_step);
   EXPECT_EQ(o.newton_steps, dO.newton_steps);
   EXPECT_EQ(o.restart_floor, dO.restart_floor);
+  EXPECT_EQ(o.restart_iterations, dO.restart_iterations);
   // the inner loop's gains (its mode and tilt are the scenario's own choice)
   const controller::Params il = sim::inner_loop_params(s, 0);
   const controller::Gains g;

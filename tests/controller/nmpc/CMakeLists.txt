@@ -12,3 +12,5 @@ target_compile_definitions(test_nmpc_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)
 # the reference consistent with the model's dynamics along a trajectory
 cablesim_test(test_consistent_reference SOURCES test_consistent_reference.cc LIBS cablesim_nmpc)
+# the step budget: every step within it, stopped restarts continued
+cablesim_test(test_nmpc_budget SOURCES test_nmpc_budget.cc LIBS cablesim_nmpc)
