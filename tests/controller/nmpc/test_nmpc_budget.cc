@@ -2,7 +2,8 @@
 // paper's manoeuvre flown on the NMPC's own model, as bench_nmpc flies it:
 // every step within it, and the restarts it stops short of convergence
 // continued by the following steps until the real-time iteration has
-// converged again.
+// converged again (restarts begun anew from a cold start at every step,
+// the scheme before restart_iterations, fail both tests).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,36 +63,56 @@ int longest_limited_run(const Flight& f) {
   return longest;
 }
 
-TEST(NmpcBudget, EveryStepWithinItAndStoppedRestartsContinued) {
+// the paper's manoeuvre at 4 UAVs under a budget of `share` of the period:
+// every step within it; restarts stopped short of convergence (a converged
+// one needs more Newton systems than a step may take) that the next steps
+// finish: at most max_run steps in a row stop at the budget, and the load
+// reaches the set point as the unbounded controller's does (the paths differ
+// in the start, where the unbounded steps solve their QPs and the bounded
+// ones do not)
+void expect_continued(double share, int max_run) {
   const int n = 4, steps = 500;
-  const double budget = 0.9 * kPeriod;
-  const Flight bounded = fly(n, steps, budget), free = fly(n, steps, 0.0);
+  const double budget = share * kPeriod;
+  static const Flight free = fly(n, steps, 0.0);
+  const Flight bounded = fly(n, steps, budget);
   const StepCostModel unit = StepCostModel::calibrated(n, 20);
-  int stopped_restarts = 0;
+  int stopped_restarts = 0, free_long = 0;
   for (int k = 0; k < steps; ++k) {
     const SolveStats& st = bounded.steps[k];
     EXPECT_EQ(st.status, SolveStatus::success) << "step " << k;
     EXPECT_LE(unit.prepare_cost(st) + unit.feedback_cost(st), budget + 1e-12) << "step " << k;
     stopped_restarts += st.restarted && st.budget_limited;
+    free_long = std::max(free_long, free.steps[k].qp_iterations);
   }
-  int free_long = 0;
-  for (const SolveStats& st : free.steps) free_long = std::max(free_long, st.qp_iterations);
-  std::printf("stopped restarts %d, longest run at the budget %d steps; unbounded: longest step %d Newton systems\n",
-              stopped_restarts, longest_limited_run(bounded), free_long);
-  // restarts stopped short of convergence (a converged one needs more
-  // Newton systems than a step may take) ...
+  std::printf("budget %.1f ms: stopped restarts %d, longest run at the budget %d steps; unbounded: longest step %d "
+              "Newton systems\n",
+              1e3 * budget, stopped_restarts, longest_limited_run(bounded), free_long);
   ASSERT_GT(stopped_restarts, 0);
-  ASSERT_GT(free_long, 2 + 1);
-  // ... that the next steps finish: never more than a few in a row stop
-  // at the budget, and the flight is the unbounded one's
-  EXPECT_LE(longest_limited_run(bounded), 10);
-  double dp = 0, dq = 0;
-  for (int k = 0; k < steps; ++k) {
-    dp = std::max(dp, (bounded.load[k].segment<3>(kP) - free.load[k].segment<3>(kP)).norm());
-    dq = std::max(dq, quat_angle(bounded.load[k].segment<4>(kQ), free.load[k].segment<4>(kQ)));
+  ASSERT_GT(unit.newton_s * free_long, budget);
+  EXPECT_LE(longest_limited_run(bounded), max_run);
+  const auto error = [](const Flight& f, int k) {
+    return std::make_pair((f.load[k].segment<3>(kP) - paper_target_position()).norm(),
+                          quat_angle(f.load[k].segment<4>(kQ), paper_target_attitude()) * 180 / M_PI);
+  };
+  for (int k : {199, 299, steps - 1}) {
+    const auto [pb, ab] = error(bounded, k);
+    const auto [pf, af] = error(free, k);
+    std::printf("at %.0f s: bounded %.4f m, %.3f deg; unbounded %.4f m, %.3f deg\n", (k + 1) * kPeriod, pb, ab, pf, af);
   }
-  std::printf("largest distance to the unbounded flight: %.4f m, %.4f deg; at the end %.2e m\n", dp, dq * 180 / M_PI,
-              (bounded.load.back().segment<3>(kP) - free.load.back().segment<3>(kP)).norm());
+  const auto [pb, ab] = error(bounded, steps - 1);
+  const auto [pf, af] = error(free, steps - 1);
+  EXPECT_LT(pb, 1.2 * pf + 0.01);
+  EXPECT_LT(ab, 1.2 * af + 0.5);
+  EXPECT_LT(pb, 0.2 * paper_target_position().norm());
 }
+
+// the default budget (0.9 of the period): a restart stopped there is
+// finished within a few steps
+TEST(NmpcBudget, EveryStepWithinItAndStoppedRestartsFinishedByTheNextSteps) { expect_continued(0.9, 5); }
+
+// a third of the period, where even the restart of a step at rest cannot
+// converge in one step (as at 10 UAVs with the default): the restarts
+// continued from their iterates still converge
+TEST(NmpcBudget, RestartsThatNeverFitInOneStepStillConverge) { expect_continued(0.3, 40); }
 
 }  // namespace
