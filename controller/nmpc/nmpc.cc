@@ -160,6 +160,7 @@ void Nmpc::shift() { shift(impl_->dt); }
 void Nmpc::shift(double d) {
   NmpcCore& m = *impl_;
   if (!(d > 0) || !std::isfinite(d)) return;
+  m.last_shift = d;
   if (m.iterate != detail::IterateState::uninitialised) {
     m.shift_trajectory(m.xs, m.us, d);
     m.shift_multipliers(static_cast<int>(std::lround(d / m.dt)));

@@ -224,6 +224,7 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   double budget_cpu0 = 0.0, window_spent = 0.0;
   double last_prepare_cost = 0.0, last_feedback_cost = 0.0;  // s, on the budget's clock
   bool in_feedback = false, prepared_since_feedback = false;
+  double last_shift = 0.0;  // s, the last shift() (the control period)
   SolveStats stats;
 };
 

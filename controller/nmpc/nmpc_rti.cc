@@ -70,9 +70,10 @@ void NmpcCore::prepare_step(bool fused) {
 }
 
 bool NmpcCore::budgeted_restart(int lin, int after, RestartSolve& r) {
-  // (and, under a budget, at restart_iterations: the rest in the next steps)
+  // (and, under a budget with steps of half a node or less, at
+  // restart_iterations: the rest in the next steps)
   int cap = affordable(lin) - after;
-  if (p.solver.budget > 0) cap = std::min(cap, p.solver.restart_iterations);
+  if (p.solver.budget > 0 && last_shift > 0 && 2 * last_shift <= dt) cap = std::min(cap, p.solver.restart_iterations);
   if (cap < 1) {
     stats.budget_limited = true;
     return false;

@@ -136,10 +136,13 @@ struct SolverParams {
   // again from a cold start (docs/speed.md, "Bounded work per step").
   double restart_floor = 0.0;
   // rti, with a budget: interior-point iterations a restart's QP may take in
-  // one step (besides what the budget affords). a restart stopped there is
+  // one step (besides what the budget affords), where the steps are half a
+  // node interval or shorter (the last shift()). a restart stopped there is
   // continued by the next steps (see restart_floor): the work of a
   // converged solve spreads over several steps, and the real-time steps in
-  // between often make the rest of it unnecessary. no effect without a budget.
+  // between often make the rest of it unnecessary. with steps of a node or
+  // more (10 Hz at dt = 0.1 s) a plan short of convergence is flown for too
+  // long: there only the budget stops a restart. no effect without a budget.
   int restart_iterations = 2;
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.
