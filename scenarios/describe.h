@@ -204,8 +204,8 @@ void describe(V& v, SolverSpec& o) {
   v.number({"restart_floor", "", {0, 100}, "rti: 0 restarts cold (with a budget warm from 0.1); > 0 warm, "
                                            "multipliers raised to it"},
            o.restart_floor);
-  v.integer({"restart_iterations", "", {1, 1000}, "rti, under a budget: a restart's interior-point iterations per "
-                                                  "step, the rest in the next steps"},
+  v.integer({"restart_iterations", "", {1, 1000}, "rti, under a budget, steps <= half a node: a restart's "
+                                                  "interior-point iterations per step, the rest in the next ones"},
             o.restart_iterations);
   v.number({"budget", "", {0, 100}, "rti: a step's computation at most this share of the period (timing measured "
                                     "or modelled); 0: none"},
