@@ -136,7 +136,8 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   };
   // a restart within the budget: solve_restart() with the QP's iterations
   // capped at what the budget affords after `lin` more linearisations and
-  // `after` more Newton systems; an iterate stopped there is taken (status
+  // `after` more Newton systems, and at solver.restart_iterations; an
+  // iterate stopped there is taken (status
   // success, stats.budget_limited). false: not even one iteration fits
   bool budgeted_restart(int lin, int after, RestartSolve& r);
   RestartSolve solve_restart();
@@ -232,6 +233,7 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   double budget_cpu0 = 0.0, window_spent = 0.0;
   double last_prepare_cost = 0.0, last_feedback_cost = 0.0;  // s, on the budget's clock
   bool in_feedback = false, prepared_since_feedback = false;
+  double last_shift = 0.0;  // s, the last shift() (the control period)
   SolveStats stats;
 };
 

@@ -14,3 +14,5 @@ target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)
 cablesim_test(test_consistent_reference SOURCES test_consistent_reference.cc LIBS cablesim_nmpc)
 # constraints.tension_rate: the step of a plan's first tension, bounded
 cablesim_test(test_nmpc_tension_rate SOURCES test_nmpc_tension_rate.cc LIBS cablesim_nmpc)
+# the step budget: every step within it, stopped restarts continued
+cablesim_test(test_nmpc_budget SOURCES test_nmpc_budget.cc LIBS cablesim_nmpc)
