@@ -304,6 +304,9 @@ void describe(V& v, NmpcSection s) {
   v.custom({"delay", "s", {0, 10}, "a solution takes effect this long after its measurement, or `measured`: after "
                                    "its feedback phase's real time", "0"},
            DelayField{n});
+  v.choice({"reference_input", "", {},
+            "the input of the UAV references between nodes: each node's own, or the interval's at both ends"},
+           n.reference_input, kReferenceInputs);
   v.section("weights", "", n.weights);
   v.section("backoff", "margins from `limits:` the NMPC plans with (docs/scenario.md, Back-offs)", n.backoff);
   v.section("constraints", "", ConstraintsSection{n.constraints, true, &n.backoff});

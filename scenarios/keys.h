@@ -58,6 +58,7 @@ inline constexpr Names<LoadShape, 3> kLoadShapes{{"box", "cylinder", "sphere"}};
 inline constexpr Names<CableModel, 3> kCableModels{{"rigid", "elastic", "rope"}};
 inline constexpr Names<ControllerKind, 3> kControllers{{"nmpc", "hover", "geometric"}};
 inline constexpr Names<SolverMode, 3> kSolverModes{{"rti", "rti_qp", "sqp"}};
+inline constexpr Names<ReferenceInput, 2> kReferenceInputs{{"node", "interval"}};
 inline constexpr Names<TimingMode, 3> kTimingModes{{"ideal", "measured", "modelled"}};
 inline constexpr Names<InnerLoopMode, 2> kInnerLoopModes{{"position", "attitude"}};
 inline constexpr Names<CameraMode, 4> kCameraModes{{"follow", "fixed", "top", "side"}};

@@ -221,12 +221,17 @@ struct SolverSpec {
   double budget = 0.9;                // of the control period (timing measured or modelled); 0: none
 };
 
+enum class ReferenceInput { node, interval };
+
 struct NmpcSpec {
   double rate = 100;                  // Hz
   bool delay_measured = false;        // apply each solution after its real solve time
   double delay = 0;                   // s, fixed delay (when not measured)
   double horizon = 2.0;               // s
   int nodes = 20;                     // shooting intervals over the horizon
+  // the input the UAV references of a shooting interval are made with:
+  // every node's own (node) or the interval's at both of its ends (interval)
+  ReferenceInput reference_input = ReferenceInput::node;
   WeightsSpec weights;
   BackoffSpec backoff;
   // what the NMPC plans with; a family with a back-off holds the limits

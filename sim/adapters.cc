@@ -117,6 +117,8 @@ nmpc::NmpcParams nmpc_params(const scenario::Scenario& s) {
   p.model = model_params(s);
   p.horizon = s.nmpc.horizon;
   p.nodes = s.nmpc.nodes;
+  p.reference_input = s.nmpc.reference_input == scenario::ReferenceInput::interval ? nmpc::ReferenceInput::interval
+                                                                                   : nmpc::ReferenceInput::node;
   p.weights = weight_params(s.nmpc.weights);
   p.constraints = constraint_params(s.nmpc.constraints, s.nmpc.slack);
   p.solver = solver_params(s.nmpc.solver);

@@ -55,7 +55,7 @@ NmpcCore::NmpcCore(const NmpcParams& params)
       lin(n),
       con(model, params.constraints),
       cost(model, params.weights),
-      uav_builder(model, params.nodes, dt),
+      uav_builder(model, params.nodes, dt, params.reference_input),
       dims(qp::OcpQpDims::uniform(N, ntx(n), nu(n), con.rows(false), con.rows(true))),
       data(dims),
       sol(dims),

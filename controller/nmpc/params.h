@@ -146,10 +146,22 @@ struct SolverParams {
   void validate() const;
 };
 
+// the input the UAV references of a shooting interval are made with.
+// node: every node's reference from its own input, so that between nodes k
+//   and k + 1 the references run from those of u_k to those of u_k+1 (the
+//   thrust, acceleration and attitude of the next interval's tension blend
+//   into this one's);
+// interval: both ends of interval k from u_k, the input the model holds over
+//   it (the end's thrust, acceleration and attitude from x_k+1 and u_k), so
+//   that what the inner loops fly between the nodes is the model's motion to
+//   first order. costs one more evaluation of the dynamics per node.
+enum class ReferenceInput { node, interval };
+
 struct NmpcParams {
   ModelParams model;
   double horizon = 2.0;  // h (s)
   int nodes = 20;        // N shooting intervals, dt = h / N
+  ReferenceInput reference_input = ReferenceInput::node;
   WeightParams weights;
   ConstraintParams constraints;
   SolverParams solver;

@@ -57,8 +57,9 @@ Vec3 trapezoid_body_rate(const Vec4& q0, const Vec4& q1_in, double dt) {
   return w.tail<3>();
 }
 
-UavReferenceBuilder::UavReferenceBuilder(const LoadCableModel& model, int nodes, double dt)
-    : model_(model), N_(nodes), dt_(dt), xdot_(model.nx()) {}
+UavReferenceBuilder::UavReferenceBuilder(const LoadCableModel& model, int nodes, double dt,
+                                         ReferenceInput input)
+    : model_(model), N_(nodes), dt_(dt), input_(input), xdot_(model.nx()) {}
 
 void UavReferenceBuilder::build(const std::vector<Eigen::VectorXd>& xs,
                                 const std::vector<Eigen::VectorXd>& us,
@@ -81,10 +82,34 @@ void UavReferenceBuilder::build(const std::vector<Eigen::VectorXd>& xs,
       ref.cable_force = u[t(i)] * xs[k].segment<3>(s(i));
     }
   }
-  // body rates from the attitudes of consecutive nodes
+  // the intervals' ends: the next node's references, or its state with the
+  // interval's input
+  for (int k = 0; k <= N_; ++k) {
+    const bool own = input_ == ReferenceInput::interval && k < N_;
+    if (own) model_.dynamics(xs[k + 1], us[k], xdot_);
+    for (int i = 0; i < n; ++i) {
+      UavReference& ref = refs[i][k];
+      const UavReference& next = refs[i][std::min(k + 1, N_)];
+      if (!own) {
+        ref.a_end = next.a;
+        ref.thrust_end = next.thrust;
+        ref.q_end = next.q;
+        ref.cable_force_end = next.cable_force;
+        continue;
+      }
+      const UavKinematics kin = uav_kinematics(model_.params(), xs[k + 1], us[k], xdot_.segment<3>(kV),
+                                               xdot_.segment<3>(kW), i);
+      ref.a_end = kin.a;
+      ref.thrust_end = kin.f.norm();
+      const Vec3 z = ref.thrust_end > 1e-9 ? Vec3(kin.f / ref.thrust_end) : Vec3::UnitZ();
+      ref.q_end = attitude_from_thrust(z, headings[i]);
+      ref.cable_force_end = us[k][t(i)] * xs[k + 1].segment<3>(s(i));
+    }
+  }
+  // body rates from the attitudes at the ends of every interval
   for (int i = 0; i < n; ++i) {
     for (int k = 0; k < N_; ++k)
-      refs[i][k].omega = trapezoid_body_rate(refs[i][k].q, refs[i][k + 1].q, dt_);
+      refs[i][k].omega = trapezoid_body_rate(refs[i][k].q, refs[i][k].q_end, dt_);
     refs[i][N_].omega = refs[i][N_ - 1].omega;
   }
 }
@@ -105,12 +130,12 @@ UavReference interpolate_uav_reference(const std::vector<UavReference>& refs, do
                h11 = a3 - a2;
   out.p = h00 * r0.p + h10 * dt * r0.v + h01 * r1.p + h11 * dt * r1.v;
   out.v = (1 - a) * r0.v + a * r1.v;
-  out.a = (1 - a) * r0.a + a * r1.a;
-  out.thrust = (1 - a) * r0.thrust + a * r1.thrust;
-  out.cable_force = (1 - a) * r0.cable_force + a * r1.cable_force;
+  out.a = (1 - a) * r0.a + a * r0.a_end;
+  out.thrust = (1 - a) * r0.thrust + a * r0.thrust_end;
+  out.cable_force = (1 - a) * r0.cable_force + a * r0.cable_force_end;
   out.omega = r0.omega;
   const Eigen::Quaterniond q0(r0.q[0], r0.q[1], r0.q[2], r0.q[3]);
-  const Eigen::Quaterniond q1(r1.q[0], r1.q[1], r1.q[2], r1.q[3]);
+  const Eigen::Quaterniond q1(r0.q_end[0], r0.q_end[1], r0.q_end[2], r0.q_end[3]);
   const Eigen::Quaterniond qa = q0.slerp(a, q1).normalized();
   out.q = Vec4(qa.w(), qa.x(), qa.y(), qa.z());
   out.z = quat_to_rot(out.q).col(2);

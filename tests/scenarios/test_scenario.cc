@@ -173,6 +173,16 @@ TEST(Scenario, NmpcStateFreeTime) {
   EXPECT_EQ(error_of(with("limits: {state_free_time: 0.2}\n")).key, "limits.state_free_time");
 }
 
+TEST(Scenario, NmpcReferenceInput) {
+  EXPECT_EQ(load_string(with(""), "s.yaml").nmpc.reference_input, cablesim::scenario::ReferenceInput::node);
+  const Scenario s = load_string(with("nmpc: {reference_input: interval}\n"), "s.yaml");
+  EXPECT_EQ(s.nmpc.reference_input, cablesim::scenario::ReferenceInput::interval);
+  // the resolved scenario keeps it
+  EXPECT_EQ(load_string(to_yaml(s), "resolved.yaml").nmpc.reference_input, cablesim::scenario::ReferenceInput::interval);
+  EXPECT_EQ(error_of(with("nmpc: {reference_input: nodes}\n")).key, "nmpc.reference_input");
+  EXPECT_EQ(error_of(with("nmpc: {reference_input: 1}\n")).key, "nmpc.reference_input");
+}
+
 TEST(Scenario, NmpcSolverModesAndRealTimeSettings) {
   const Scenario s = load_string(with("nmpc:\n  solver: {mode: rti_qp, barrier_min: 1e-6, restart_step: 0.5, "
                                       "newton_steps: 2, restart_floor: 0.5}\n"),
