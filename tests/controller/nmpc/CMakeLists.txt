@@ -12,3 +12,5 @@ target_compile_definitions(test_nmpc_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)
 # the reference consistent with the model's dynamics along a trajectory
 cablesim_test(test_consistent_reference SOURCES test_consistent_reference.cc LIBS cablesim_nmpc)
+# the UAV references between nodes, per ReferenceInput
+cablesim_test(test_uav_reference SOURCES test_uav_reference.cc LIBS cablesim_nmpc)
