@@ -59,6 +59,7 @@ inline constexpr Names<CableModel, 3> kCableModels{{"rigid", "elastic", "rope"}}
 inline constexpr Names<ControllerKind, 4> kControllers{{"nmpc", "hover", "geometric", "python"}};
 inline constexpr Names<CommandKind, 2> kCommandKinds{{"position", "attitude"}};
 inline constexpr Names<SolverMode, 3> kSolverModes{{"rti", "rti_qp", "sqp"}};
+inline constexpr Names<ReferenceInput, 2> kReferenceInputs{{"node", "interval"}};
 inline constexpr Names<TimingMode, 3> kTimingModes{{"ideal", "measured", "modelled"}};
 inline constexpr Names<InnerLoopMode, 2> kInnerLoopModes{{"position", "attitude"}};
 inline constexpr Names<CameraMode, 4> kCameraModes{{"follow", "fixed", "top", "side"}};

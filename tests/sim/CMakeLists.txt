@@ -26,3 +26,4 @@ cablesim_test(test_backoff_plan SOURCES test_backoff_plan.cc LIBS cablesim_sim L
 cablesim_test(test_tension_rate_closed_loop SOURCES test_tension_rate_closed_loop.cc LIBS cablesim_sim LABELS integration)
 cablesim_test(test_stepper SOURCES test_stepper.cc LIBS cablesim_sim)
 cablesim_count_allocations(test_stepper)
+cablesim_test(test_closed_loop_prediction SOURCES test_closed_loop_prediction.cc LIBS cablesim_sim cablesim_nmpc LABELS integration)

@@ -16,3 +16,5 @@ cablesim_test(test_consistent_reference SOURCES test_consistent_reference.cc LIB
 cablesim_test(test_nmpc_tension_rate SOURCES test_nmpc_tension_rate.cc LIBS cablesim_nmpc)
 # the step budget: every step within it, stopped restarts continued
 cablesim_test(test_nmpc_budget SOURCES test_nmpc_budget.cc LIBS cablesim_nmpc)
+# the UAV references between nodes, per ReferenceInput
+cablesim_test(test_uav_reference SOURCES test_uav_reference.cc LIBS cablesim_nmpc)
