@@ -19,10 +19,12 @@ using namespace cablesim;
 
 namespace {
 
-// paper_4uav for its manoeuvre (the first 3 s), no back-off, and sets
+// paper_4uav for its manoeuvre (the first 3 s), no back-off, no tension
+// rate bound (docs/prediction.md), and sets
 std::vector<std::string> no_backoff(std::vector<std::string> sets) {
   for (const char* f : {"tension", "thrust", "s_z", "sigma", "distance"})
     sets.push_back(std::string("nmpc.backoff.") + f + "=0");
+  sets.push_back("nmpc.constraints.tension_rate_max=false");
   sets.insert(sets.begin(), "video.enabled=false");
   sets.insert(sets.begin(), "duration=3");
   return sets;
