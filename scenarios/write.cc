@@ -229,37 +229,26 @@ void write_field(YAML::Emitter& e, const Key& k, ReferenceField f) {
   e << YAML::EndMap;
 }
 
-// the geometric controller's settings after its type
-struct TypedGeometric {
+// a controller's settings (GeometricSpec, PythonSpec) after its type
+template <class Spec>
+struct Typed {
   std::string type;
-  GeometricSpec& g;
+  Spec& spec;
 };
 
-template <class V>
-void describe(V& v, TypedGeometric t) {
+template <class V, class Spec>
+void describe(V& v, Typed<Spec> t) {
   v.word({"type", "", {}, ""}, t.type);
-  describe(v, t.g);
-}
-
-// the Python controller's settings after its type
-struct TypedPython {
-  std::string type;
-  PythonSpec& p;
-};
-
-template <class V>
-void describe(V& v, TypedPython t) {
-  v.word({"type", "", {}, ""}, t.type);
-  describe(v, t.p);
+  describe(v, t.spec);
 }
 
 // a word, or the geometric or Python controller with its settings
 void write_field(YAML::Emitter& e, const Key& k, ControllerField f) {
   e << YAML::Key << k.name << YAML::Value;
   if (f.s.controller == ControllerKind::geometric) {
-    Writer::write_section(e, TypedGeometric{kControllers(f.s.controller), f.s.geometric}, 1);
+    Writer::write_section(e, Typed<GeometricSpec>{kControllers(f.s.controller), f.s.geometric}, 1);
   } else if (f.s.controller == ControllerKind::python) {
-    Writer::write_section(e, TypedPython{kControllers(f.s.controller), f.s.python}, 1);
+    Writer::write_section(e, Typed<PythonSpec>{kControllers(f.s.controller), f.s.python}, 1);
   } else {
     e << kControllers(f.s.controller);
   }
