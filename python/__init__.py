@@ -49,14 +49,24 @@ def load_string(text, name="scenario.yaml", overrides=None):
 
 def run(scenario, out_dir=None, video=False):
     """Runs the scenario into out_dir (None: a temporary folder, removed
-    afterwards) and returns its summary as a dict. video: render video.mp4
-    (not from Python yet: the command line renders it)."""
+    afterwards) and returns its summary as a dict. video: renders the run's
+    video.mp4 into out_dir afterwards, as `cablesim render OUT_DIR` does (it
+    needs an out_dir); RuntimeError if the rendering fails."""
+    if video and out_dir is None:
+        raise ValueError("cablesim.run(video=True) needs an out_dir to write video.mp4 into")
+    if out_dir is None:
+        with tempfile.TemporaryDirectory(prefix="cablesim_") as tmp:
+            return _cablesim._run(scenario, os.path.join(tmp, "run"), False)
+    summary = _cablesim._run(scenario, os.fspath(out_dir), False)
     if video:
-        raise NotImplementedError("cablesim.run renders no video; use `cablesim render OUT_DIR`")
-    if out_dir is not None:
-        return _cablesim._run(scenario, os.fspath(out_dir), False)
-    with tempfile.TemporaryDirectory(prefix="cablesim_") as tmp:
-        return _cablesim._run(scenario, os.path.join(tmp, "run"), False)
+        _render(os.fspath(out_dir))
+    return summary
+
+
+def _render(out_dir):
+    p = subprocess.run([cablesim_program, "render", out_dir], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"cablesim render {out_dir} failed ({p.returncode}): {p.stderr.strip()}")
 
 
 def campaign(path, out_dir, jobs=1, overrides=None):
@@ -137,7 +147,7 @@ class Simulation:
         if self._tmp is not None:
             shutil.rmtree(self._tmp, ignore_errors=True)
         elif self._video:
-            subprocess.run([cablesim_program, "render", self.out_dir], check=True, capture_output=True)
+            _render(self.out_dir)
         self._summary = summary
         return summary
 

@@ -75,6 +75,17 @@ class Run(unittest.TestCase):
                 tempfile.tempdir = saved
             self.assertEqual(os.listdir(tmp), [])
 
+    def test_video_is_rendered_into_the_run_folder(self):
+        s = cablesim.load_scenario(PAPER, overrides={"duration": 0.2})
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "v")
+            self.assertEqual(cablesim.run(s, out_dir=out, video=True)["status"], "ok")
+            self.assertGreater(os.path.getsize(os.path.join(out, "video.mp4")), 0)
+            cablesim.run(s, out_dir=os.path.join(tmp, "plain"))
+            self.assertFalse(os.path.exists(os.path.join(tmp, "plain", "video.mp4")))
+        with self.assertRaises(ValueError):
+            cablesim.run(s, video=True)
+
 
 class Examples(unittest.TestCase):
     def test_campaign_example(self):
