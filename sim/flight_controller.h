@@ -102,7 +102,7 @@ using PythonMaker = std::unique_ptr<FlightController> (*)(const scenario::Scenar
 void set_python_maker(PythonMaker maker);
 // the error of a Python controller in a program without Python support
 inline constexpr char kNoPython[] =
-    "controller: python needs cablesim built with Python support (CMake option CABLESIM_PYTHON_MODULE, "
+    "a Python controller needs cablesim built with Python support (CMake option CABLESIM_PYTHON_MODULE, "
     "Debian's pybind11-dev and python3-dev)";
 PythonMaker python_maker();
 
