@@ -4,6 +4,7 @@
 // between their nodes, and how much the plan in effect overestimated the
 // truth's margin of the same instant. integration test.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -35,11 +36,15 @@ void run(const std::vector<std::string>& sets, test::PredictionProbe& probe) {
   sim::Physics phys(s);
   sim::RunLoop loop(s, phys);
   loop.add(probe);
-  loop.start(std::filesystem::temp_directory_path());
+  // a folder of this process's own: tests run in parallel
+  const auto dir = std::filesystem::temp_directory_path() / ("cablesim_test_prediction_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  loop.start(dir);
   while (loop.step(nullptr)) {
   }
   sim::RunSummary r;
   loop.report(r);
+  std::filesystem::remove_all(dir);
   EXPECT_EQ(r.status, sim::RunStatus::ok) << r.reason;
 }
 

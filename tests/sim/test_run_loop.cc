@@ -1,6 +1,7 @@
 // the run loop's contract with its observers: what they see, how often and
 // in which order, and how a run ends.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -56,13 +57,17 @@ sim::RunSummary run(const scenario::Scenario& s, Recorder& rec, const std::atomi
   sim::Physics phys(s);
   sim::RunLoop loop(s, phys);
   loop.add(rec);
-  loop.start(std::filesystem::temp_directory_path());
+  // a folder of this process's own: tests run in parallel
+  const auto dir = std::filesystem::temp_directory_path() / ("cablesim_test_run_loop_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  loop.start(dir);
   long steps = 0;
   while (loop.step(stop)) ++steps;
   EXPECT_FALSE(loop.step(stop));  // an ended run stays ended
   sim::RunSummary r;
   loop.report(r);
   loop.end(r);
+  std::filesystem::remove_all(dir);
   EXPECT_EQ(rec.steps, steps + 1);
   return r;
 }
