@@ -1,7 +1,9 @@
 # python: the cablesim module for Python (pybind11): load_scenario with the
 # command line's errors, run returning the summary, campaign through the
 # cablesim program. built when pybind11 is found (CABLESIM_PYTHON_MODULE).
-pybind11_add_module(cablesim_python module.cc)
+# NO_EXTRAS: no link-time optimisation of the thin wrapper (gcc would warn
+# about its serial LTRANS jobs)
+pybind11_add_module(cablesim_python NO_EXTRAS module.cc)
 set_target_properties(cablesim_python PROPERTIES OUTPUT_NAME _cablesim
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cablesim)
 target_include_directories(cablesim_python PRIVATE ${CABLESIM_ROOT})
