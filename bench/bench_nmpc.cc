@@ -266,7 +266,8 @@ void print_header(const Options& o) {
   std::printf("mode %s, %d Hz, %d timed steps per size and horizon (ms; newton: mean Newton "
               "systems per step; cpu: thread cpu time; late: steps longer than 1 / rate; one: "
               "steps with one Newton system, median and share; ratio: medians of step and "
-              "one-Newton step over the first horizon's; paired: median over the blocks of %d steps of the ratio of the block medians)\n",
+              "one-Newton step over the first horizon's; paired: median over the blocks of %d steps of the ratio "
+              "of the block medians)\n",
               to_string(o.mode), o.rate, o.steps, kBlock);
   std::printf("%4s %4s %5s | %8s %8s %8s | %8s %8s | %8s %8s | %6s %8s %6s %8s | %8s %8s %6s | %5s %5s %6s\n",
               "uavs", "N", "ntx", "step med", "step p99", "cpu med", "prep med", "prep p99",

@@ -136,7 +136,6 @@ void expect_budget_holds(const char* file) {
   const Flight f = fly({"timing.mode=modelled"}, 3.0, file, [&](const nmpc::Nmpc& m) {
     limited += m.stats().budget_limited;
     const int n = m.num_cables();
-    (void)n;
     for (int k = 0; k < m.nodes(); ++k) {
       const Eigen::VectorXd& u = m.input(k);
       nonfinite += !u.allFinite();
