@@ -2,25 +2,10 @@
 // the cooperative controller's steps (floors active and not) allocate nothing.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <vector>
 
 #include "controller/cooperative.h"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-}  // namespace
-
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/alloc_counter.h"
 
 using namespace cablesim;
 using namespace cablesim::controller;
@@ -39,8 +24,8 @@ TEST(CooperativeNoMalloc, StepsAllocateNothing) {
   r.p = Vec3(10, 3, 5);
   r.q = Vec4(0.6533, 0.2706, -0.2706, 0.6533).normalized();
   int floors = 0;
-  allocations = 0;
-  counting = true;
+  cablesim::testing::g_allocations = 0;
+  cablesim::testing::g_counting = true;
   Eigen::internal::set_is_malloc_allowed(false);
   for (int i = 0; i < 100; ++i) {
     c.step(x, r, heading, out);
@@ -48,7 +33,7 @@ TEST(CooperativeNoMalloc, StepsAllocateNothing) {
     x.omega = Vec3(0.05 * i, -0.04 * i, 0.01 * i);
   }
   Eigen::internal::set_is_malloc_allowed(true);
-  counting = false;
-  EXPECT_EQ(allocations, 0);
+  cablesim::testing::g_counting = false;
+  EXPECT_EQ(cablesim::testing::g_allocations, 0);
   EXPECT_GT(floors, 0);  // the active set was exercised
 }
