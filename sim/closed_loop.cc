@@ -122,12 +122,13 @@ void ClosedLoop::feed_back(double t) {
   last_cost_.cpu_s = prep_.cpu_s + again.cpu_s + fb.cpu_s;
   last_cost_.model_s = prep_.model_s + again.model_s + fb.model_s;
   last_cost_.delay_s = fb.delay_s;
+  last_compute_ = prep_cost_ + fb_cost;
   if (nmpc_) {
     solve_.t = t;
     solve_.apply_t = p.apply_t;
     solve_.start_t = start;
     solve_.end_t = end;
-    solve_.compute_s = prep_cost_ + fb_cost;
+    solve_.compute_s = last_compute_;
     solve_.cpu_s = last_cost_.cpu_s;
     solve_.model_s = last_cost_.model_s;
     solve_.stats = nmpc_->last_solve().stats;

@@ -64,6 +64,9 @@ class ClosedLoop {
   // whether the controller stepped in this step, and what its last step cost
   bool stepped() const { return stepped_; }
   const StepCost& last_step_cost() const { return last_cost_; }
+  // s of simulated time that step's computation took (preparation and
+  // feedback, after timing.cpu_scale; 0 under timing ideal)
+  double last_step_compute() const { return last_compute_; }
   // the plan in effect: node commands of every UAV, and its start time
   const std::vector<std::vector<CommandNode>>& active_plan() const;
   double active_plan_time() const;
@@ -124,6 +127,7 @@ class ClosedLoop {
   double prep_cost_ = 0;          // s, simulated
   bool stepped_ = false;
   StepCost last_cost_;            // of the last step: preparation and feedback
+  double last_compute_ = 0;       // s, its computation on the simulated clock
   SolveRecord solve_;             // the NMPC's last solve, with its times
 };
 

@@ -72,16 +72,19 @@ void DisturbanceRecord::report(RunSummary& r) const {
 void TimingRecord::on_start(const RunContext& c) {
   s_ = &c.scenario;
   loop_ = c.loop;
-  const size_t steps = static_cast<size_t>(c.scenario.duration * c.scenario.nmpc.rate) + 2;
+  if (!loop_) return;
+  // every step the run can make: one at the start, then one per period
+  const size_t steps = static_cast<size_t>(c.scenario.duration * loop_->controller().rate()) + 2;
   compute_ms_.reserve(steps);
   cpu_ms_.reserve(steps);
   model_ms_.reserve(steps);
 }
 
-void TimingRecord::on_solve(const SolveRecord& r) {
-  compute_ms_.push_back(1e3 * r.compute_s);
-  cpu_ms_.push_back(1e3 * r.cpu_s);
-  model_ms_.push_back(1e3 * r.model_s);
+void TimingRecord::on_step(const StepView&) {
+  if (!loop_ || !loop_->stepped() || cpu_ms_.size() == cpu_ms_.capacity()) return;
+  compute_ms_.push_back(1e3 * loop_->last_step_compute());
+  cpu_ms_.push_back(1e3 * loop_->last_step_cost().cpu_s);
+  model_ms_.push_back(1e3 * loop_->last_step_cost().model_s);
 }
 
 void TimingRecord::report(RunSummary& r) const {

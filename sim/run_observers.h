@@ -37,12 +37,12 @@ class DisturbanceRecord : public RunObserver {
   long degraded_steps_ = 0;  // steps with a rotor below full effectiveness
 };
 
-// the NMPC's computation on the simulated clock (scenario timing): the
-// summary's "timing", for closed-loop runs
+// the flight controller's computation on the simulated clock (scenario
+// timing), every step it made: the summary's "timing", for closed-loop runs
 class TimingRecord : public RunObserver {
  public:
   void on_start(const RunContext& c) override;
-  void on_solve(const SolveRecord& r) override;
+  void on_step(const StepView& v) override;
   void report(RunSummary& r) const override;
 
  private:

@@ -105,12 +105,12 @@ struct Quantiles {
   double median = 0, p99 = 0, max = 0;
 };
 
-// summary.json "timing": the NMPC's computation on the simulated clock
-// (scenario timing; sim/compute_timing.h), for closed-loop runs
+// summary.json "timing": the flight controller's computation on the simulated
+// clock (scenario timing; sim/compute_timing.h), for closed-loop runs
 struct TimingSummary {
   std::string mode;               // ideal, measured or modelled
   double cpu_scale = 1;
-  long steps = 0;                 // steps fed back (= nmpc solves)
+  long steps = 0;                 // the flight controller's steps fed back
   long overruns = 0;              // periods whose feedback and next preparation took longer than the period
   long skipped_ticks = 0;         // control ticks that passed while the processor was busy
   double effective_rate_hz = 0;   // steps per simulated second

@@ -40,8 +40,8 @@ Run::Run(const scenario::Scenario& s, const RunOptions& opt, const std::filesyst
   if (loop_.closed_loop()->nmpc()) {
     loop_.add(nmpc_);
     loop_.add(prediction_);
-    loop_.add(timing_);
   }
+  if (!loop_.closed_loop()->open_loop()) loop_.add(timing_);
   loop_.add(disturbances_);
   if (opt.progress && isatty(STDERR_FILENO)) loop_.add(bar_);
   loop_.add(summary_);

@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 
 #include "scenarios/scenario.h"
 #include "sim/runner.h"
@@ -128,6 +130,22 @@ TEST(Runner, TeamHoversUntilTheFirstPlanTakesEffect) {
   ASSERT_EQ(r.status, sim::RunStatus::ok);
   EXPECT_EQ(r.constraints.slack_events, 0);
   EXPECT_EQ(r.constraints.slack_time_s, 0);
+}
+
+// the summary's timing covers every step of the controller that flies, not
+// only the NMPC's: the geometric controller at 100 Hz, its CPU time measured
+TEST(Runner, TimingCountsEveryControllersSteps) {
+  const auto s = scenario::load_file(std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml",
+                                     {"duration=0.5", "controller={type: geometric, rate: 100}",
+                                      "timing.mode=measured", "video.enabled=false"});
+  const auto [r, dir] = run_in(s, ("cablesim_test_runner_timing_" + std::to_string(getpid())).c_str());
+  std::filesystem::remove_all(dir);
+  ASSERT_EQ(r.status, sim::RunStatus::ok);
+  ASSERT_TRUE(r.timing.has_value());
+  EXPECT_EQ(r.timing->steps, 51);  // at t = 0 and every 10 ms to 0.5 s
+  EXPECT_GT(r.timing->cpu_ms.median, 0.0);
+  EXPECT_GT(r.timing->compute_ms.max, 0.0);
+  EXPECT_EQ(r.controller.steps, r.timing->steps);
 }
 
 TEST(Runner, InterruptKeepsTheLogReadable) {
