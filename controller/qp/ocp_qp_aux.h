@@ -96,16 +96,13 @@ void prefetch(const M& m) {
   prefetch(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
 }
 
-// dst += P.middleCols(r0, len) * rhs for a symmetric P stored in its lower
-// triangle only: the rows above r0 from the transposed block left of the
-// diagonal, the diagonal block as a symmetric one, the rows below as stored
-template <class Dst, class Sym, class Rhs>
-void sym_cols_add(Dst&& dst, const Sym& P, int r0, int len, const Rhs& rhs) {
-  const int n = static_cast<int>(P.rows()), r1 = r0 + len;
-  if (r0 > 0) gemm_add(dst.topRows(r0), P.block(r0, 0, len, r0).transpose(), rhs);
-  dst.middleRows(r0, len).noalias() +=
-      P.block(r0, r0, len, len).template selfadjointView<Eigen::Lower>() * rhs;
-  if (r1 < n) gemm_add(dst.bottomRows(n - r1), P.block(r1, r0, n - r1, len), rhs);
+// the strictly upper triangle of the square m set from its lower one (a
+// symmetric matrix kept whole: its column blocks are then plain operands)
+template <class M>
+void mirror_lower(M&& m) {
+  const Eigen::Index n = m.rows();
+  for (Eigen::Index j = 1; j < n; ++j)
+    for (Eigen::Index i = 0; i < j; ++i) m(i, j) = m(j, i);
 }
 
 

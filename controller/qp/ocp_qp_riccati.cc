@@ -75,7 +75,9 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   side_weights(s);
   stage_hessian(k);
   if (k == N()) {
-    P(k).triangularView<Eigen::Lower>() = M.topLeftCorner(s.nz, s.nz);
+    auto Pk = P(k);
+    Pk.triangularView<Eigen::Lower>() = M.topLeftCorner(s.nz, s.nz);
+    mirror_lower(Pk);
     return true;
   }
   return riccati_stage(k, x0_gain);
@@ -95,7 +97,7 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
   auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
   PBA.leftCols(ncol).setZero();
   for_blocks(s, 0, ncol, [&](int r0, int len, int c0, int w, size_t at) {
-    sym_cols_add(PBA.middleCols(c0, w), P1, r0, len, ba_block(s, len, w, at));
+    gemm_add(PBA.middleCols(c0, w), P1.middleCols(r0, len), ba_block(s, len, w, at));
   });
   for_blocks(s, 0, mcol, [&](int r0, int len, int c0, int w, size_t at) {
     // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
@@ -119,6 +121,7 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
     auto Pk = P(k);
     Pk.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
     lower_add(Pk, s.Yt, s.Yt.transpose(), true);
+    mirror_lower(Pk);
   }
   return true;
 }
@@ -146,7 +149,7 @@ void OcpQpSolver::Workspace::backward_stage(int k, bool corrector) {
     return;
   }
   const Stage& n1 = st[k + 1];
-  if (!corrector) s.Prb.noalias() = P(k + 1).selfadjointView<Eigen::Lower>() * s.rb;
+  if (!corrector) s.Prb.noalias() = P(k + 1) * s.rb;
   s.pb = n1.p + s.Prb;
   s.h = s.gn;
   bat_add(s, s.pb, s.h, 0, k > 0 ? s.nz : s.nu);

@@ -39,8 +39,10 @@ struct OcpQpSolver::Workspace {
   // [D C] of the dense rows. shared by the stages: the per-stage storage is
   // smaller and these stay in cache from stage to stage
   Eigen::MatrixXd M, PBA, WCD;
-  // cost-to-go hessians (lower triangles; the upper parts are never
-  // touched): only P_{k+1} and P_k are needed at a time (by the
+  // cost-to-go hessians, symmetric and kept whole (the lower triangle is
+  // computed, the upper one mirrored from it, so that P_{k+1}'s column
+  // blocks are plain operands of the products with the row groups of [B A]
+  // and of P_{k+1} rb): only P_{k+1} and P_k are needed at a time (by the
   // factorisation of stage k), so two buffers of the largest size take
   // turns. the dual step of the dynamics is taken from the stationarity
   // instead of from P (see update), so no stage keeps its P: for long
