@@ -96,6 +96,36 @@ void prefetch(const M& m) {
   prefetch(m.data(), sizeof(double) * static_cast<size_t>(m.size()));
 }
 
+// in place, the Cholesky factorisation of the leading square of the panel
+// a (rows >= columns; its lower part is read) and the rows below it
+// divided by the factor's transpose: for a = [A11; A21] with A11 = L L^T,
+// a becomes [L; A21 L^{-T}] (the upper triangle of the square is left as it
+// was). blocks of kPanel columns: each block is updated by the columns to
+// its left in one product, then factored column by column. false if A11 is
+// not positive definite (a pivot not > 0 or not finite)
+constexpr Eigen::Index kPanel = 8;
+template <class M>
+bool panel_cholesky(M&& a) {
+  const Eigen::Index n = a.rows(), m = a.cols();
+  for (Eigen::Index j = 0; j < m; j += kPanel) {
+    const Eigen::Index b = std::min(kPanel, m - j), r = n - j;
+    if (j > 0) gemm_add(a.block(j, j, r, b), a.block(j, 0, r, j), a.block(j, 0, b, j).transpose(), true);
+    for (Eigen::Index c = 0; c < b; ++c) {
+      double* col = &a(j + c, j + c);
+      for (Eigen::Index p = 0; p < c; ++p) {
+        const double* lp = &a(j + c, j + p);
+        const double f = lp[0];
+        for (Eigen::Index i = 0; i < r - c; ++i) col[i] -= f * lp[i];
+      }
+      const double d = col[0];
+      if (!(d > 0) || !std::isfinite(d)) return false;
+      const double inv = 1.0 / std::sqrt(d);
+      for (Eigen::Index i = 0; i < r - c; ++i) col[i] *= inv;
+    }
+  }
+  return true;
+}
+
 // the strictly upper triangle of the square m set from its lower one (a
 // symmetric matrix kept whole: its column blocks are then plain operands)
 template <class M>

@@ -49,7 +49,7 @@ double factor_flops(const Stage& s, bool first, bool last) {
     f += 2.0 * nx1 * len * w;
     f += lower_flops(w, len) + 2.0 * len * w * std::max(0, ncol - c0 - w);
   });
-  // Cholesky of M_uu, the gain M_xu L^{-T} and P_k = M_xx - Yt Yt^T
+  // Cholesky of M_uu with the gain M_xu L^{-T} (one pass) and P_k = M_xx - Yt Yt^T
   f += nu * nu * nu / 3.0;
   if (!first) f += nx * nu * nu + lower_flops(nx, nu);
   return f;

@@ -108,19 +108,15 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
       gemm_add(M.block(c0 + w, c0, below, w), PBA.block(r0, c0 + w, len, below).transpose(),
                ba_block(s, len, w, at));
   });
-  s.llt.compute(M.topLeftCorner(nu, nu));
-  if (s.llt.info() != Eigen::Success) return false;
-  if (with_x) {
-    s.Yt = M.bottomLeftCorner(nx, nu);
-    for (Eigen::Index i = 0; i < nx; i += kBlk) {
-      auto rows = s.Yt.middleRows(i, std::min<Eigen::Index>(kBlk, nx - i));
-      s.llt.matrixU().solveInPlace<Eigen::OnTheRight>(rows);
-    }
-  }
+  // the Cholesky factor of M_uu and the gain below it, in one pass
+  const int rows = with_x ? s.nz : nu;
+  auto Lf = s.Lf.topRows(rows);
+  Lf = M.topLeftCorner(rows, nu);
+  if (!panel_cholesky(Lf)) return false;
   if (k > 0) {
     auto Pk = P(k);
     Pk.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
-    lower_add(Pk, s.Yt, s.Yt.transpose(), true);
+    lower_add(Pk, s.Yt(), s.Yt().transpose(), true);
     mirror_lower(Pk);
   }
   return true;
@@ -154,18 +150,17 @@ void OcpQpSolver::Workspace::backward_stage(int k, bool corrector) {
   s.h = s.gn;
   bat_add(s, s.pb, s.h, 0, k > 0 ? s.nz : s.nu);
   s.l = s.h.head(s.nu);
-  s.llt.matrixL().solveInPlace(s.l);
+  s.L().solveInPlace(s.l);
   if (k > 0) {
     s.p = s.h.tail(s.nx);
-    s.p.noalias() -= s.Yt * s.l;
+    s.p.noalias() -= s.Yt() * s.l;
   }
 }
 
 void OcpQpSolver::Workspace::prefetch_sweep(int k) const {
   const Stage& s = st[k];
   if (k < N()) {
-    prefetch(s.Yt);
-    prefetch(s.llt.matrixLLT());
+    prefetch(s.Lf);
     prefetch(s.bav.data(), sizeof(double) * s.n_bav);
   }
   if (s.sparse_rows)
@@ -198,8 +193,8 @@ double OcpQpSolver::Workspace::forward(const VectorXd* dx0) {
       Stage& n1 = st[k + 1];
       auto du = s.dz.head(s.nu);
       du = s.l;
-      if (k > 0 || dx0) du.noalias() += s.Yt.transpose() * s.dz.tail(s.nx);
-      s.llt.matrixU().solveInPlace(du);
+      if (k > 0 || dx0) du.noalias() += s.Yt().transpose() * s.dz.tail(s.nx);
+      s.LT().solveInPlace(du);
       du = -du;
       auto dx1 = n1.dz.tail(n1.nx);
       dx1 = s.rb;

@@ -2,7 +2,6 @@
 // (internal, not part of the interface). z = [u; x] (nz = nu + nx).
 #pragma once
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstddef>
@@ -133,8 +132,13 @@ struct Stage {
   double res_s = 0, res_e = 0, res_i = 0, viol = 0, comp = 0;
 
   // newton system
-  Eigen::LLT<MatrixXd> llt;    // of M_uu
-  MatrixXd Yt;                 // nx x nu, M_xu L^{-T}
+  // the input columns of the stage's M factored in one pass (nz x nu): the
+  // Cholesky factor L of M_uu in the top nu rows (lower triangle; the upper
+  // one is not used), the gain Yt = M_xu L^{-T} below it
+  MatrixXd Lf;
+  auto L() const { return Lf.topRows(nu).triangularView<Eigen::Lower>(); }
+  auto LT() const { return Lf.topRows(nu).transpose().triangularView<Eigen::Upper>(); }
+  auto Yt() const { return Lf.bottomRows(nx); }
   VectorXd p;                  // nx, cost-to-go gradient (its hessian P lives in Workspace::P)
   VectorXd h, l, pb;           // nz, nu, nx1
   VectorXd Prb;                // nx1, P_{k+1} rb (the corrector reuses the predictor's)

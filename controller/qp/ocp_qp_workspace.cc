@@ -33,10 +33,8 @@ void Stage::allocate(int nx_, int nu_, int ng_, int nx1_) {
   z.setZero(nz);
   rz.setZero(nz);
   rb.setZero(nx1);
-  // the factor sized by a first factorisation (the LLT(size) constructor
-  // leaves fields unset that an assignment would copy)
-  llt.compute(MatrixXd::Identity(nu, nu));
-  Yt.setZero(nx, nu);
+  Lf.setZero(nz, nu);
+  Lf.topRows(nu).setIdentity();
   p.setZero(nx);
   h.setZero(nz);
   l.setZero(nu);
