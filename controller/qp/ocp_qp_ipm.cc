@@ -90,7 +90,7 @@ OcpQpStatus OcpQpSolver::solve_from(const OcpQpData& data, OcpQpSolution& sol, b
 
   if (const OcpQpStatus s = begin(data, sol, true); s != OcpQpStatus::success) return finish(s);
   if (warm)
-    w.start(data.x0, sol, Workspace::Start::warm, o.warm_start_min);
+    w.start(data.x0, sol, Workspace::Start::warm, o.warm_start_min, o.warm_start_mu);
   else
     w.start(data.x0, sol, Workspace::Start::cold, o.init_value);
 

@@ -11,7 +11,21 @@ namespace cablesim::qp {
 
 using namespace detail;
 
-void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, double v0) {
+namespace {
+// the pair (a, b) raised onto a product of at least mu: the smaller factor
+// raised, or both to sqrt(mu) where the larger one is below it
+void centre(double& a, double& b, double mu) {
+  if (a * b >= mu) return;
+  const double hi = std::max(a, b), root = std::sqrt(mu);
+  if (hi < root) {
+    a = b = root;
+    return;
+  }
+  (a < b ? a : b) = mu / hi;
+}
+}  // namespace
+
+void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, double v0, double mu0) {
   const int n_stages = N();
   const bool warm = mode != Start::cold;
   Stage& s = st[k];
@@ -47,6 +61,10 @@ void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, 
       // consistent with the primal start where that is interior
       d.t = std::max(t, v0);
       d.nu = d.soft ? std::max(nu, v0) : 0.0;
+      if (mu0 > 0) {
+        centre(d.t, d.lam, mu0);
+        if (d.soft) centre(d.s, d.nu, mu0);
+      }
     }
   }
   // the solution: the absent sides fixed (t = 1, the others 0), the sides'
@@ -59,9 +77,9 @@ void OcpQpSolver::Workspace::start_stage(int k, OcpQpSolution& sol, Start mode, 
   for (int j = 0; j < s.n_side; ++j) store(sol, k, s.side[j]);
 }
 
-void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0) {
+void OcpQpSolver::Workspace::start(const VectorXd& x0, OcpQpSolution& sol, Start mode, double v0, double mu0) {
   sol.x[0] = x0;
-  for (int k = 0; k <= N(); ++k) start_stage(k, sol, mode, v0);
+  for (int k = 0; k <= N(); ++k) start_stage(k, sol, mode, v0, mu0);
 }
 
 bool OcpQpSolver::Workspace::residual_stage(int k, const OcpQpSolution& sol, bool z_current) {

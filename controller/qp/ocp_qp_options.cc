@@ -16,6 +16,7 @@ void OcpQpOptions::validate() const {
   require(tau > 0 && tau < 1, "tau must be in (0, 1)");
   require(init_value > 0 && finite(init_value), "init_value must be finite and > 0");
   require(warm_start_min > 0 && finite(warm_start_min), "warm_start_min must be finite and > 0");
+  require(warm_start_mu >= 0 && finite(warm_start_mu), "warm_start_mu must be finite and >= 0");
   require(rt_mu_min >= 0 && finite(rt_mu_min), "rt_mu_min must be finite and >= 0");
   require(rt_lift > 0 && finite(rt_lift), "rt_lift must be finite and > 0");
 }

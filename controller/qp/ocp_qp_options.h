@@ -26,6 +26,17 @@ struct OcpQpOptions {
   // warm start: inequality duals and constraint slacks are lifted to at least
   // this value so the iterate is strictly interior.
   double warm_start_min = 1e-4;
+  // warm start kept central (0: off): every complementarity pair of the
+  // start (a side's slack t and multiplier lam, a soft row's slack s and
+  // its multiplier nu, after the lift above) whose product is below this
+  // value gets its smaller factor raised to make the product equal to it
+  // (both factors to its square root where the larger one is below that).
+  // the previous solution's pairs sit on the boundary (products of the
+  // order of the tolerance), where a changed QP's first steps are cut
+  // short; a start on the central path at this barrier parameter takes
+  // nearly full steps. of the order of the change of the solution, e.g.
+  // 1e-3 for a neighbouring QP.
+  double warm_start_mu = 0.0;
   // real-time mode (prepare / feedback): floor of the barrier parameter the
   // one Newton step aims at (Mehrotra's centring from the affine step at the
   // predicted x_0, the start point's mean complementarity product mu times

@@ -60,10 +60,11 @@ struct OcpQpSolver::Workspace {
   // start point of stage k (x_0 = x0 is set by the caller): the primal and
   // dual iterate from sol (warm, carry) or zero (cold); constraint slacks
   // from the primal start (cold, warm) or from sol (carry). v0: lift of a
-  // warm start, value of a cold one
+  // warm start, value of a cold one; mu0: a warm start's pairs raised to
+  // products of at least mu0 (0: not; OcpQpOptions::warm_start_mu)
   enum class Start { cold, warm, carry };
-  void start_stage(int k, OcpQpSolution& sol, Start mode, double v0);
-  void start(const Eigen::VectorXd& x0, OcpQpSolution& sol, Start mode, double v0);
+  void start_stage(int k, OcpQpSolution& sol, Start mode, double v0, double mu0 = 0.0);
+  void start(const Eigen::VectorXd& x0, OcpQpSolution& sol, Start mode, double v0, double mu0 = 0.0);
   // residuals of stage k at the iterate; false if one is not finite
   // (z_current: the stage's z and g = CD z are those of the iterate, as
   // start_stage leaves them)

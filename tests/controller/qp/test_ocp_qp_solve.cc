@@ -211,6 +211,83 @@ TEST(OcpQp, WarmStartReducesIterations) {
   }
 }
 
+// a tracking QP of the NMPC's kind: nearly integrating dynamics, state
+// weights on two of every three states, small input weights, and soft rows
+// of a few entries each, some of them active at the solution
+OcpQpData tracking_qp(const OcpQpDims& d, Rng& rng) {
+  OcpQpData qp(d);
+  for (int k = 0; k <= d.N; ++k) {
+    const int nx = d.nx[k], nu = d.nu[k];
+    if (k < d.N) {
+      qp.A[k] = MatrixXd::Identity(nx, nx) + rng.mat(nx, nx, 0.015);
+      qp.B[k] = rng.mat(nx, nu, 0.05);
+      qp.b[k] = rng.vec(nx, 0.01);
+    }
+    qp.Q[k].setZero();
+    for (int i = 0; i < nx; ++i) qp.Q[k](i, i) = i % 3 == 2 ? 0.0 : 1.0;
+    qp.q[k] = rng.vec(nx);
+    qp.R[k] = 1e-2 * MatrixXd::Identity(nu, nu);
+    for (int i = 0; i < d.ng[k]; ++i) {
+      for (int e = 0; e < 3; ++e) qp.C[k](i, (5 * i + 7 * e + k) % nx) = rng.uni(-1, 1);
+      for (int e = 0; e < 2 && nu > 0; ++e) qp.D[k](i, (3 * i + e) % nu) = rng.uni(-1, 1);
+      qp.lg[k][i] = -rng.uni(1.2, 3.0);
+      qp.ug[k][i] = rng.uni(1.2, 3.0);
+      qp.zl[k][i] = qp.zu[k][i] = 100.0;
+      qp.Zl[k][i] = qp.Zu[k][i] = 10.0;
+    }
+  }
+  qp.x0 = rng.vec(d.nx[0]);
+  return qp;
+}
+
+// the objective of the primal (x, u) of s with the optimal slacks of the
+// soft rows for it
+double soft_objective(const OcpQpDims& d, const OcpQpData& qp, const OcpQpSolution& s) {
+  double j = 0;
+  for (int k = 0; k <= d.N; ++k) {
+    const VectorXd& x = s.x[k];
+    const VectorXd& u = s.u[k];
+    j += 0.5 * x.dot(qp.Q[k] * x) + qp.q[k].dot(x) + 0.5 * u.dot(qp.R[k] * u) + qp.r[k].dot(u) +
+         u.dot(qp.S[k] * x);
+    const VectorXd g = qp.C[k] * x + qp.D[k] * u;
+    for (int i = 0; i < d.ng[k]; ++i) {
+      const double sl = std::max(0.0, qp.lg[k][i] - g[i]), su = std::max(0.0, g[i] - qp.ug[k][i]);
+      j += qp.zl[k][i] * sl + 0.5 * qp.Zl[k][i] * sl * sl + qp.zu[k][i] * su + 0.5 * qp.Zu[k][i] * su * su;
+    }
+  }
+  return j;
+}
+
+// a warm start from the neighbouring QP's solution whose pairs are raised
+// onto the central path (warm_start_mu) takes fewer iterations than the
+// same start left at the boundary, to the same solution
+TEST(OcpQp, CentralWarmStartReducesIterations) {
+  const auto d = OcpQpDims::uniform(20, 49, 16, 32, 32);
+  Rng rng(3);
+  OcpQpData qp = tracking_qp(d, rng);
+  OcpQpOptions o;
+  OcpQpSolver cold(d, o);
+  OcpQpSolution prev(d);
+  ASSERT_EQ(cold.solve(qp, prev), OcpQpStatus::success);
+  qp.x0 += rng.vec(d.nx[0], 1e-2);
+  OcpQpSolution s_cold(d);
+  ASSERT_EQ(cold.solve(qp, s_cold), OcpQpStatus::success);
+  o.warm_start = true;
+  o.warm_start_min = 1e-9;
+  OcpQpSolver boundary(d, o);
+  OcpQpSolution s_boundary = prev;
+  ASSERT_EQ(boundary.solve(qp, s_boundary), OcpQpStatus::success);
+  o.warm_start_mu = 1e-5;
+  OcpQpSolver central(d, o);
+  OcpQpSolution s_central = prev;
+  ASSERT_EQ(central.solve(qp, s_central), OcpQpStatus::success);
+  EXPECT_LT(central.stats().iterations, boundary.stats().iterations);
+  // the objective (its soft rows' slacks the optimal ones for x, u): the
+  // QP is flat in some directions, its minimiser not unique to the tolerance
+  const double j_cold = soft_objective(d, qp, s_cold), j_central = soft_objective(d, qp, s_central);
+  EXPECT_NEAR(j_central, j_cold, 1e-6 * std::abs(j_cold));
+}
+
 // solve_cold() starts cold whatever the options say: on a warm-start solver
 // whose solution holds the previous QP's iterate it takes the very steps of
 // a cold-start solver
@@ -308,6 +385,9 @@ TEST(OcpQp, InvalidInputAndFactorisationFailure) {
   OcpQpOptions bad;
   bad.tau = 1.5;
   EXPECT_THROW(OcpQpSolver(d, bad), std::invalid_argument);
+  OcpQpOptions bad_mu;
+  bad_mu.warm_start_mu = -1e-5;
+  EXPECT_THROW(OcpQpSolver(d, bad_mu), std::invalid_argument);
 }
 
 TEST(OcpQp, RegularizationHandlesSingularInputHessian) {
