@@ -83,6 +83,12 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   return riccati_stage(k, x0_gain);
 }
 
+namespace {
+// blocks of [B A] at most this wide: M's square on the diagonal is computed
+// whole, in one product with the rows below it
+constexpr int kWholeSquare = 16;
+}  // namespace
+
 bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
   Stage& s = st[k];
   auto M = this->M.topLeftCorner(s.nz, s.nz);
@@ -101,7 +107,13 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
   });
   for_blocks(s, 0, mcol, [&](int r0, int len, int c0, int w, size_t at) {
     // M[c0.., c0..c0+w) += PBA[rows, c0..]^T BA[rows, c0..c0+w): the
-    // square part on the diagonal by its lower triangle
+    // square part on the diagonal by its lower triangle, a narrow one
+    // whole (M's upper triangle is not read) in the product below it
+    if (w <= kWholeSquare) {
+      gemm_add(M.block(c0, c0, ncol - c0, w), PBA.block(r0, c0, len, ncol - c0).transpose(),
+               ba_block(s, len, w, at));
+      return;
+    }
     lower_add(M.block(c0, c0, w, w), PBA.block(r0, c0, len, w).transpose(), ba_block(s, len, w, at));
     const int below = ncol - c0 - w;
     if (below > 0)
