@@ -126,13 +126,13 @@ bool panel_cholesky(M&& a) {
   return true;
 }
 
-// the strictly upper triangle of the square m set from its lower one (a
-// symmetric matrix kept whole: its column blocks are then plain operands)
-template <class M>
-void mirror_lower(M&& m) {
-  const Eigen::Index n = m.rows();
-  for (Eigen::Index j = 1; j < n; ++j)
-    for (Eigen::Index i = 0; i < j; ++i) m(i, j) = m(j, i);
+// dst whole (square) from the lower triangle of src, the symmetric matrix
+// kept whole: its column blocks are then plain operands
+template <class Dst, class Src>
+void symmetric_from_lower(Dst&& dst, const Src& src) {
+  const Eigen::Index n = dst.rows();
+  for (Eigen::Index j = 0; j < n; ++j)
+    for (Eigen::Index i = j; i < n; ++i) dst(i, j) = dst(j, i) = src(i, j);
 }
 
 

@@ -75,9 +75,7 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   side_weights(s);
   stage_hessian(k);
   if (k == N()) {
-    auto Pk = P(k);
-    Pk.triangularView<Eigen::Lower>() = M.topLeftCorner(s.nz, s.nz);
-    mirror_lower(Pk);
+    symmetric_from_lower(P(k), M.topLeftCorner(s.nz, s.nz));
     return true;
   }
   return riccati_stage(k, x0_gain);
@@ -126,10 +124,10 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
   Lf = M.topLeftCorner(rows, nu);
   if (!panel_cholesky(Lf)) return false;
   if (k > 0) {
-    auto Pk = P(k);
-    Pk.triangularView<Eigen::Lower>() = M.bottomRightCorner(nx, nx);
-    lower_add(Pk, s.Yt(), s.Yt().transpose(), true);
-    mirror_lower(Pk);
+    // P_k = M_xx - Yt Yt^T: the lower triangle in place in M, then P_k
+    // whole from it
+    lower_add(M.bottomRightCorner(nx, nx), s.Yt(), s.Yt().transpose(), true);
+    symmetric_from_lower(P(k), M.bottomRightCorner(nx, nx));
   }
   return true;
 }
