@@ -111,16 +111,14 @@ bool panel_cholesky(M&& a) {
     const Eigen::Index b = std::min(kPanel, m - j), r = n - j;
     if (j > 0) gemm_add(a.block(j, j, r, b), a.block(j, 0, r, j), a.block(j, 0, b, j).transpose(), true);
     for (Eigen::Index c = 0; c < b; ++c) {
-      double* col = &a(j + c, j + c);
+      Eigen::Map<VectorXd> col(&a(j + c, j + c), r - c);
       for (Eigen::Index p = 0; p < c; ++p) {
-        const double* lp = &a(j + c, j + p);
-        const double f = lp[0];
-        for (Eigen::Index i = 0; i < r - c; ++i) col[i] -= f * lp[i];
+        const Eigen::Map<const VectorXd> lp(&a(j + c, j + p), r - c);
+        col -= lp[0] * lp;
       }
       const double d = col[0];
       if (!(d > 0) || !std::isfinite(d)) return false;
-      const double inv = 1.0 / std::sqrt(d);
-      for (Eigen::Index i = 0; i < r - c; ++i) col[i] *= inv;
+      col *= 1.0 / std::sqrt(d);
     }
   }
   return true;
