@@ -55,7 +55,7 @@ double NmpcCore::spent() const {
   return window_spent + sp.budget_scale * (fixed + u.linearization_s * lin_count + u.newton_s * newton_count);
 }
 
-int NmpcCore::affordable(int lin) const {
+int NmpcCore::affordable() const {
   const SolverParams& sp = p.solver;
   if (!(sp.budget > 0)) return INT_MAX / 2;
   const StepCostModel& u = unit_cost;
@@ -65,7 +65,7 @@ int NmpcCore::affordable(int lin) const {
   // preparation took
   const double least = sp.budget_scale * (u.prepare_s + u.linearization_s + u.newton_s);
   const double reserve = in_feedback ? std::max(0.0, least - window_spent) : sp.budget_scale * u.feedback_s;
-  const double left = sp.budget - spent() - reserve - sp.budget_scale * u.linearization_s * lin;
+  const double left = sp.budget - spent() - reserve;
   return left > 0 ? static_cast<int>(std::floor(left / (sp.budget_scale * u.newton_s))) : 0;
 }
 

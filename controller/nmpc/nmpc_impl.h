@@ -22,10 +22,6 @@
 //                 plan / none --fail() past the shifted fallback, with a
 //                 measurement--> hold_pose
 //                 hold_pose --successful feedback--> plan
-//
-// a further enum, MatrixStore, says where the QP matrices of nodes 0..N-1
-// are current: in the data, or only in the hot blocks the fused preparation
-// passed through the QP solver (the data rebuilt by write_data()).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -52,7 +48,6 @@ enum class IterateState { uninitialised, valid, reinit_pending };
 enum class QpState { stale, built, step_prepared };
 enum class Warmth { cold, warm };
 enum class OutputState { none, plan, hold_pose };
-enum class MatrixStore { data, hot_blocks };
 
 // the point where the last QP was built, for the stats of a feedback
 struct SolvePoint {
@@ -95,9 +90,6 @@ struct NmpcCore final : qp::OcpQpStageWriter {
                      const Eigen::VectorXd& uref);
   double node_blocks_at_iterate(int k);
   void declare_structure();
-  void swap_hot(int k);
-  void release_hot();
-  void write_data();
   void linearize_node(int k);
   void linearize();
   void linearize_timed();
@@ -135,11 +127,10 @@ struct NmpcCore final : qp::OcpQpStageWriter {
     double failed_time_s = 0.0;  // its wall time
   };
   // a restart within the budget: solve_restart() with the QP's iterations
-  // capped at what the budget affords after `lin` more linearisations and
-  // `after` more Newton systems, and at solver.restart_iterations; an
+  // capped at what the budget affords after `after` more Newton systems, and at solver.restart_iterations; an
   // iterate stopped there is taken (status
   // success, stats.budget_limited). false: not even one iteration fits
-  bool budgeted_restart(int lin, int after, RestartSolve& r);
+  bool budgeted_restart(int after, RestartSolve& r);
   RestartSolve solve_restart();
   bool real_time_step();
 
@@ -147,10 +138,10 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   // s spent in the budget's window so far on its clock (the phase's work
   // and the other phase of its window)
   double spent() const;
-  // Newton systems the budget still affords after `lin` linearisations
-  // (a large number without a budget); a feedback keeps the least
+  // Newton systems the budget still affords (a large number without a
+  // budget); a feedback keeps the least
   // preparation of the next step for it
-  int affordable(int lin) const;
+  int affordable() const;
   // at the start of a phase (a feedback opens a window), at its end
   void start_budget(bool feedback_phase);
   void end_budget_phase();
@@ -176,7 +167,6 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   QpState qp = QpState::stale;
   Warmth warmth = Warmth::cold;
   OutputState output = OutputState::none;
-  MatrixStore matrices = MatrixStore::data;
   bool reference_ok = true;       // last prepare() had a valid reference
   bool have_measurement = false;  // xlast holds a valid measurement
 
@@ -213,17 +203,6 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   // KKT residual and cost at the linearisation point (by linearize())
   double kkt_prepared = 0.0, cost_prepared = 0.0;
   int lin_first = 0;  // prepare_step(true): the lowest node linearised so far
-  // prepare_step(true) writes the matrices of nodes 0..N-1 into one set of
-  // blocks that stays in cache: swapped into the data's stage k while the QP
-  // solver loads and factorises it (see qp::OcpQpStageWriter), then swapped
-  // out, so the data's matrices of those nodes are out of date (matrices ==
-  // hot_blocks) until write_data(). used when the nodes share one declared
-  // structure and the solver does not read the matrices after loading them
-  struct Blocks {
-    Eigen::MatrixXd A, B, Q, R, S, C, D;
-  } hot;
-  bool hot_ok = false;  // configuration: the hot blocks are used
-  int hot_at = -1;      // the stage holding the hot blocks, -1: none
   // work since the start of the current phase (prepare or feedback):
   // linearisations and Newton systems factorised (SolveStats counts)
   int lin_count = 0, newton_count = 0;

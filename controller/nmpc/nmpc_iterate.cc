@@ -111,12 +111,11 @@ bool NmpcCore::solve_qp() {
     zero_primal();
     sol.x[0] = dx0;
   }
-  write_data();
   // rti with a budget (the first step, after a failure): the QP's iterations
   // capped at what the budget affords, at least one; an iterate stopped at
   // the cap is taken
   const int full = solver.options().max_iterations;
-  const int cap = p.solver.mode == SolverMode::rti ? std::max(1, affordable(0)) : full;
+  const int cap = p.solver.mode == SolverMode::rti ? std::max(1, affordable()) : full;
   if (cap < full) set_qp_iterations(cap);
   qp::OcpQpStatus qs = solver.solve(data, sol);
   newton_count += solver.stats().iterations;

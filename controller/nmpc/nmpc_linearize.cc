@@ -1,5 +1,5 @@
-// the QP data: node blocks, their structure, the hot blocks, the
-// linearisation and the KKT residual at the iterate.
+// the QP data: node blocks, their structure, the linearisation and the KKT
+// residual at the iterate.
 #include "controller/nmpc/nmpc_impl.h"
 
 #include <algorithm>
@@ -75,43 +75,6 @@ void NmpcCore::declare_structure() {
       data.B[k].setZero();
     }
   }
-  // one set of blocks serves nodes 0..N-1 if they share the pattern (each
-  // node then overwrites every entry the one before wrote)
-  const auto same = [](const MatrixXd& a, const MatrixXd& b) {
-    return ((a.array() != 0.0) == (b.array() != 0.0)).all();
-  };
-  hot_ok = !solver.matrices_read_after_load();
-  for (int k = 1; k < N && hot_ok; ++k)
-    hot_ok = same(pattern.A[k], pattern.A[0]) && same(pattern.B[k], pattern.B[0]) &&
-             same(pattern.Q[k], pattern.Q[0]) && same(pattern.R[k], pattern.R[0]) &&
-             same(pattern.S[k], pattern.S[0]) && same(pattern.C[k], pattern.C[0]) &&
-             same(pattern.D[k], pattern.D[0]);
-  if (hot_ok) hot = Blocks{data.A[0], data.B[0], data.Q[0], data.R[0], data.S[0], data.C[0], data.D[0]};
-}
-
-// the hot blocks in place of the data's matrices of node k (and back)
-void NmpcCore::swap_hot(int k) {
-  data.A[k].swap(hot.A);
-  data.B[k].swap(hot.B);
-  data.Q[k].swap(hot.Q);
-  data.R[k].swap(hot.R);
-  data.S[k].swap(hot.S);
-  data.C[k].swap(hot.C);
-  data.D[k].swap(hot.D);
-}
-
-void NmpcCore::release_hot() {
-  if (hot_at >= 0) swap_hot(hot_at);
-  hot_at = -1;
-}
-
-// the data's matrices of nodes 0..N-1 rebuilt at the linearisation point
-// (the iterate), if the fused pass left them out of date
-void NmpcCore::write_data() {
-  if (matrices == MatrixStore::data) return;
-  ++lin_count;
-  for (int k = 0; k < N; ++k) node_blocks_at_iterate(k);
-  matrices = MatrixStore::data;
 }
 
 // node_blocks of node k at the iterate
@@ -139,7 +102,6 @@ void NmpcCore::linearize() {
   cost_prepared = kkt_prepared = 0.0;
   ++lin_count;
   for (int k = 0; k <= N; ++k) linearize_node(k);
-  matrices = MatrixStore::data;
   qp = QpState::built;
 }
 
@@ -151,15 +113,9 @@ void NmpcCore::linearize_timed() {
 }
 
 // prepare_step(true): node k linearised right before the QP solver's backward
-// pass reads it (timed as linearisation), its matrices into the hot blocks
+// pass reads it (timed as linearisation)
 void NmpcCore::write_stage(int k) {
   const auto t0 = Clock::now();
-  release_hot();
-  if (hot_ok && k < N) {
-    swap_hot(k);
-    hot_at = k;
-    matrices = MatrixStore::hot_blocks;
-  }
   linearize_node(k);
   lin_first = k;
   stats.linearize_time_s += seconds_since(t0);

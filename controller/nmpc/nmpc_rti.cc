@@ -18,7 +18,6 @@ using Eigen::VectorXd;
 // cache when the solver reads it; a failed pass leaves the nodes below it to
 // be linearised after.
 void NmpcCore::prepare_step(bool fused) {
-  if (!fused) write_data();
   data.x0.setZero();
   zero_primal();
   if (fused) {
@@ -36,27 +35,25 @@ void NmpcCore::prepare_step(bool fused) {
     stats.factor_time_s += solver.stats().factor_time_s - (stats.linearize_time_s - lin0);
     if (fused) {
       for (int k = lin_first - 1; k >= 0; --k) write_stage(k);
-      release_hot();
       fused = false;
     }
     ++prepared.newton;
     if (prepared.status != qp::OcpQpStatus::success) break;
     if (solver.stats().step_length >= p.solver.restart_step) return;
-    // at the budget (another Newton system needs the data rebuilt, and the
-    // restart after the last one more): the short step as it is
-    if (affordable(1) < 2) {
+    // at the budget (the restart after the last Newton system needs one
+    // more): the short step as it is
+    if (affordable() < 2) {
       stats.budget_limited = true;
       return;
     }
     if (prepared.newton >= p.solver.newton_steps) break;
     // take the predicted step and prepare again from there
     if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
-    write_data();
   }
   prepared.restarted = true;
   RestartSolve r{qp::OcpQpStatus::success};  // its time is part of the preparation's
   // the restart's QP and the step prepared from its iterate
-  if (!budgeted_restart(1, 1, r)) {
+  if (!budgeted_restart(1, r)) {
     prepared.status = qp::OcpQpStatus::max_iterations;
     return;
   }
@@ -69,10 +66,10 @@ void NmpcCore::prepare_step(bool fused) {
   stats.factor_time_s += solver.stats().factor_time_s;
 }
 
-bool NmpcCore::budgeted_restart(int lin, int after, RestartSolve& r) {
+bool NmpcCore::budgeted_restart(int after, RestartSolve& r) {
   // (and, under a budget with steps of half a node or less, at
   // restart_iterations: the rest in the next steps)
-  int cap = affordable(lin) - after;
+  int cap = affordable() - after;
   if (p.solver.budget > 0 && last_shift > 0 && 2 * last_shift <= dt) cap = std::min(cap, p.solver.restart_iterations);
   if (cap < 1) {
     stats.budget_limited = true;
@@ -94,14 +91,13 @@ bool NmpcCore::budgeted_restart(int lin, int after, RestartSolve& r) {
 }
 
 NmpcCore::RestartSolve NmpcCore::solve_restart() {
-  write_data();
   zero_primal();
   RestartSolve r{solver.solve(data, sol)};
   newton_count += solver.stats().iterations;
   if (r.status == qp::OcpQpStatus::success || !solver.options().warm_start) return r;
   // with a budget: an iterate at the iteration cap is taken, and the cold
   // start's retry made only if the budget leaves room for it
-  if (p.solver.budget > 0 && (r.status == qp::OcpQpStatus::max_iterations || affordable(0) < 2)) return r;
+  if (p.solver.budget > 0 && (r.status == qp::OcpQpStatus::max_iterations || affordable() < 2)) return r;
   r.failed_iterations = solver.stats().iterations;
   r.failed_time_s = solver.stats().solve_time_s;
   r.status = solver.solve_cold(data, sol);
@@ -121,13 +117,13 @@ bool NmpcCore::real_time_step() {
     qs = solver.feedback(dx0, sol);
     st.step_length = solver.stats().step_length;
     // (within the budget; at it the short step as it is)
-    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && affordable(1) >= 1) {
+    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && affordable() >= 1) {
       st.restarted = true;
       st.qp_iterations += solver.stats().iterations;
       st.qp_time_s += solver.stats().solve_time_s;
       data.x0 = dx0;
       RestartSolve r{qp::OcpQpStatus::success};
-      budgeted_restart(1, 0, r);
+      budgeted_restart(0, r);
       qs = r.status;
       st.qp_iterations += r.failed_iterations;
       st.qp_time_s += r.failed_time_s;

@@ -4,16 +4,9 @@
 
 namespace cablesim::nmpc {
 
-long NmpcTestAccess::structure_violations(Nmpc& nmpc) {
-  detail::NmpcCore& m = *nmpc.impl_;
-  long n = m.solver.outside_structure(m.data);
-  // the hot blocks, as node 0's (hot_ok implies a declared structure)
-  if (m.hot_ok) {
-    m.swap_hot(0);
-    n += m.solver.outside_structure(m.data);
-    m.swap_hot(0);
-  }
-  return n;
+long NmpcTestAccess::structure_violations(const Nmpc& nmpc) {
+  const detail::NmpcCore& m = *nmpc.impl_;
+  return m.solver.outside_structure(m.data);
 }
 
 const qp::OcpQpSolution& NmpcTestAccess::qp_iterate(Nmpc& nmpc) {

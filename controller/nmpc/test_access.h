@@ -12,12 +12,8 @@ namespace cablesim::nmpc {
 struct NmpcTestAccess {
   // nonzero entries of the current QP data outside the structure declared to
   // the QP solver at construction (0 unless a block writes an entry the
-  // structure probe did not see; -1 if no structure was declared), counted
-  // over the data and once more over the data with the blocks the real-time
-  // preparation writes nodes 0..N-1 into in place of node 0's (so an entry
-  // of another node counts twice). it reads every block (and swaps those in
-  // and out, so the Nmpc is not const).
-  static long structure_violations(Nmpc& nmpc);
+  // structure probe did not see; -1 if no structure was declared).
+  static long structure_violations(const Nmpc& nmpc);
   // the QP iterate the next step starts from: the steps of x and u from the
   // linearisation point in its tangent coordinates, the multipliers and
   // slacks of the dynamics and of the constraint rows, in the QP's units

@@ -116,3 +116,27 @@ TEST(NmpcBudget, EveryStepWithinItAndStoppedRestartsFinishedByTheNextSteps) { ex
 TEST(NmpcBudget, RestartsThatNeverFitInOneStepStillConverge) { expect_continued(0.3, 40); }
 
 }  // namespace
+
+namespace {
+
+// a restart reuses its step's linearisation: every step linearises the
+// horizon once (in its preparation; the first step, which has nothing
+// prepared, in its feedback), however many Newton systems its restarts
+// take, in the preparation or in the feedback (the data the fused
+// preparation wrote stay current)
+TEST(NmpcBudget, RestartsReuseTheStepsLinearisation) {
+  const Flight f = fly(4, 200, 0.9 * kPeriod);
+  int prepare_restarts = 0, feedback_restarts = 0;
+  for (size_t k = 0; k < f.steps.size(); ++k) {
+    const SolveStats& st = f.steps[k];
+    EXPECT_EQ(st.prepare_linearizations + st.feedback_linearizations, 1) << "step " << k;
+    prepare_restarts += st.prepare_newton > 2;
+    feedback_restarts += st.feedback_newton > 0;
+  }
+  std::printf("restarts with more than 2 Newton systems in the preparation: %d; in the feedback: %d\n",
+              prepare_restarts, feedback_restarts);
+  EXPECT_GT(prepare_restarts, 0);
+  EXPECT_GT(feedback_restarts, 0);
+}
+
+}  // namespace
