@@ -220,11 +220,11 @@ void BM_QpCold(benchmark::State& state) {
   report(state, solver, iters, solves, seconds);
 }
 
-void BM_QpWarm(benchmark::State& state) {
+// warm solves with the options o (warm_start set)
+void warm_solves(benchmark::State& state, OcpQpOptions o) {
   const OcpQpDims d = uav_dims(static_cast<int>(state.range(0)));
   OcpQpData qp(d);
   fill(d, qp, 1, state.range(1) != 0);
-  OcpQpOptions o;
   o.warm_start = true;
   OcpQpSolver solver(d, o);
   OcpQpSolution sol(d);
@@ -253,8 +253,22 @@ void BM_QpWarm(benchmark::State& state) {
   report(state, solver, iters, solves, seconds);
 }
 
+// the warm start of the previous solution as it is (duals and slacks
+// lifted to warm_start_min = 1e-4)
+void BM_QpWarm(benchmark::State& state) { warm_solves(state, OcpQpOptions{}); }
+
+// the warm start kept central: every pair raised to a product of at least
+// warm_start_mu = 1e-5 (after a lift to 1e-9)
+void BM_QpWarmCentral(benchmark::State& state) {
+  OcpQpOptions o;
+  o.warm_start_min = 1e-9;
+  o.warm_start_mu = 1e-5;
+  warm_solves(state, o);
+}
+
 BENCHMARK(BM_QpCold)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QpWarm)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpWarmCentral)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
