@@ -35,7 +35,8 @@ struct OcpQpSolver::Workspace {
   double comp_sum[3] = {0, 0, 0};
   std::vector<int> row_runs, row_nrun;  // column runs of the rows of a [B A] (scratch of load)
   // scratch of factor_stage(), one stage at a time (largest stage sizes): the
-  // stage hessian M (nz x nz, lower), P_{k+1} [B A] (nx1 x nz) and sqrt(Wt)
+  // stage hessian M (nz x nz, its lower triangle; products may write above
+  // the diagonal, which is never read), P_{k+1} [B A] (nx1 x nz) and sqrt(Wt)
   // [D C] of the dense rows. shared by the stages: the per-stage storage is
   // smaller and these stay in cache from stage to stage
   Eigen::MatrixXd M, PBA, WCD;
