@@ -44,10 +44,14 @@ double factor_flops(const Stage& s, bool first, bool last) {
   if (last) return f;
   const double nx1 = s.nx1, nu = s.nu, nx = s.nx;
   const int ncol = first ? s.nu : s.nz;
-  // P_{k+1} [B A] and [B A]^T P_{k+1} [B A], block by block
+  // P_{k+1} [B A] and [B A]^T P_{k+1} [B A], block by block (a narrow
+  // block's square on the diagonal whole)
   for_blocks(s, 0, ncol, [&](int, int len, int c0, int w, size_t) {
     f += 2.0 * nx1 * len * w;
-    f += lower_flops(w, len) + 2.0 * len * w * std::max(0, ncol - c0 - w);
+    if (w <= kWholeSquare)
+      f += 2.0 * len * w * (ncol - c0);
+    else
+      f += lower_flops(w, len) + 2.0 * len * w * std::max(0, ncol - c0 - w);
   });
   // Cholesky of M_uu with the gain M_xu L^{-T} (one pass) and P_k = M_xx - Yt Yt^T
   f += nu * nu * nu / 3.0;

@@ -81,12 +81,6 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   return riccati_stage(k, x0_gain);
 }
 
-namespace {
-// blocks of [B A] at most this wide: M's square on the diagonal is computed
-// whole, in one product with the rows below it
-constexpr int kWholeSquare = 16;
-}  // namespace
-
 bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
   Stage& s = st[k];
   auto M = this->M.topLeftCorner(s.nz, s.nz);

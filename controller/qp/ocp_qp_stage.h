@@ -155,6 +155,10 @@ struct Stage {
   void allocate(int nx_, int nu_, int ng_, int nx1_);
 };
 
+// blocks of [B A] at most this wide: the Riccati step computes M's square
+// on the diagonal whole, in one product with the rows below it
+constexpr int kWholeSquare = 16;
+
 // a block of [B A] (len rows, w columns) in the packed blocks, from offset at
 inline Eigen::Map<const MatrixXd> ba_block(const Stage& s, int len, int w, size_t at) {
   return Eigen::Map<const MatrixXd>(s.bav.data() + at, len, w);

@@ -10,10 +10,10 @@ namespace cablesim::qp::test {
 namespace {
 
 // dense [B A] without constraint rows: per stage before N, P_{k+1} [B A]
-// (2 nx^2 nz), [B A]^T P_{k+1} [B A] by the input columns (their lower
-// triangle and the state rows below) and the state columns (lower
-// triangle), the Cholesky of M_uu, the gain and P_k; stage 0 on the input
-// columns only
+// (2 nx^2 nz), [B A]^T P_{k+1} [B A] by the input columns (their square,
+// whole at these widths, and the state rows below) and the state columns
+// (their square), the Cholesky of M_uu, the gain and P_k; stage 0 on the
+// input columns only
 TEST(OcpQpFlops, DenseRiccatiMatchesTheClosedForm) {
   const int N = 4, nx = 6, nu = 3, nz = nx + nu;
   const auto d = OcpQpDims::uniform(N, nx, nu, 0, 0);
@@ -23,7 +23,7 @@ TEST(OcpQpFlops, DenseRiccatiMatchesTheClosedForm) {
   OcpQpSolver solver(d);
   OcpQpSolution sol(d);
   ASSERT_EQ(solver.solve(qp, sol), OcpQpStatus::success);
-  const double lower_u = nx * nu * (nu + 1.0), lower_x = nx * nx * (nx + 1.0);
+  const double lower_u = 2.0 * nx * nu * nu, lower_x = 2.0 * nx * nx * nx;
   const double chol = nu * nu * nu / 3.0;
   const double middle = 2.0 * nx * nx * nz + lower_u + 2.0 * nx * nu * nx + lower_x + chol + nx * nu * nu +
                         nx * (nx + 1.0) * nu;
