@@ -34,8 +34,8 @@ struct OcpQpOptions {
   // the previous solution's pairs sit on the boundary (products of the
   // order of the tolerance), where a changed QP's first steps are cut
   // short; a start on the central path at this barrier parameter takes
-  // nearly full steps. of the order of the change of the solution, e.g.
-  // 1e-3 for a neighbouring QP.
+  // nearly full steps. e.g. 1e-5 with warm_start_min = 1e-9 for the
+  // neighbouring QPs of bench_qp (docs/speed.md).
   double warm_start_mu = 0.0;
   // real-time mode (prepare / feedback): floor of the barrier parameter the
   // one Newton step aims at (Mehrotra's centring from the affine step at the
