@@ -131,6 +131,7 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   // iterate stopped there is taken (status
   // success, stats.budget_limited). false: not even one iteration fits
   bool budgeted_restart(int after, RestartSolve& r);
+  bool restarts_spread() const;
   RestartSolve solve_restart();
   bool real_time_step();
 

@@ -11,8 +11,9 @@ using Eigen::VectorXd;
 // rti: the interior-point step at the current linearisation, up to the
 // measurement, from the linearisation point (x_0 = 0 predicted). a short
 // predicted step (see SolverParams::restart_step) is followed by more steps
-// at the predicted state, up to solver.newton_steps Newton systems in all,
-// then replaced by the QP solved (from the start of solver.restart_floor).
+// at the predicted state, up to solver.newton_steps Newton systems in all
+// (where restarts spread over steps, none), then replaced by the QP solved
+// (from the start of solver.restart_floor).
 // fused: the QP data are built on the way by the first Newton system's
 // backward pass (the QP solver's writer), from node N to 0, each node in
 // cache when the solver reads it; a failed pass leaves the nodes below it to
@@ -46,7 +47,9 @@ void NmpcCore::prepare_step(bool fused) {
       stats.budget_limited = true;
       return;
     }
-    if (prepared.newton >= p.solver.newton_steps) break;
+    // (where restarts spread over steps, the Newton systems go to the
+    // restart's re-centred iterate instead)
+    if (prepared.newton >= p.solver.newton_steps || restarts_spread()) break;
     // take the predicted step and prepare again from there
     if (solver.feedback(data.x0, sol) != qp::OcpQpStatus::success) break;
   }
@@ -70,7 +73,7 @@ bool NmpcCore::budgeted_restart(int after, RestartSolve& r) {
   // (and, under a budget with steps of half a node or less, at
   // restart_iterations: the rest in the next steps)
   int cap = affordable() - after;
-  if (p.solver.budget > 0 && last_shift > 0 && 2 * last_shift <= dt) cap = std::min(cap, p.solver.restart_iterations);
+  if (restarts_spread()) cap = std::min(cap, p.solver.restart_iterations);
   if (cap < 1) {
     stats.budget_limited = true;
     return false;
@@ -90,6 +93,10 @@ bool NmpcCore::budgeted_restart(int after, RestartSolve& r) {
   return true;
 }
 
+// under a budget with steps of half a node interval or less (the last
+// shift()): a restart's work spreads over the following steps
+bool NmpcCore::restarts_spread() const { return p.solver.budget > 0 && last_shift > 0 && 2 * last_shift <= dt; }
+
 NmpcCore::RestartSolve NmpcCore::solve_restart() {
   zero_primal();
   RestartSolve r{solver.solve(data, sol)};
@@ -107,7 +114,8 @@ NmpcCore::RestartSolve NmpcCore::solve_restart() {
 
 // the prepared step fed back the measurement (dx0); a step the measurement
 // makes short (see SolverParams::restart_step) is replaced by the QP solved
-// (from the start of solver.restart_floor)
+// (from the start of solver.restart_floor), unless restarts spread over
+// steps and the preparation restarted already
 bool NmpcCore::real_time_step() {
   SolveStats& st = stats;
   qp::OcpQpStatus qs = prepared.status;
@@ -116,8 +124,10 @@ bool NmpcCore::real_time_step() {
   if (qs == qp::OcpQpStatus::success) {
     qs = solver.feedback(dx0, sol);
     st.step_length = solver.stats().step_length;
-    // (within the budget; at it the short step as it is)
-    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && affordable() >= 1) {
+    // (within the budget, and once per step where restarts spread over
+    // steps; else the short step as it is, continued by the next step)
+    const bool may_restart = affordable() >= 1 && !(prepared.restarted && restarts_spread());
+    if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step && may_restart) {
       st.restarted = true;
       st.qp_iterations += solver.stats().iterations;
       st.qp_time_s += solver.stats().solve_time_s;
@@ -128,7 +138,7 @@ bool NmpcCore::real_time_step() {
       st.qp_iterations += r.failed_iterations;
       st.qp_time_s += r.failed_time_s;
     } else if (qs == qp::OcpQpStatus::success && st.step_length < p.solver.restart_step) {
-      st.budget_limited = true;
+      st.budget_limited = affordable() < 1;
     }
   }
   return take_qp(qs);  // the step consumed: the QP data stale

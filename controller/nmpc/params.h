@@ -125,7 +125,8 @@ struct SolverParams {
   double restart_step = 0.9;
   // rti: Newton systems the preparation may spend at the predicted state
   // while the predicted step is short (each one a factorisation), before
-  // the QP is solved instead (see restart_floor).
+  // the QP is solved instead (see restart_floor). where restarts spread over
+  // steps (see restart_iterations) the QP is solved after the first.
   int newton_steps = 3;
   // rti: the start of every QP the real-time iteration solves (the first
   // step and the restarts). 0: from a cold start (every multiplier and slack
@@ -149,7 +150,11 @@ struct SolverParams {
   // converged solve spreads over several steps, and the real-time steps in
   // between often make the rest of it unnecessary. with steps of a node or
   // more (10 Hz at dt = 0.1 s) a plan short of convergence is flown for too
-  // long: there only the budget stops a restart. no effect without a budget.
+  // long: there only the budget stops a restart. where restarts spread, a
+  // step restarts at most once (a preparation that restarted takes its
+  // feedback's step as it is, however short) and the preparation restarts
+  // after its first short Newton step (newton_steps aside), so a step's
+  // work is bounded by one restart. no effect without a budget.
   int restart_iterations = 2;
   // after a failed solve: number of consecutive steps that reuse the shifted
   // previous solution before holding the load at its current pose.

@@ -107,8 +107,10 @@ void expect_continued(double share, int max_run) {
 }
 
 // the default budget (0.9 of the period): a restart stopped there is
-// finished within a few steps
-TEST(NmpcBudget, EveryStepWithinItAndStoppedRestartsFinishedByTheNextSteps) { expect_continued(0.9, 5); }
+// finished within a few steps (7 in a row at most here: a preparation
+// restarts after its first short Newton step; restarts begun anew from a
+// cold start stop at the budget for about 100 steps in a row)
+TEST(NmpcBudget, EveryStepWithinItAndStoppedRestartsFinishedByTheNextSteps) { expect_continued(0.9, 8); }
 
 // a third of the period, where even the restart of a step at rest cannot
 // converge in one step (as at 10 UAVs with the default): the restarts
@@ -137,6 +139,29 @@ TEST(NmpcBudget, RestartsReuseTheStepsLinearisation) {
               prepare_restarts, feedback_restarts);
   EXPECT_GT(prepare_restarts, 0);
   EXPECT_GT(feedback_restarts, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// where restarts spread over steps (a budget at 100 Hz), a step restarts at
+// most once, so its work is bounded by one restart: a preparation that
+// restarted (more than one Newton system) is followed by a feedback that
+// takes its step as it is (no Newton system), and the preparation restarts
+// after its first short Newton step (1 + restart_iterations + 1 in all)
+TEST(NmpcBudget, AStepRestartsAtMostOnce) {
+  const Flight f = fly(4, 300, 0.9 * kPeriod);
+  int restarted = 0;
+  for (size_t k = 1; k < f.steps.size(); ++k) {
+    const SolveStats& st = f.steps[k];
+    if (st.prepare_newton > 1) {
+      ++restarted;
+      EXPECT_EQ(st.feedback_newton, 0) << "step " << k;
+      EXPECT_LE(st.prepare_newton, 4) << "step " << k;
+    }
+  }
+  EXPECT_GT(restarted, 10);
 }
 
 }  // namespace
