@@ -127,10 +127,13 @@ struct NmpcCore final : qp::OcpQpStageWriter {
     double failed_time_s = 0.0;  // its wall time
   };
   // a restart within the budget: solve_restart() with the QP's iterations
-  // capped at what the budget affords after `after` more Newton systems, and at solver.restart_iterations; an
-  // iterate stopped there is taken (status
-  // success, stats.budget_limited). false: not even one iteration fits
+  // capped at what the budget affords after `after` more Newton systems,
+  // and at solver.restart_iterations; an iterate stopped there is taken
+  // (status success, stats.budget_limited). false: not even one iteration
+  // fits
   bool budgeted_restart(int after, RestartSolve& r);
+  // under a budget with steps of half a node interval or less: restarts
+  // capped at restart_iterations, at most one per step
   bool restarts_spread() const;
   RestartSolve solve_restart();
   bool real_time_step();
@@ -140,8 +143,7 @@ struct NmpcCore final : qp::OcpQpStageWriter {
   // and the other phase of its window)
   double spent() const;
   // Newton systems the budget still affords (a large number without a
-  // budget); a feedback keeps the least
-  // preparation of the next step for it
+  // budget); a feedback keeps the least preparation of the next step for it
   int affordable() const;
   // at the start of a phase (a feedback opens a window), at its end
   void start_budget(bool feedback_phase);
