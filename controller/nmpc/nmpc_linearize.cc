@@ -9,7 +9,6 @@
 namespace cablesim::nmpc::detail {
 
 using namespace layout;
-using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 // the QP blocks of node k into data (and g[k]): k < N the dynamics from x
