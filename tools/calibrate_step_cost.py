@@ -6,8 +6,9 @@ fit of the thread CPU time of each phase to its counted work,
   preparation = prepare + linearisations x linearization + Newton systems x newton
   feedback    = feedback + linearisations x linearization + Newton systems x newton
 
-(both phases share the per-unit times; a negative fixed part of the
-preparation is fitted again as 0), refitted twice without the steps whose
+(both phases share the per-unit times; the preparation's fixed part is
+not fitted but 0: every preparation linearises the horizon once, so its
+fixed part is not told apart from the linearisation's time), refitted twice without the steps whose
 residual exceeds 4 median absolute residuals of its phase (a step preempted by the machine).
 Prints the table's rows in microseconds.
 
@@ -32,12 +33,12 @@ def solve(a, b):
     return [m[i][n] / m[i][i] if m[i][i] != 0 else 0.0 for i in range(n)]
 
 
-def fit(rows, intercept=True):
-    """(prepare, feedback, linearization, newton) in ms, and the rows dropped;
-    without intercept the preparation's fixed part is 0"""
+def fit(rows):
+    """(prepare, feedback, linearization, newton) in ms (prepare 0), and the
+    rows dropped"""
     a, b = [], []
     for r in rows:
-        a.append([1 if intercept else 0, 0, int(r["prepare_linearizations"]), int(r["prepare_newton"])])
+        a.append([0, 0, int(r["prepare_linearizations"]), int(r["prepare_newton"])])
         b.append(float(r["prepare_cpu_ms"]))
         a.append([0, 1, int(r["feedback_linearizations"]), int(r["feedback_newton"])])
         b.append(float(r["feedback_cpu_ms"]))
@@ -48,8 +49,6 @@ def fit(rows, intercept=True):
         # the median absolute residual of each phase (even rows: preparations)
         mad = [sorted(res[p::2])[len(res[p::2]) // 2] for p in (0, 1)]
         keep = [i for i in range(len(a)) if res[i] <= 4 * mad[i % 2] + 1e-6]
-    if intercept and x[0] < 0:
-        return fit(rows, False)
     return x, len(a) - len(keep)
 
 

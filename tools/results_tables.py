@@ -290,7 +290,7 @@ def flight_phases_summary():
     """today's restarts (run 1 of the sizes) against the per-step budget of 9 ms
     on the modelled clock (bench_nmpc --budget 9 --budget-clock modelled)"""
     rows = [["unbounded"] + r for r in phase_rows("sizes_run1.csv.gz", (2, 4, 10))]
-    rows += [["budget 9 ms"] + r for r in phase_rows("budget_modelled.csv.gz")]
+    rows += [["budget 9 ms"] + r for r in phase_rows("budget_modelled.csv.gz", (2, 4, 10))]
     return table(["work per step", "UAVs"] + PHASE_HEADER, rows)
 
 
@@ -437,7 +437,8 @@ TABLES = {"closed_loop": closed_loop, "calibration": calibration, "tracking": tr
           "nmpc_speed_summary": lambda: nmpc_speed(sizes=(2, 4, 10)), "late_steps": late_steps,
           "horizon_ratio": horizon_ratio, "qp_speed": qp_speed, "campaign": campaign,
           "nmpc_phases": lambda: flight_phases("sizes_run1.csv.gz"),
-          "nmpc_phases_summary": flight_phases_summary, "compare_controllers": compare_controllers,
+          "nmpc_phases_summary": flight_phases_summary,
+          "nmpc_phases_budget": lambda: flight_phases("budget_modelled.csv.gz"), "compare_controllers": compare_controllers,
           "timing_measured": timing_measured}
 
 BEGIN = re.compile(r"^<!-- begin table (\w+) \(tools/results_tables\.py\) -->$")
