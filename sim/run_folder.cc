@@ -60,4 +60,11 @@ void RunFolder::publish() {
   if (fs::exists(tmp_ / "summary.json")) move(tmp_ / "summary.json", out_ / "summary.json");
 }
 
+void RunFolder::try_publish() noexcept {
+  try {
+    publish();
+  } catch (const std::exception&) {
+  }
+}
+
 }  // namespace cablesim::sim

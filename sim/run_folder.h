@@ -29,6 +29,23 @@ class RunFolder {
   // creates out if missing, removes an older run's files from it, then moves
   // every file of dir() into it, summary.json last (throws std::runtime_error)
   void publish();
+  // publish() on the way out of a failure, where its own failure is not
+  // reported (the run's is)
+  void try_publish() noexcept;
+  // f() (the run), then publish(); where f throws, what it wrote is
+  // published all the same (try_publish) and its exception passed on.
+  // returns what f returns
+  template <class F>
+  auto publish_after(F&& f) {
+    try {
+      auto r = f();
+      publish();
+      return r;
+    } catch (...) {
+      try_publish();
+      throw;
+    }
+  }
 
  private:
   std::filesystem::path out_, tmp_;

@@ -69,21 +69,12 @@ RunResult run_scenario(const scenario::Scenario& s, const RunOptions& opt) {
   // a fresh folder, moved into place at the end; a run that fails on the way
   // still replaces the older run's files with what it wrote
   RunFolder folder(opt.out_dir);
-  RunResult r;
-  try {
+  return folder.publish_after([&] {
     Run run(s, opt, folder.dir());
     while (run.loop().step(opt.stop)) {
     }
-    r = run.finish();
-  } catch (...) {
-    try {
-      folder.publish();
-    } catch (const std::exception&) {
-    }
-    throw;
-  }
-  folder.publish();
-  return r;
+    return run.finish();
+  });
 }
 
 }  // namespace cablesim::sim

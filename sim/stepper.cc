@@ -25,10 +25,7 @@ Stepper::Stepper(const scenario::Scenario& s, const RunOptions& opt) : s_(s), op
     run_ = std::make_unique<Run>(s_, opt_, folder_.dir(), std::move(ctl));
   } catch (...) {
     // what was written before the failure replaces an older run's files
-    try {
-      folder_.publish();
-    } catch (const std::exception&) {
-    }
+    folder_.try_publish();
     closed_ = true;
     throw;
   }
@@ -77,17 +74,11 @@ RunResult Stepper::close() {
   closed_ = true;
   if (!ended_) run_->loop().end_run(RunStatus::interrupted, "closed before the end");
   ended_ = true;
-  try {
-    result_ = run_->finish();
-  } catch (...) {
-    try {
-      folder_.publish();
-    } catch (const std::exception&) {
-    }
-    throw;
-  }
-  run_.reset();
-  folder_.publish();
+  result_ = folder_.publish_after([&] {
+    RunResult r = run_->finish();
+    run_.reset();  // its files closed before they move
+    return r;
+  });
   return result_;
 }
 
