@@ -13,10 +13,20 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 #include "campaign/json_value.h"
 #include "scenarios/scenario.h"
 
 namespace cablesim::testing {
+
+// an empty folder of this name in the temporary directory, the process id
+// appended (tests run in parallel); not created
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  return d;
+}
 
 // a whole file as a string (empty if it cannot be read)
 inline std::string slurp(const std::filesystem::path& p) {

@@ -24,10 +24,7 @@ namespace {
 const std::string kStandin = std::string(CABLESIM_SOURCE_DIR) + "/tests/campaign/calibrate_standin.yaml";
 
 std::filesystem::path fresh_dir(const std::string& tag) {
-  const auto d = std::filesystem::temp_directory_path() /
-                 ("cablesim_test_calibrate_" + std::to_string(getpid()) + "_" + tag);
-  std::filesystem::remove_all(d);
-  return d;
+  return cablesim::testing::fresh_dir("cablesim_test_calibrate_" + tag);
 }
 
 CalibrateOptions options(const std::filesystem::path& dir) {

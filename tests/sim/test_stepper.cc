@@ -23,10 +23,11 @@ namespace {
 
 const std::string kPaper = std::string(CABLESIM_SOURCE_DIR) + "/scenarios/paper_4uav.yaml";
 
-std::filesystem::path fresh(const char* name) {
-  const auto dir = std::filesystem::temp_directory_path() / name;
-  std::filesystem::remove_all(dir);
-  return dir;
+using cablesim::testing::fresh_dir;
+
+// every UAV's command: hold its measured position
+void hold(sim::Stepper& st) {
+  for (int i = 0; i < 4; ++i) st.controller().command()[i].p = st.input().meas->uavs[i].p;
 }
 
 }  // namespace
@@ -34,15 +35,14 @@ std::filesystem::path fresh(const char* name) {
 TEST(Stepper, TicksAtTheControllersRate) {
   const auto s = scenario::load_file(kPaper, {"duration=0.5", "controller={type: python, module: m, class: C, rate: 50}"});
   sim::RunOptions o;
-  o.out_dir = fresh("cablesim_test_stepper_rate").string();
+  o.out_dir = fresh_dir("cablesim_test_stepper_rate").string();
   sim::Stepper st(s, o);
   int ticks = 0;
   for (bool at = st.advance(); at; at = st.step()) {
     EXPECT_NEAR(st.input().t, ticks / 50.0, 1e-9);
     EXPECT_EQ(st.input().first, ticks == 0);
     EXPECT_EQ(st.input().meas->uavs.size(), 4u);
-    // hold every UAV where it is
-    for (int i = 0; i < 4; ++i) st.controller().command()[i].p = st.input().meas->uavs[i].p;
+    hold(st);
     ++ticks;
   }
   EXPECT_EQ(ticks, 26);  // t = 0, 0.02, ..., 0.5
@@ -62,7 +62,7 @@ TEST(Stepper, LockstepWithTheGeometricControllersCommandsIsItsRun) {
   };
   const auto geometric = with({"controller=geometric"});
   sim::RunOptions a;
-  a.out_dir = fresh("cablesim_test_stepper_geometric").string();
+  a.out_dir = fresh_dir("cablesim_test_stepper_geometric").string();
   ASSERT_EQ(sim::run_scenario(geometric, a).status, sim::RunStatus::ok);
 
   // the same controller, stepped by the caller
@@ -71,7 +71,7 @@ TEST(Stepper, LockstepWithTheGeometricControllersCommandsIsItsRun) {
   sim::Plan plan;
   plan.uav.assign(4, std::vector<sim::CommandNode>(1));
   sim::RunOptions b;
-  b.out_dir = fresh("cablesim_test_stepper_lockstep").string();
+  b.out_dir = fresh_dir("cablesim_test_stepper_lockstep").string();
   sim::Stepper st(lockstep, b);
   for (bool at = st.advance(); at; at = st.step()) {
     g.step(st.input(), plan);
@@ -85,11 +85,11 @@ TEST(Stepper, LockstepWithTheGeometricControllersCommandsIsItsRun) {
 TEST(Stepper, AFailureEndsTheRunAndKeepsTheLogs) {
   const auto s = scenario::load_file(kPaper, {"duration=1", "controller={type: python, module: m, class: C}"});
   sim::RunOptions o;
-  o.out_dir = fresh("cablesim_test_stepper_fail").string();
+  o.out_dir = fresh_dir("cablesim_test_stepper_fail").string();
   sim::Stepper st(s, o);
   ASSERT_TRUE(st.advance());
   for (int k = 0; k < 10; ++k) {
-    for (int i = 0; i < 4; ++i) st.controller().command()[i].p = st.input().meas->uavs[i].p;
+    hold(st);
     ASSERT_TRUE(st.step());
   }
   st.fail("bad command");
@@ -105,7 +105,7 @@ TEST(Stepper, AFailureEndsTheRunAndKeepsTheLogs) {
 TEST(Stepper, ClosedBeforeTheEndIsInterrupted) {
   const auto s = scenario::load_file(kPaper, {"controller={type: python, module: m, class: C}"});
   sim::RunOptions o;
-  o.out_dir = fresh("cablesim_test_stepper_close").string();
+  o.out_dir = fresh_dir("cablesim_test_stepper_close").string();
   sim::Stepper st(s, o);
   ASSERT_TRUE(st.advance());
   const sim::RunResult r = st.close();
@@ -116,11 +116,11 @@ TEST(Stepper, ClosedBeforeTheEndIsInterrupted) {
 TEST(Stepper, NothingAllocatesBetweenTicks) {
   const auto s = scenario::load_file(kPaper, {"duration=1", "controller={type: python, module: m, class: C}"});
   sim::RunOptions o;
-  o.out_dir = fresh("cablesim_test_stepper_nomalloc").string();
+  o.out_dir = fresh_dir("cablesim_test_stepper_nomalloc").string();
   sim::Stepper st(s, o);
   ASSERT_TRUE(st.advance());
   auto tick = [&] {
-    for (int i = 0; i < 4; ++i) st.controller().command()[i].p = st.input().meas->uavs[i].p;
+    hold(st);
     return st.step();
   };
   for (int k = 0; k < 5; ++k) ASSERT_TRUE(tick());
