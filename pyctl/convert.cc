@@ -138,20 +138,25 @@ py::dict controller_info(const scenario::Scenario& s) {
 
 std::string read_command(py::handle cmd, scenario::CommandKind mode, std::vector<sim::CommandNode>& out) {
   const long n = static_cast<long>(out.size()), cols = command_columns(mode);
-  const std::string want = "a float64 array of shape (" + std::to_string(n) + ", " + std::to_string(cols) + ") (" +
-                           columns_text(mode) + " per UAV)";
+  // (the message only where the command is wrong: nothing allocated on a good one)
+  const auto want = [&] {
+    return "a float64 array of shape (" + std::to_string(n) + ", " + std::to_string(cols) + ") (" +
+           columns_text(mode) + " per UAV)";
+  };
   if (!py::isinstance<py::array>(cmd))
-    return "the command is a " + std::string(py::str(cmd.get_type().attr("__name__"))) + ", expected " + want;
+    return "the command is a " + std::string(py::str(cmd.get_type().attr("__name__"))) + ", expected " + want();
   const py::array a = py::reinterpret_borrow<py::array>(cmd);
   if (!a.dtype().is(py::dtype::of<double>()))
-    return "the command's dtype is " + std::string(py::str(a.dtype())) + ", expected " + want;
+    return "the command's dtype is " + std::string(py::str(a.dtype())) + ", expected " + want();
   if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != cols) {
     std::string shape = "(";
     for (long k = 0; k < a.ndim(); ++k) shape += (k ? ", " : "") + std::to_string(a.shape(k));
-    return "the command's shape is " + shape + (a.ndim() == 1 ? ",)" : ")") + ", expected " + want;
+    return "the command's shape is " + shape + (a.ndim() == 1 ? ",)" : ")") + ", expected " + want();
   }
   const auto* base = static_cast<const char*>(a.data());
   const long rs = a.strides(0), cs = a.strides(1);
+  if (cs % static_cast<long>(sizeof(double)) != 0 || rs % static_cast<long>(sizeof(double)) != 0)
+    return "the command's columns are not aligned";
   for (long i = 0; i < n; ++i) {
     for (long j = 0; j < cols; ++j) {
       const double x = *reinterpret_cast<const double*>(base + i * rs + j * cs);
@@ -160,7 +165,6 @@ std::string read_command(py::handle cmd, scenario::CommandKind mode, std::vector
                std::to_string(x) + ")";
     }
   }
-  if (cs % static_cast<long>(sizeof(double)) != 0) return "the command's columns are not aligned";
   for (long i = 0; i < n; ++i) {
     const auto* r = reinterpret_cast<const double*>(base + i * rs);
     if (!read_row(r, cs / static_cast<long>(sizeof(double)), mode, out[i]))

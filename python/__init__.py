@@ -56,8 +56,8 @@ def run(scenario, out_dir=None, video=False):
         raise ValueError("cablesim.run(video=True) needs an out_dir to write video.mp4 into")
     if out_dir is None:
         with tempfile.TemporaryDirectory(prefix="cablesim_") as tmp:
-            return _cablesim._run(scenario, os.path.join(tmp, "run"), False)
-    summary = _cablesim._run(scenario, os.fspath(out_dir), False)
+            return _cablesim._run(scenario, os.path.join(tmp, "run"))
+    summary = _cablesim._run(scenario, os.fspath(out_dir))
     if video:
         _render(os.fspath(out_dir))
     return summary

@@ -43,9 +43,10 @@ py::object summary_dict(const sim::RunSummary& r) {
   return py::module_::import("json").attr("loads")(sim::summary_json(r));
 }
 
-py::object run(const scenario::Scenario& s, const std::string& out_dir, bool video) {
+// (without its video: the package renders it through cablesim render)
+py::object run(const scenario::Scenario& s, const std::string& out_dir) {
   scenario::Scenario copy = s;
-  copy.video.enabled = video;
+  copy.video.enabled = false;
   sim::RunOptions o;
   o.out_dir = out_dir;
   sim::RunSummary r;
@@ -193,7 +194,7 @@ PYBIND11_MODULE(_cablesim, m) {
         return s;
       },
       py::arg("text"), py::arg("name"), py::arg("overrides") = py::dict());
-  m.def("_run", &run, py::arg("scenario"), py::arg("out_dir"), py::arg("video") = false);
+  m.def("_run", &run, py::arg("scenario"), py::arg("out_dir"));
   py::class_<Simulation>(m, "_Simulation")
       .def(py::init<const scenario::Scenario&, std::string>(), py::arg("scenario"), py::arg("out_dir"))
       .def("reset", &Simulation::reset, py::arg("seed") = py::none())

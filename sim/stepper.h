@@ -7,7 +7,6 @@
 // settings (whatever its controller). the run folder is written by close().
 #pragma once
 
-#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -65,9 +64,6 @@ class Stepper {
   // the tick's step with the command set, then on to the next tick: false
   // once the run has ended
   bool step() { return finish_tick() && advance(); }
-  // the tick's step with the command set, the physics step of the tick
-  // finished (no further): false once the run has ended
-  bool finish_tick();
   // ends the run at this tick, status crashed (a bad command): why, at the current time
   void fail(const std::string& why);
   // whether the loop waits at a control tick, and whether the run has ended
@@ -85,6 +81,9 @@ class Stepper {
   bool closed() const { return closed_; }
 
  private:
+  // the tick's step with the command set, the physics step of the tick
+  // finished (no further): false once the run has ended
+  bool finish_tick();
   const scenario::Scenario s_;
   RunOptions opt_;
   RunFolder folder_;
