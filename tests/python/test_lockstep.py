@@ -154,6 +154,9 @@ class MeasuredTiming(unittest.TestCase):
             cli_run(slow, "duration=1", "controller=" + ctl, "timing.mode=measured", "timing.cpu_scale=1000")
             self.assertNotEqual(pathlib.Path(ideal, "log.csv").read_bytes(), pathlib.Path(slow, "log.csv").read_bytes())
             self.assertGreater(summary_of(slow)["controller"]["step_cpu_ms"]["median"], 0)
+            # the computation is on the simulated clock only when measured
+            self.assertEqual(summary_of(ideal)["timing"]["compute_ms"]["median"], 0)
+            self.assertGreater(summary_of(slow)["timing"]["compute_ms"]["median"], 1.0)
 
 
 class SameLogBothWays(unittest.TestCase):
