@@ -3,7 +3,6 @@
 #include <stdexcept>
 
 #include "pyctl/convert.h"
-#include "sim/stepper.h"
 
 namespace cablesim::pyctl {
 
@@ -21,14 +20,14 @@ py::object make_object(const scenario::Scenario& s) {
 }  // namespace
 
 PythonFlight::PythonFlight(const scenario::Scenario& s)
-    : spec_(s.python), label_("'" + s.python.module + "." + s.python.class_name + "'"), cmd_(s.uavs.size()) {
+    : sim::ExternalFlight(s), label_("'" + s.python.module + "." + s.python.class_name + "'") {
   py::gil_scoped_acquire gil;
   try {
     object_ = make_object(s);
     if (!py::hasattr(object_, "step")) throw std::runtime_error("it has no step method");
   } catch (const std::exception& e) {
     object_ = py::object();
-    throw std::runtime_error("controller " + label_ + " (from " + spec_.path + ") cannot be made: " + e.what());
+    throw std::runtime_error("controller " + label_ + " (from " + spec().path + ") cannot be made: " + e.what());
   }
 }
 
@@ -37,20 +36,18 @@ PythonFlight::~PythonFlight() {
   object_ = py::object();
 }
 
-sim::CommandMode PythonFlight::mode() const { return sim::command_mode(spec_.mode); }
-
 void PythonFlight::fail(const std::string& what) {
   failed_ = true;
   failure_ = "controller " + label_ + " step " + std::to_string(steps_) + ": " + what;
 }
 
 sim::StepCost PythonFlight::step(const sim::ControlInput& in, sim::Plan& plan) {
-  const double cpu0 = sim::thread_cpu_seconds();
+  mark();
   if (!failed_) {
     py::gil_scoped_acquire gil;
     try {
-      const py::object cmd = object_.attr("step")(observation(in, spec_, steps_));
-      const std::string wrong = read_command(cmd, spec_.mode, cmd_);
+      const py::object cmd = object_.attr("step")(observation(in, spec(), steps_));
+      const std::string wrong = read_command(cmd, spec().mode, command());
       if (!wrong.empty()) fail(wrong);
     } catch (py::error_already_set& e) {
       // the exception's type and message (its traceback is the controller's to print)
@@ -59,14 +56,9 @@ sim::StepCost PythonFlight::step(const sim::ControlInput& in, sim::Plan& plan) {
       fail(e.what());
     }
   }
-  if (!failed_) {
-    for (size_t i = 0; i < plan.uav.size(); ++i) plan.uav[i][0] = cmd_[i];
-  }
   ++steps_;
-  sim::StepCost cost;
-  cost.cpu_s = sim::thread_cpu_seconds() - cpu0;
-  cost.delay_s = spec_.delay;
-  return cost;
+  // (a failed step leaves the plan as it was)
+  return failed_ ? cost_since_mark() : sim::ExternalFlight::step(in, plan);
 }
 
 std::unique_ptr<sim::FlightController> make_python_flight(const scenario::Scenario& s) {

@@ -11,16 +11,16 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "scenarios/scenario.h"
 #include "sim/flight_controller.h"
+#include "sim/stepper.h"
 
 namespace cablesim::pyctl {
 
 namespace py = pybind11;
 
-class PythonFlight : public sim::FlightController {
+class PythonFlight : public sim::ExternalFlight {
  public:
   // imports the module (spec.path first on sys.path) and makes the object of
   // its class with controller_info(s); takes the GIL itself. throws
@@ -28,12 +28,6 @@ class PythonFlight : public sim::FlightController {
   explicit PythonFlight(const scenario::Scenario& s);
   ~PythonFlight() override;
 
-  const char* name() const override { return "python"; }
-  double rate() const override { return spec_.rate; }
-  sim::CommandMode mode() const override;
-  int plan_nodes() const override { return 1; }
-  double node_dt() const override { return 1.0 / spec_.rate; }
-  double max_delay() const override { return spec_.delay; }
   // takes the GIL for the call; never throws
   sim::StepCost step(const sim::ControlInput& in, sim::Plan& plan) override;
   const char* failure() const override { return failed_ ? failure_.c_str() : nullptr; }
@@ -42,10 +36,8 @@ class PythonFlight : public sim::FlightController {
   // the run ends: the controller, the step and what went wrong (the run loop adds the time)
   void fail(const std::string& what);
 
-  scenario::PythonSpec spec_;
   std::string label_;  // "'module.Class'"
   py::object object_;
-  std::vector<sim::CommandNode> cmd_;
   long steps_ = 0;
   bool failed_ = false;
   std::string failure_;

@@ -10,12 +10,16 @@ ExternalFlight::ExternalFlight(const scenario::Scenario& s) : spec_(s.python), c
 
 void ExternalFlight::mark() { cpu0_ = thread_cpu_seconds(); }
 
-StepCost ExternalFlight::step(const ControlInput&, Plan& plan) {
-  for (size_t i = 0; i < plan.uav.size(); ++i) plan.uav[i][0] = cmd_[i];
+StepCost ExternalFlight::cost_since_mark() const {
   StepCost cost;
   cost.cpu_s = thread_cpu_seconds() - cpu0_;
   cost.delay_s = spec_.delay;
   return cost;
+}
+
+StepCost ExternalFlight::step(const ControlInput&, Plan& plan) {
+  for (size_t i = 0; i < plan.uav.size(); ++i) plan.uav[i][0] = cmd_[i];
+  return cost_since_mark();
 }
 
 Stepper::Stepper(const scenario::Scenario& s, const RunOptions& opt) : s_(s), opt_(opt), folder_(opt.out_dir) {

@@ -42,6 +42,11 @@ class ExternalFlight : public FlightController {
   // the caller got its input now
   void mark();
 
+ protected:
+  const scenario::PythonSpec& spec() const { return spec_; }
+  // the cost of a step: the thread CPU time since mark(), the spec's delay
+  StepCost cost_since_mark() const;
+
  private:
   scenario::PythonSpec spec_;
   std::vector<CommandNode> cmd_;
