@@ -107,12 +107,13 @@ class Simulation:
         self.out_dir = os.fspath(out_dir) if out_dir is not None else os.path.join(self._tmp, "run")
         self._video = scenario.video if video is None else bool(video)
         self._sim = _cablesim._Simulation(scenario, self.out_dir)
+        self._info = self._sim.info  # the scenario's, made once
         self._summary = None
         self._started = False
 
     @property
     def info(self):
-        return self._sim.info
+        return self._info
 
     @property
     def done(self):

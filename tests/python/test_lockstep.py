@@ -81,9 +81,10 @@ class Observation(unittest.TestCase):
         sim = cablesim.Simulation(s)
         with self.assertRaises(RuntimeError):
             sim.step(np.zeros((4, 12)))
+        ctl = controllers.Hold(sim.info)
         obs = sim.reset()
         while obs is not None:
-            obs = sim.step(controllers.Hold(sim.info).step(obs))
+            obs = sim.step(ctl.step(obs))
         with self.assertRaises(RuntimeError):
             sim.step(np.zeros((4, 12)))
         self.assertEqual(sim.close()["status"], "ok")
@@ -109,9 +110,10 @@ class Folder(unittest.TestCase):
         s = cablesim.load_scenario(PAPER, overrides={"duration": 0.05})
         sim = cablesim.Simulation(s)
         folder = os.path.dirname(sim.out_dir)
+        ctl = controllers.Hold(sim.info)
         obs = sim.reset()
         while obs is not None:
-            obs = sim.step(controllers.Hold(sim.info).step(obs))
+            obs = sim.step(ctl.step(obs))
         self.assertEqual(sim.close()["status"], "ok")
         self.assertFalse(os.path.exists(folder))
 
