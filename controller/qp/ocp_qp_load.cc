@@ -135,8 +135,7 @@ bool rows_sparse(const Stage& s, const std::vector<int>& nnz) {
 
 namespace {
 
-// the stage's blocks of the data in place (A, B, b only before stage N),
-// and the declared hessian entries packed
+// the stage's blocks of the data in place (A, B, b only before stage N)
 void bind_stage(Stage& s, const OcpQpOptions& o, const OcpQpData& data, int k, bool dynamics) {
   s.Q = &data.Q[k];
   s.R = &data.R[k];
@@ -157,13 +156,15 @@ void bind_stage(Stage& s, const OcpQpOptions& o, const OcpQpData& data, int k, b
     s.B = &data.B[k];
     s.b = &data.b[k];
   }
-  // the declared hessian entries, packed
-  if (s.hess_sparse) {
-    double* v = s.hv.data();
-    for (const Entry& e : s.hr) *v++ = (*s.R)(e.i, e.j);
-    for (const Entry& e : s.hs) *v++ = (*s.S)(e.i, e.j);
-    for (const Entry& e : s.hq) *v++ = (*s.Q)(e.i, e.j);
-  }
+}
+
+// the values of a declared structure's hessian entries, packed
+void pack_hessian(Stage& s) {
+  if (!s.hess_sparse) return;
+  double* v = s.hv.data();
+  for (const Entry& e : s.hr) *v++ = (*s.R)(e.i, e.j);
+  for (const Entry& e : s.hs) *v++ = (*s.S)(e.i, e.j);
+  for (const Entry& e : s.hq) *v++ = (*s.Q)(e.i, e.j);
 }
 
 // the finite sides of the stage's rows, lower first (n_pairs counts their
@@ -230,6 +231,33 @@ void load_rows(Stage& s, const OcpQpData& data, int k, bool fixed) {
   }
 }
 
+// the nonzeros of m (lower triangle only if lower) appended to the list es
+// and their values to hv while the lists hold at most cap entries; false
+// when there are more
+bool scan_entries(const MatrixXd& m, bool lower, size_t cap, std::vector<Entry>& es,
+                  std::vector<double>& hv) {
+  for (int j = 0; j < m.cols(); ++j)
+    for (int i = lower ? j : 0; i < m.rows(); ++i) {
+      if (m(i, j) == 0.0) continue;
+      if (hv.size() == cap) return false;
+      es.push_back({i, j});
+      hv.push_back(m(i, j));
+    }
+  return true;
+}
+
+// without a declared structure, the hessian's nonzeros scanned into the
+// lists (Stage::hr, hs, hq and their values hv) when they are few (at most
+// kHessSparse of the dense entries): its products and the stage hessian
+// then read the lists, not the dense blocks
+void scan_hessian(Stage& s) {
+  for (std::vector<Entry>* es : {&s.hr, &s.hs, &s.hq}) es->clear();
+  s.hv.clear();
+  const size_t cap = hess_list_cap(s.nz);
+  s.hess_sparse = scan_entries(*s.R, true, cap, s.hr, s.hv) && scan_entries(*s.S, false, cap, s.hs, s.hv) &&
+                  scan_entries(*s.Q, true, cap, s.hq, s.hv);
+}
+
 }  // namespace
 
 }  // namespace detail
@@ -240,6 +268,10 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   const int n_stages = N();
   Stage& s = st[k];
   bind_stage(s, o, data, k, k < n_stages);
+  if (fixed)
+    pack_hessian(s);
+  else
+    scan_hessian(s);
   if (const OcpQpStatus r = load_sides(s, data, k, n_pairs); r != OcpQpStatus::success) return r;
   load_rows(s, data, k, fixed);
   // a declared structure sets it once, by its pattern

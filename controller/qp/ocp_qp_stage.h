@@ -108,10 +108,12 @@ struct Stage {
   std::vector<int> dense_rows;
   // declared structure (OcpQpSolver::set_structure): the pattern's count per
   // row of [D C] (its columns stay in idx), and the pattern's entries
-  // (column-major order) of R and Q (lower triangles) and S;
-  // hess_sparse: H z and the stage hessian from these lists, by their
-  // values hv (those of hr, then hs, then hq), packed by load: the dense
-  // blocks hold few of them per cache line
+  // (column-major order) of R and Q (lower triangles) and S; without one,
+  // load scans the data's nonzeros into these lists.
+  // hess_sparse: H z and the stage hessian from these lists (when they are
+  // short, see hess_list_cap), by their values hv (those of hr, then hs,
+  // then hq), packed by load: the dense blocks hold few of them per cache
+  // line
   std::vector<int> pnnz;
   std::vector<Entry> hr, hs, hq;
   std::vector<double> hv;
@@ -154,6 +156,10 @@ struct Stage {
   // every vector and scratch sized for the stage (configuration time)
   void allocate(int nx_, int nu_, int ng_, int nx1_);
 };
+
+// the hessian's lists are used when they hold at most this many entries
+// (an eighth of a dense nz x nz stage hessian's)
+inline size_t hess_list_cap(int nz) { return static_cast<size_t>(nz) * nz / 8; }
 
 // blocks of [B A] at most this wide: the Riccati step computes M's square
 // on the diagonal whole, in one product with the rows below it

@@ -30,6 +30,12 @@ void Stage::allocate(int nx_, int nu_, int ng_, int nx1_) {
   blk_at.assign(run.size() / 2, 0);
   run_tmp.assign(max_run, 0);
   dense_rows.assign(ng, 0);
+  // room for the scanned hessian lists (load allocates nothing)
+  const size_t cap = hess_list_cap(nz);
+  hr.reserve(std::min(cap, static_cast<size_t>(nu) * (nu + 1) / 2));
+  hs.reserve(std::min(cap, static_cast<size_t>(nu) * nx));
+  hq.reserve(std::min(cap, static_cast<size_t>(nx) * (nx + 1) / 2));
+  hv.reserve(cap);
   z.setZero(nz);
   rz.setZero(nz);
   rb.setZero(nx1);

@@ -50,5 +50,24 @@ TEST(OcpQpFlops, StructuredDynamicsCountFewerFlops) {
   EXPECT_LT(b.iteration_flops().sweeps, a.iteration_flops().sweeps);
 }
 
+// without a declared structure, a sparse hessian is scanned into its
+// entries: the products count what a declared one counts, fewer than the
+// same QP's with its hessian made dense
+TEST(OcpQpFlops, ScannedSparseHessianCountsItsEntries) {
+  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
+  Known kn = make_known(d, 17, false, true, true, true, true);
+  OcpQpData dense = kn.qp;
+  for (int k = 0; k <= d.N; ++k) dense.Q[k].array() += 1e-3;
+  OcpQpSolver scan(d), declared(d), full(d);
+  declared.set_structure(kn.qp);
+  OcpQpSolution a(d), b(d), c(d);
+  ASSERT_EQ(scan.solve(kn.qp, a), OcpQpStatus::success);
+  ASSERT_EQ(declared.solve(kn.qp, b), OcpQpStatus::success);
+  ASSERT_EQ(full.solve(dense, c), OcpQpStatus::success);
+  EXPECT_DOUBLE_EQ(scan.iteration_flops().residuals, declared.iteration_flops().residuals);
+  EXPECT_DOUBLE_EQ(scan.iteration_flops().sweeps, declared.iteration_flops().sweeps);
+  EXPECT_LT(scan.iteration_flops().residuals, full.iteration_flops().residuals);
+}
+
 }  // namespace
 }  // namespace cablesim::qp::test

@@ -435,11 +435,13 @@ TEST(OcpQp, InfeasibleHardConstraintsNotSuccess) {
 
 TEST(OcpQp, SolveDoesNotAllocate) {
   // includes the 10-UAV sizes (nx 103, nu 40, ng 140), cold and warm, dense
-  // and structured sparse dynamics
-  const Size sizes[] = {{6, 8, 3, 6, 2}, {3, 103, 40, 140, 20}, {3, 103, 40, 140, 20}};
+  // and structured sparse dynamics, and a sparse hessian (scanned into its
+  // entries by every load)
+  const Size sizes[] = {{6, 8, 3, 6, 2}, {3, 103, 40, 140, 20}, {3, 103, 40, 140, 20}, {3, 103, 40, 140, 20}};
   for (const Size& z : sizes) {
     const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
-    Known kn = make_known(d, 81, true, true, true, &z == &sizes[2]);
+    const bool sparse = &z == &sizes[3];
+    Known kn = make_known(d, 81, !sparse, true, true, &z != &sizes[1], sparse);
     OcpQpOptions o;
     OcpQpSolver solver(d, o);
     OcpQpSolution s(d);
