@@ -253,22 +253,22 @@ void warm_solves(benchmark::State& state, OcpQpOptions o) {
   report(state, solver, iters, solves, seconds);
 }
 
-// the warm start of the previous solution as it is (duals and slacks
-// lifted to warm_start_min = 1e-4)
+// the default warm start: the previous solution's pairs kept central
+// (raised to products of at least warm_start_mu = 1e-5)
 void BM_QpWarm(benchmark::State& state) { warm_solves(state, OcpQpOptions{}); }
 
-// the warm start kept central: every pair raised to a product of at least
-// warm_start_mu = 1e-5 (after a lift to 1e-9)
-void BM_QpWarmCentral(benchmark::State& state) {
+// the previous solution's pairs left on the boundary, lifted to at least
+// 1e-4 (the NMPC's qp_warm_start)
+void BM_QpWarmBoundary(benchmark::State& state) {
   OcpQpOptions o;
-  o.warm_start_min = 1e-9;
-  o.warm_start_mu = 1e-5;
+  o.warm_start_min = 1e-4;
+  o.warm_start_mu = 0.0;
   warm_solves(state, o);
 }
 
 BENCHMARK(BM_QpCold)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_QpWarm)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_QpWarmCentral)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_QpWarmBoundary)->ArgsProduct({{2, 4, 6, 8, 10}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -17,6 +17,12 @@ qp::OcpQpOptions qp_options(const SolverParams& s) {
   o.tol_stationarity = o.tol_equality = o.tol_inequality = o.tol_complementarity = s.qp_tol;
   o.regularization = s.qp_regularization;
   o.warm_start = s.qp_warm_start;
+  // the NMPC's warm starts lift the pairs and leave them off the central
+  // path: its QPs change from one start to the next more than neighbouring
+  // QPs do, and the central start measured worse in its restarts
+  // (docs/speed.md)
+  o.warm_start_min = kWarmStartLift;
+  o.warm_start_mu = 0.0;
   // rti: restarts warm from restart_floor, or under a budget from its
   // continuation floor (a capped restart's iterate is where the next one
   // goes on, see SolverParams::restart_floor)

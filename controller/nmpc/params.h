@@ -99,6 +99,9 @@ const char* to_string(SolverMode m);
 // multipliers of the scaled constraint rows: the start of every restart under
 // a budget where restart_floor is 0 (see there)
 inline constexpr double kBudgetRestartFloor = 0.1;
+// multipliers and slacks of a qp_warm_start start: each raised to at least
+// this, and the pairs not re-centred (see nmpc_state.cc)
+inline constexpr double kWarmStartLift = 1e-4;
 
 struct SolverParams {
   SolverMode mode = SolverMode::rti;

@@ -25,7 +25,7 @@ struct OcpQpOptions {
   bool warm_start = false;
   // warm start: inequality duals and constraint slacks are lifted to at least
   // this value so the iterate is strictly interior.
-  double warm_start_min = 1e-4;
+  double warm_start_min = 1e-9;
   // warm start kept central (0: off): every complementarity pair of the
   // start (a side's slack t and multiplier lam, a soft row's slack s and
   // its multiplier nu, after the lift above) whose product is below this
@@ -34,9 +34,10 @@ struct OcpQpOptions {
   // the previous solution's pairs sit on the boundary (products of the
   // order of the tolerance), where a changed QP's first steps are cut
   // short; a start on the central path at this barrier parameter takes
-  // nearly full steps. e.g. 1e-5 with warm_start_min = 1e-9 for the
-  // neighbouring QPs of bench_qp (docs/speed.md).
-  double warm_start_mu = 0.0;
+  // nearly full steps (docs/speed.md: 3 to 5 iterations on bench_qp's
+  // neighbouring QPs, against 6 to 9 with the pairs lifted to 1e-4 and
+  // left there). in the caller's units, as the tolerances are.
+  double warm_start_mu = 1e-5;
   // real-time mode (prepare / feedback): floor of the barrier parameter the
   // one Newton step aims at (Mehrotra's centring from the affine step at the
   // predicted x_0, the start point's mean complementarity product mu times

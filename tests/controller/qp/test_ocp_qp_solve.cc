@@ -258,9 +258,9 @@ double soft_objective(const OcpQpDims& d, const OcpQpData& qp, const OcpQpSoluti
   return j;
 }
 
-// a warm start from the neighbouring QP's solution whose pairs are raised
-// onto the central path (warm_start_mu) takes fewer iterations than the
-// same start left at the boundary, to the same solution
+// the default warm start from the neighbouring QP's solution, its pairs
+// raised onto the central path (warm_start_mu), takes fewer iterations than
+// the same start left at the boundary, to the same solution
 TEST(OcpQp, CentralWarmStartReducesIterations) {
   const auto d = OcpQpDims::uniform(20, 49, 16, 32, 32);
   Rng rng(3);
@@ -273,11 +273,12 @@ TEST(OcpQp, CentralWarmStartReducesIterations) {
   OcpQpSolution s_cold(d);
   ASSERT_EQ(cold.solve(qp, s_cold), OcpQpStatus::success);
   o.warm_start = true;
-  o.warm_start_min = 1e-9;
-  OcpQpSolver boundary(d, o);
+  OcpQpOptions ob = o;
+  ob.warm_start_mu = 0.0;
+  OcpQpSolver boundary(d, ob);
   OcpQpSolution s_boundary = prev;
   ASSERT_EQ(boundary.solve(qp, s_boundary), OcpQpStatus::success);
-  o.warm_start_mu = 1e-5;
+  EXPECT_GT(o.warm_start_mu, 0.0);  // the default
   OcpQpSolver central(d, o);
   OcpQpSolution s_central = prev;
   ASSERT_EQ(central.solve(qp, s_central), OcpQpStatus::success);
