@@ -36,10 +36,19 @@ double inf_norm(const V& v) {
 inline double max_step(double v, double dv, double amax) { return dv < 0 ? std::min(amax, -v / dv) : amax; }
 
 // matrix products cut into blocks of at most kBlk rows, columns and depth:
-// Eigen's product kernels then keep their packing buffers on the stack
-// (below EIGEN_STACK_ALLOCATION_LIMIT) whatever the problem size, so solve()
-// never reaches the heap.
-constexpr Eigen::Index kBlk = 64;
+// Eigen's product kernels then keep their packing buffers (kBlk x kBlk at
+// most) on the stack (below EIGEN_STACK_ALLOCATION_LIMIT) whatever the
+// problem size, so solve() never reaches the heap. a dimension is cut into
+// pieces of equal size (143 into 72 and 71, not 120 and 23): a thin
+// remainder makes a product of Eigen's kernels slow
+constexpr Eigen::Index kBlk = 120;
+static_assert(kBlk * kBlk * sizeof(double) <= EIGEN_STACK_ALLOCATION_LIMIT, "packing buffers on the stack");
+
+// the piece size that cuts n into equal pieces of at most kBlk
+inline Eigen::Index piece(Eigen::Index n) {
+  const Eigen::Index pieces = (n + kBlk - 1) / kBlk;
+  return pieces <= 1 ? std::max<Eigen::Index>(n, 1) : (n + pieces - 1) / pieces;
+}
 
 // dst += lhs * rhs (dst -= lhs * rhs when subtract). no scalar factor: a
 // scaled operand would be evaluated into a heap temporary by Eigen's outer
@@ -47,12 +56,13 @@ constexpr Eigen::Index kBlk = 64;
 template <class Dst, class Lhs, class Rhs>
 void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) {
   const Eigen::Index m = dst.rows(), n = dst.cols(), d = lhs.cols();
-  for (Eigen::Index j = 0; j < n; j += kBlk) {
-    const Eigen::Index nj = std::min(kBlk, n - j);
-    for (Eigen::Index i = 0; i < m; i += kBlk) {
-      const Eigen::Index mi = std::min(kBlk, m - i);
-      for (Eigen::Index p = 0; p < d; p += kBlk) {
-        const Eigen::Index dp = std::min(kBlk, d - p);
+  const Eigen::Index bm = piece(m), bn = piece(n), bd = piece(d);
+  for (Eigen::Index j = 0; j < n; j += bn) {
+    const Eigen::Index nj = std::min(bn, n - j);
+    for (Eigen::Index i = 0; i < m; i += bm) {
+      const Eigen::Index mi = std::min(bm, m - i);
+      for (Eigen::Index p = 0; p < d; p += bd) {
+        const Eigen::Index dp = std::min(bd, d - p);
         if (subtract)
           dst.block(i, j, mi, nj).noalias() -= lhs.block(i, p, mi, dp) * rhs.block(p, j, dp, nj);
         else
@@ -66,10 +76,11 @@ void gemm_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) 
 template <class Dst, class Lhs, class Rhs>
 void lower_add(Dst&& dst, const Lhs& lhs, const Rhs& rhs, bool subtract = false) {
   const Eigen::Index n = dst.rows(), d = lhs.cols();
-  for (Eigen::Index j = 0; j < n; j += kBlk) {
-    const Eigen::Index nj = std::min(kBlk, n - j);
-    for (Eigen::Index p = 0; p < d; p += kBlk) {
-      const Eigen::Index dp = std::min(kBlk, d - p);
+  const Eigen::Index bn = piece(n), bd = piece(d);
+  for (Eigen::Index j = 0; j < n; j += bn) {
+    const Eigen::Index nj = std::min(bn, n - j);
+    for (Eigen::Index p = 0; p < d; p += bd) {
+      const Eigen::Index dp = std::min(bd, d - p);
       auto tri = dst.block(j, j, nj, nj).template triangularView<Eigen::Lower>();
       if (subtract)
         tri -= lhs.block(j, p, nj, dp) * rhs.block(p, j, dp, nj);
