@@ -9,12 +9,15 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 add_compile_options(-Wall -Wextra)
-# the vector instructions of the machine that builds (AVX2 and FMA), which
-# Eigen's kernels use: the NMPC step is about 15 % shorter (docs/speed.md).
-# the binaries then need a CPU with the same instructions, and results differ
-# from a build without in the last digits. OFF: the portable x86-64 baseline.
-# not AVX-512 with gcc 12: it warns hundreds of times inside its own AVX-512
-# intrinsics and Eigen's unreached wide packets (fixed in gcc 13)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# the vector instructions of the machine that builds (AVX2 and FMA, AVX-512
+# where the CPU has it), which Eigen's kernels use: the NMPC step is about 15 %
+# shorter with AVX2, and the QP's iterations 10 to 30 % shorter again with
+# AVX-512 (docs/speed.md). the binaries then need a CPU with the same
+# instructions, and results differ from a build without in the last digits.
+# OFF: the portable x86-64 baseline. gcc 12's false positives with AVX-512 are
+# silenced for Eigen's text only, by a header included before every C++ source
+# (cmake/eigen_avx512_gcc12.h)
 option(CABLESIM_NATIVE "compile for the CPU of the building machine (-march=native)" ON)
 if(CABLESIM_NATIVE)
   include(CheckCXXCompilerFlag)
@@ -22,12 +25,12 @@ if(CABLESIM_NATIVE)
   if(CABLESIM_HAS_MARCH_NATIVE)
     add_compile_options(-march=native)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      add_compile_options(-mno-avx512f)
+      include_directories(SYSTEM ${EIGEN3_INCLUDE_DIRS})
+      add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:--include=${CMAKE_SOURCE_DIR}/cmake/eigen_avx512_gcc12.h>")
     endif()
   endif()
 endif()
 
-find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(NLopt REQUIRED)
 find_package(GTest REQUIRED)

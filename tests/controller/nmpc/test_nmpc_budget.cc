@@ -77,18 +77,20 @@ void expect_continued(double share, int max_run) {
   const Flight bounded = fly(n, steps, budget);
   const StepCostModel unit = StepCostModel::calibrated(n, 20);
   int stopped_restarts = 0, free_long = 0;
+  double free_cost = 0;  // the unbounded's longest step, in the model's units
   for (int k = 0; k < steps; ++k) {
     const SolveStats& st = bounded.steps[k];
     EXPECT_EQ(st.status, SolveStatus::success) << "step " << k;
     EXPECT_LE(unit.prepare_cost(st) + unit.feedback_cost(st), budget + 1e-12) << "step " << k;
     stopped_restarts += st.restarted && st.budget_limited;
     free_long = std::max(free_long, free.steps[k].qp_iterations);
+    free_cost = std::max(free_cost, unit.prepare_cost(free.steps[k]) + unit.feedback_cost(free.steps[k]));
   }
   std::printf("budget %.1f ms: stopped restarts %d, longest run at the budget %d steps; unbounded: longest step %d "
               "Newton systems\n",
               1e3 * budget, stopped_restarts, longest_limited_run(bounded), free_long);
   ASSERT_GT(stopped_restarts, 0);
-  ASSERT_GT(unit.newton_s * free_long, budget);
+  ASSERT_GT(free_cost, budget);
   EXPECT_LE(longest_limited_run(bounded), max_run);
   const auto error = [](const Flight& f, int k) {
     return std::make_pair((f.load[k].segment<3>(kP) - paper_target_position()).norm(),
