@@ -17,12 +17,12 @@
 // rows on the union of their nonzero column runs (e.g. the rows of a cable,
 // which depend only on that cable), which cut the Riccati products into
 // sub-block products; rows join a group while that is cheaper than a block
-// product of their own. callers should write exact zeros (setZero on the
-// block) where the structure is zero. a caller whose structure is fixed
-// declares it once instead (set_structure): the scans are skipped, a sparse
-// stage hessian is handled entry by entry, and the blocks need only be
-// written where the structure is (for large stages most of the time of a
-// sweep is memory traffic).
+// product of their own; a sparse stage hessian (at most an eighth of its
+// entries nonzero) is handled entry by entry. callers should write exact
+// zeros (setZero on the block) where the structure is zero. a caller whose
+// structure is fixed declares it once instead (set_structure): the scans
+// are skipped, and the blocks need only be written where the structure is
+// (for large stages most of the time of a sweep is memory traffic).
 //
 // real-time mode: prepare() and feedback() split one interior-point Newton
 // step around the arrival of x0 (see below).
@@ -30,8 +30,7 @@
 // memory: OcpQpData, OcpQpSolution and OcpQpSolver allocate everything in their
 // constructors from the dims. the solver reads the matrices and vectors of the
 // data in place (it packs only the blocks of [B A]'s row groups, the sparse
-// rows of [D C] and a declared structure's hessian entries, when it loads a
-// stage): they must stay alive and unchanged during solve() and from
+// rows of [D C] and a sparse hessian's entries, when it loads a stage): they must stay alive and unchanged during solve() and from
 // prepare() to its feedback(). solve() allocates nothing, never throws and
 // reports through OcpQpStatus / OcpQpStats.
 #pragma once

@@ -1,6 +1,6 @@
 // the floating-point operations of one interior-point iteration, counted
 // from the structure the solver uses (its row groups of [B A], the sparse
-// rows of [D C], a declared hessian's entries): what the products and
+// rows of [D C], a sparse hessian's entries): what the products and
 // solves of each phase do, a multiply-add counted as two.
 #include <algorithm>
 
@@ -16,7 +16,7 @@ namespace {
 // n x n lower triangle
 double lower_flops(double n, double d) { return d * n * (n + 1); }
 
-// H z: the hessian's blocks (dense or the declared entries, an
+// H z: the hessian's blocks (dense or its entries, when sparse, an
 // off-diagonal one counted on both sides)
 double hess_flops(const Stage& s) {
   if (s.hess_sparse) return 4.0 * static_cast<double>(s.hr.size() + s.hs.size() + s.hq.size());

@@ -68,7 +68,7 @@ struct Stage {
 
   // the stage's blocks of the OcpQpData (set by load; the data must not
   // change until the solve or the feedback is done). the blocks of [B A],
-  // the sparse rows of [D C] and a declared hessian's entries are read from
+  // the sparse rows of [D C] and a sparse hessian's entries are read from
   // the packed copies load makes (bav, val, hv), the rest in place. in z
   // coordinates the hessian is H = [R S; S^T Q] + reg I, the dynamics
   // [B A] and the constraint rows [D C]
