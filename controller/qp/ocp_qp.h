@@ -30,8 +30,9 @@
 // memory: OcpQpData, OcpQpSolution and OcpQpSolver allocate everything in their
 // constructors from the dims. the solver reads the matrices and vectors of the
 // data in place (it packs only the blocks of [B A]'s row groups, the sparse
-// rows of [D C] and a sparse hessian's entries, when it loads a stage): they must stay alive and unchanged during solve() and from
-// prepare() to its feedback(). solve() allocates nothing, never throws and
+// rows of [D C] and a sparse hessian's entries, when it loads a stage):
+// they must stay alive and unchanged during solve() and from prepare() to
+// its feedback(). solve() allocates nothing, never throws and
 // reports through OcpQpStatus / OcpQpStats.
 #pragma once
 

@@ -248,8 +248,8 @@ bool scan_entries(const MatrixXd& m, bool lower, size_t cap, std::vector<Entry>&
 
 // without a declared structure, the hessian's nonzeros scanned into the
 // lists (Stage::hr, hs, hq and their values hv) when they are few (at most
-// kHessSparse of the dense entries): its products and the stage hessian
-// then read the lists, not the dense blocks
+// hess_list_cap): its products and the stage hessian then read the lists,
+// not the dense blocks
 void scan_hessian(Stage& s) {
   for (std::vector<Entry>* es : {&s.hr, &s.hs, &s.hq}) es->clear();
   s.hv.clear();

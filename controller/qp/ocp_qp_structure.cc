@@ -63,7 +63,7 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
     nonzero_entries(pattern.S[k], false, s.hs);
     nonzero_entries(pattern.Q[k], true, s.hq);
     const size_t nh = s.hr.size() + s.hs.size() + s.hq.size();
-    s.hess_sparse = 8 * nh < static_cast<size_t>(s.nz) * s.nz;
+    s.hess_sparse = nh <= hess_list_cap(s.nz);
     s.sparse_rows = rows_sparse(s, s.pnnz);
     s.hv.assign(nh, 0.0);
     // row groups of [B A]
