@@ -15,9 +15,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # is about 25 to 30 % shorter than the portable build's, and the QP's
 # iterations 10 to 30 % shorter than with AVX2 alone (docs/speed.md). the
 # binaries then need a CPU with the same instructions, and results differ from
-# a build without in the last digits. OFF: the portable x86-64 baseline. gcc 12's false positives with AVX-512 are
-# silenced for Eigen's text only, by a header included before every C++ source
-# (cmake/eigen_avx512_gcc12.h)
+# a build without in the last digits. OFF: the portable x86-64 baseline.
+# gcc 12's false positives with AVX-512 are silenced for Eigen's text only, by
+# a header included before every C++ source (cmake/eigen_avx512_gcc12.h)
 option(CABLESIM_NATIVE "compile for the CPU of the building machine (-march=native)" ON)
 if(CABLESIM_NATIVE)
   include(CheckCXXCompilerFlag)
