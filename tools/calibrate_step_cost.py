@@ -34,13 +34,12 @@ def solve(a, b):
 
 
 def fit(rows):
-    """(prepare, feedback, linearization, newton) in ms (prepare 0), and the
-    rows dropped"""
+    """(feedback, linearization, newton) in ms, and the rows dropped"""
     a, b = [], []
     for r in rows:
-        a.append([0, 0, int(r["prepare_linearizations"]), int(r["prepare_newton"])])
+        a.append([0, int(r["prepare_linearizations"]), int(r["prepare_newton"])])
         b.append(float(r["prepare_cpu_ms"]))
-        a.append([0, 1, int(r["feedback_linearizations"]), int(r["feedback_newton"])])
+        a.append([1, int(r["feedback_linearizations"]), int(r["feedback_newton"])])
         b.append(float(r["feedback_cpu_ms"]))
     keep = list(range(len(a)))
     for _ in range(3):
@@ -59,8 +58,8 @@ def main():
         rs = [r for r in rows if int(r["uavs"]) == n and int(r["nodes"]) == 20]
         if not rs:
             continue
-        (ap, af, lin, newton), dropped = fit(rs)
-        print(f"    {{{1e3 * lin:.1f}, {1e3 * newton:.1f}, {1e3 * ap:.1f}, {1e3 * af:.1f}}},  // {n} UAVs, {dropped} dropped")
+        (af, lin, newton), dropped = fit(rs)
+        print(f"    {{{1e3 * lin:.1f}, {1e3 * newton:.1f}, 0.0, {1e3 * af:.1f}}},  // {n} UAVs, {dropped} dropped")
 
 
 if __name__ == "__main__":
