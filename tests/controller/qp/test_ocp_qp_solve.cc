@@ -442,7 +442,7 @@ TEST(OcpQp, SolveDoesNotAllocate) {
   for (const Size& z : sizes) {
     const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
     const bool sparse = &z == &sizes[3];
-    Known kn = make_known(d, 81, !sparse, true, true, &z != &sizes[1], sparse);
+    Known kn = make_known(d, 81, !sparse, true, true, &z == &sizes[2], sparse);
     OcpQpOptions o;
     OcpQpSolver solver(d, o);
     OcpQpSolution s(d);
