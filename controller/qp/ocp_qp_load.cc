@@ -246,19 +246,14 @@ bool scan_entries(const MatrixXd& m, bool lower, size_t cap, std::vector<Entry>&
   return true;
 }
 
-// without a declared structure, the hessian's nonzeros scanned into the
-// lists (Stage::hr, hs, hq and their values hv) when they are few (at most
-// hess_list_cap): its products and the stage hessian then read the lists,
-// not the dense blocks
-void scan_hessian(Stage& s) {
+}  // namespace
+
+bool scan_hessian(Stage& s, const MatrixXd& R, const MatrixXd& S, const MatrixXd& Q, size_t cap) {
   for (std::vector<Entry>* es : {&s.hr, &s.hs, &s.hq}) es->clear();
   s.hv.clear();
-  const size_t cap = hess_list_cap(s.nz);
-  s.hess_sparse = scan_entries(*s.R, true, cap, s.hr, s.hv) && scan_entries(*s.S, false, cap, s.hs, s.hv) &&
-                  scan_entries(*s.Q, true, cap, s.hq, s.hv);
+  return scan_entries(R, true, cap, s.hr, s.hv) && scan_entries(S, false, cap, s.hs, s.hv) &&
+         scan_entries(Q, true, cap, s.hq, s.hv);
 }
-
-}  // namespace
 
 }  // namespace detail
 
@@ -271,7 +266,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   if (fixed)
     pack_hessian(s);
   else
-    scan_hessian(s);
+    s.hess_sparse = scan_hessian(s, *s.R, *s.S, *s.Q, hess_list_cap(s.nz));
   if (const OcpQpStatus r = load_sides(s, data, k, n_pairs); r != OcpQpStatus::success) return r;
   load_rows(s, data, k, fixed);
   // a declared structure sets it once, by its pattern

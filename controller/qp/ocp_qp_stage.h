@@ -161,6 +161,13 @@ struct Stage {
 // (an eighth of a dense nz x nz stage hessian's)
 inline size_t hess_list_cap(int nz) { return static_cast<size_t>(nz) * nz / 8; }
 
+// the nonzeros of R and Q (lower triangles) and S into the lists s.hr, s.hs,
+// s.hq, their values into s.hv, while they hold at most cap entries in all;
+// false when there are more (the lists then incomplete). without a declared
+// structure load scans the data so (cap: hess_list_cap), and set_structure
+// the pattern (no cap)
+bool scan_hessian(Stage& s, const MatrixXd& R, const MatrixXd& S, const MatrixXd& Q, size_t cap);
+
 // blocks of [B A] at most this wide: the Riccati step computes M's square
 // on the diagonal whole, in one product with the rows below it
 constexpr int kWholeSquare = 16;

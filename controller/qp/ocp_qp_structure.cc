@@ -12,14 +12,6 @@ namespace cablesim::qp {
 using namespace detail;
 
 namespace {
-// the nonzeros of m in column-major order (lower triangle only if lower)
-void nonzero_entries(const MatrixXd& m, bool lower, std::vector<Entry>& out) {
-  out.clear();
-  for (int j = 0; j < m.cols(); ++j)
-    for (int i = lower ? j : 0; i < m.rows(); ++i)
-      if (m(i, j) != 0.0) out.push_back({i, j});
-}
-
 // nonzeros of m (lower triangle only if lower) that are not in the sorted list
 long outside_entries(const MatrixXd& m, bool lower, const std::vector<Entry>& es) {
   long n = 0;
@@ -58,14 +50,11 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
           std::equal(s.idx.begin(), s.idx.begin() + n, p.cols))
         s.cols = p.cols;
     }
-    // hessian lists, used when they are much shorter than the dense blocks
-    nonzero_entries(pattern.R[k], true, s.hr);
-    nonzero_entries(pattern.S[k], false, s.hs);
-    nonzero_entries(pattern.Q[k], true, s.hq);
-    const size_t nh = s.hr.size() + s.hs.size() + s.hq.size();
-    s.hess_sparse = nh <= hess_list_cap(s.nz);
+    // hessian lists (whole: outside_structure reads them), used when they
+    // are much shorter than the dense blocks; load packs their values
+    scan_hessian(s, pattern.R[k], pattern.S[k], pattern.Q[k], std::numeric_limits<size_t>::max());
+    s.hess_sparse = s.hv.size() <= hess_list_cap(s.nz);
     s.sparse_rows = rows_sparse(s, s.pnnz);
-    s.hv.assign(nh, 0.0);
     // row groups of [B A]
     if (k < N) {
       s.A = &pattern.A[k];
