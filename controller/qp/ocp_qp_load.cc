@@ -3,6 +3,7 @@
 // structure) and the row groups of its dynamics, packed.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "controller/qp/ocp_qp_aux.h"
 #include "controller/qp/ocp_qp_workspace.h"
@@ -47,6 +48,26 @@ int run_union(const int* a, int na, const int* b, int nb, int nu, int* out) {
   return n;
 }
 
+// column j of [B A]
+const double* ba_column(const Stage& s, int j) { return j < s.nu ? &(*s.B)(0, j) : &(*s.A)(0, j - s.nu); }
+
+// the nonzero pattern of [B A], 64 rows of a column to a word: written to
+// out (if not null); returns the bits that differ from ref (if not null)
+uint64_t ba_pattern(const Stage& s, uint64_t* out, const uint64_t* ref = nullptr) {
+  uint64_t diff = 0;
+  for (int j = 0; j < s.nz; ++j) {
+    const double* col = ba_column(s, j);
+    for (int r0 = 0; r0 < s.nx1; r0 += 64) {
+      const int n = std::min(64, s.nx1 - r0);
+      uint64_t w = 0;
+      for (int r = 0; r < n; ++r) w |= static_cast<uint64_t>(col[r0 + r] != 0.0) << r;
+      if (out) *out++ = w;
+      if (ref) diff |= w ^ *ref++;
+    }
+  }
+  return diff;
+}
+
 int run_width(const int* runs, int n) {
   int w = 0;
   for (int a = 0; a < n; ++a) w += runs[2 * a + 1];
@@ -59,14 +80,15 @@ int run_width(const int* runs, int n) {
 // consecutive rows share a group (on the union of their column runs) while
 // that costs less than a separate group: len rows on width W cost len W
 // products plus kGroupCost for every group (the call overhead of its block
-// products, which for single rows of a few nonzeros dominates)
+// products, which for single rows of a few nonzeros dominates). the pattern
+// is kept in s.ba_nz
 void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_nrun) {
   // column runs of the nonzeros of every row (joined as by joins_run); one
   // pass over the columns (column-major)
   const int max_run = static_cast<int>(s.run_tmp.size());
   std::fill(row_nrun.begin(), row_nrun.begin() + s.nx1, 0);
   for (int j = 0; j < s.nz; ++j) {
-    const double* col = j < s.nu ? &(*s.B)(0, j) : &(*s.A)(0, j - s.nu);
+    const double* col = ba_column(s, j);
     for (int r = 0; r < s.nx1; ++r) {
       if (col[r] == 0.0) continue;
       int* rr = &row_runs[static_cast<size_t>(r) * max_run];
@@ -108,6 +130,13 @@ void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_n
     for (int a = 0; a < 2 * m; ++a) s.run[used + a] = row[a];
     used += 2 * m;
   }
+  ba_pattern(s, s.ba_nz.data());
+  s.ba_seen = true;
+}
+
+bool same_ba_pattern(const Stage& s) {
+  if (!s.ba_seen) return false;
+  return ba_pattern(s, nullptr, s.ba_nz.data()) == 0;
 }
 
 // the blocks of BA packed (see Stage::bav), from the data
@@ -118,7 +147,7 @@ void pack_blocks(Stage& s) {
       const int i = s.grp_run[g] + 2 * a, r0 = s.grp_row[g], len = s.grp_len[g];
       s.blk_at[i / 2] = at;
       for (int c = s.run[i]; c < s.run[i] + s.run[i + 1]; ++c, at += len) {
-        const double* col = c < s.nu ? &(*s.B)(r0, c) : &(*s.A)(r0, c - s.nu);
+        const double* col = ba_column(s, c) + r0;
         std::copy(col, col + len, &s.bav[at]);
       }
     }
@@ -272,7 +301,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   // a declared structure sets it once, by its pattern
   if (!fixed) s.sparse_rows = rows_sparse(s, s.nnz);
   if (k < n_stages) {
-    if (!fixed) detect_groups(s, row_runs, row_nrun);
+    if (!fixed && !same_ba_pattern(s)) detect_groups(s, row_runs, row_nrun);
     pack_blocks(s);
   }
   // rows dense enough for one product (a third of the columns or more)

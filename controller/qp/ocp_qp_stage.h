@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "controller/qp/ocp_qp_data.h"
@@ -95,6 +96,11 @@ struct Stage {
   std::vector<int> grp_row, grp_len, grp_run, grp_nrun;  // first row, rows, offset in run, count
   std::vector<int> run;      // (first column, width) pairs of all groups
   std::vector<int> run_tmp;  // runs of a union (scratch)
+  // the nonzero pattern of [B A] that gave the groups (a bit per entry, 64
+  // rows of a column to a word), once detect_groups has run: a load whose
+  // data has the same pattern keeps them
+  std::vector<uint64_t> ba_nz;
+  bool ba_seen = false;
   // the blocks (group rows x run columns) packed one after the other by
   // load, each column-major: the sweeps read them, and in the dense storage
   // of A and B they spread over more cache lines. blk_at: offset of each
@@ -225,6 +231,8 @@ void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int lo, int hi);
 // packed from the data, and whether rows with nnz entries each are sparse
 // enough for the row-by-row products
 void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_nrun);
+// whether [B A] has the nonzero pattern that gave the groups
+bool same_ba_pattern(const Stage& s);
 void pack_blocks(Stage& s);
 bool rows_sparse(const Stage& s, const std::vector<int>& nnz);
 

@@ -29,6 +29,8 @@ void Stage::allocate(int nx_, int nu_, int ng_, int nx1_) {
   bav.assign(static_cast<size_t>(nx1) * nz, 0.0);
   blk_at.assign(run.size() / 2, 0);
   run_tmp.assign(max_run, 0);
+  ba_nz.assign(static_cast<size_t>((nx1 + 63) / 64) * nz, 0);
+  ba_seen = false;
   dense_rows.assign(ng, 0);
   // room for the scanned hessian lists (load allocates nothing)
   const size_t cap = hess_list_cap(nz);

@@ -3,6 +3,8 @@
 // solver takes the structure of [B A].
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "controller/qp/ocp_qp.h"
 #include "tests/controller/qp/ocp_qp_test_util.h"
 
@@ -67,6 +69,39 @@ TEST(OcpQpFlops, ScannedSparseHessianCountsItsEntries) {
   EXPECT_DOUBLE_EQ(scan.iteration_flops().residuals, declared.iteration_flops().residuals);
   EXPECT_DOUBLE_EQ(scan.iteration_flops().sweeps, declared.iteration_flops().sweeps);
   EXPECT_LT(scan.iteration_flops().residuals, full.iteration_flops().residuals);
+}
+
+// a solver keeps the row groups of [B A] while the data's nonzero pattern
+// stays, and detects them anew when it changes (an entry outside the arrow
+// structure made nonzero, the arrow made dense, and back): each solve
+// counts and solves what a new solver does with the same data
+TEST(OcpQpFlops, RowGroupsFollowThePatternOfTheData) {
+  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
+  OcpQpData dense(d), arrow(d);
+  Rng r1(11), r2(11);
+  random_dynamics_cost(d, dense, r1, false, false);
+  random_dynamics_cost(d, arrow, r2, false, true);
+  OcpQpData filled = arrow;
+  // in A_2's last row, far from its cable's columns
+  const Eigen::Index i = filled.A[2].rows() - 1, j = filled.A[2].cols() / 3;
+  ASSERT_EQ(filled.A[2](i, j), 0.0);
+  filled.A[2](i, j) = 0.3;
+  OcpQpSolver kept(d);
+  OcpQpSolution a(d), b(d);
+  std::vector<double> flops;
+  for (const OcpQpData* qp : {&arrow, &arrow, &filled, &dense, &arrow}) {
+    OcpQpSolver fresh(d);
+    ASSERT_EQ(kept.solve(*qp, a), OcpQpStatus::success);
+    ASSERT_EQ(fresh.solve(*qp, b), OcpQpStatus::success);
+    EXPECT_DOUBLE_EQ(kept.iteration_flops().factorization, fresh.iteration_flops().factorization);
+    EXPECT_EQ(kept.stats().iterations, fresh.stats().iterations);
+    expect_same_solution(d, a, b, 1e-12);
+    flops.push_back(kept.iteration_flops().factorization);
+  }
+  // the three patterns have groups of different cost
+  EXPECT_LT(flops[0], flops[2]);
+  EXPECT_LT(flops[2], flops[3]);
+  EXPECT_EQ(flops[4], flops[0]);
 }
 
 }  // namespace
