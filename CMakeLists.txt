@@ -38,6 +38,25 @@ find_package(benchmark QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
+# the QP's Riccati products by machine code generated for their sizes
+# (libxsmm, Debian's libxsmm-dev): about twice as fast as Eigen's kernels at
+# the NMPC's sizes. native builds only: the code is generated for the CPU
+# that runs it, so results follow that CPU (the portable build keeps Eigen's
+# products). its BLAS fallback is the library's own stub (xsmmnoblas, linked
+# after it)
+option(CABLESIM_XSMM "generated kernels for the QP's products in a native build (libxsmm)" ON)
+add_library(cablesim_xsmm INTERFACE)
+if(CABLESIM_XSMM AND CABLESIM_NATIVE AND CABLESIM_HAS_MARCH_NATIVE)
+  find_path(XSMM_INCLUDE_DIR libxsmm.h REQUIRED)
+  find_library(XSMM_LIBRARY NAMES xsmm REQUIRED)
+  find_library(XSMM_NOBLAS_LIBRARY NAMES xsmmnoblas REQUIRED)
+  find_package(Threads REQUIRED)
+  target_include_directories(cablesim_xsmm SYSTEM INTERFACE ${XSMM_INCLUDE_DIR})
+  target_link_libraries(cablesim_xsmm INTERFACE ${XSMM_LIBRARY} ${XSMM_NOBLAS_LIBRARY} Threads::Threads
+                        ${CMAKE_DL_LIBS} rt m)
+  target_compile_definitions(cablesim_xsmm INTERFACE CABLESIM_HAVE_XSMM)
+endif()
+
 # the Debian mujoco config names a qhull include folder that is not installed:
 # import the library directly.
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)

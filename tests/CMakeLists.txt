@@ -10,11 +10,6 @@ function(cablesim_test name)
 endfunction()
 include(GoogleTest)
 
-# count every malloc of a test executable's statically linked code (tests/alloc_counter.h)
-function(cablesim_count_allocations name)
-  target_link_options(${name} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
-endfunction()
-
 # cablesim_cli_test(name EXIT code REGEX regex COMMAND "shell command"): the
 # command's output (stdout and stderr) must match regex and its exit status be
 # code (ctest ignores the exit status of a test with PASS_REGULAR_EXPRESSION,

@@ -1,8 +1,9 @@
-// counts every heap allocation of the code linked statically into a test: our
-// libraries and the Eigen and standard-library code they instantiate (malloc,
-// calloc and realloc through the linker's --wrap, see cablesim_count_allocations
-// in tests/CMakeLists.txt) and operator new. include it in exactly one source
-// file of a test executable.
+// counts every heap allocation of a test's process: malloc, calloc and
+// realloc are replaced by the test executable's own (which count, then call
+// glibc's), so our libraries, the Eigen and standard-library code they
+// instantiate, the static libraries they link (libxsmm's code generation)
+// and the shared ones (MuJoCo) are all counted; and operator new. include it
+// in exactly one source file of a test executable.
 #pragma once
 
 #include <atomic>
@@ -18,27 +19,28 @@ inline std::atomic<long> g_allocations{0};
 
 }  // namespace cablesim::testing
 
+// glibc's allocator, which the replacements call
 extern "C" {
-void* __real_malloc(size_t n);
-void* __real_calloc(size_t n, size_t s);
-void* __real_realloc(void* p, size_t n);
-void* __wrap_malloc(size_t n) {
+void* __libc_malloc(size_t n) noexcept;
+void* __libc_calloc(size_t n, size_t s) noexcept;
+void* __libc_realloc(void* p, size_t n) noexcept;
+void* malloc(size_t n) noexcept {
   if (cablesim::testing::g_counting) ++cablesim::testing::g_allocations;
-  return __real_malloc(n);
+  return __libc_malloc(n);
 }
-void* __wrap_calloc(size_t n, size_t s) {
+void* calloc(size_t n, size_t s) noexcept {
   if (cablesim::testing::g_counting) ++cablesim::testing::g_allocations;
-  return __real_calloc(n, s);
+  return __libc_calloc(n, s);
 }
-void* __wrap_realloc(void* p, size_t n) {
+void* realloc(void* p, size_t n) noexcept {
   if (cablesim::testing::g_counting) ++cablesim::testing::g_allocations;
-  return __real_realloc(p, n);
+  return __libc_realloc(p, n);
 }
 }
 
 void* operator new(size_t n) {
   if (cablesim::testing::g_counting) ++cablesim::testing::g_allocations;
-  if (void* p = __real_malloc(n ? n : 1)) return p;
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void operator delete(void* p) noexcept { std::free(p); }

@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
-  libmujoco-dev libeigen3-dev libnlopt-cxx-dev libyaml-cpp-dev
+  libmujoco-dev libeigen3-dev libxsmm-dev libnlopt-cxx-dev libyaml-cpp-dev
   libosmesa6-dev ffmpeg libgtest-dev libbenchmark-dev
   python3 python3-matplotlib python3-numpy python3-yaml pybind11-dev python3-dev
   chromium slurmctld slurmd slurm-client munge

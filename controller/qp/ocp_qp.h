@@ -130,6 +130,13 @@ class OcpQpSolver {
   // data loaded (by solve() or prepare(); before any, of empty stages), for
   // benchmarks: see OcpQpFlops. allocates nothing
   OcpQpFlops iteration_flops() const;
+  // the stages whose Riccati products run on kernels generated for their
+  // blocks' sizes (a native build with libxsmm, see docs/speed.md), on the
+  // structure of the last data loaded. kernels are made at configuration
+  // time only: by the constructor for dense dynamics and by set_structure()
+  // for the declared blocks; a scanned structure with other blocks takes
+  // Eigen's products
+  int kernel_stages() const;
   const OcpQpDims& dims() const { return dims_; }
   const OcpQpOptions& options() const { return options_; }
   // throws std::invalid_argument on invalid options (configuration time only).

@@ -99,4 +99,10 @@ OcpQpFlops OcpQpSolver::iteration_flops() const {
   return f;
 }
 
+int OcpQpSolver::kernel_stages() const {
+  int n = 0;
+  for (const Stage& s : ws_->st) n += s.jit;
+  return n;
+}
+
 }  // namespace cablesim::qp

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "controller/qp/ocp_qp_aux.h"
 #include "controller/qp/ocp_qp_workspace.h"
@@ -149,9 +150,49 @@ void pack_blocks(Stage& s) {
       for (int c = s.run[i]; c < s.run[i] + s.run[i + 1]; ++c, at += len) {
         const double* col = ba_column(s, c) + r0;
         std::copy(col, col + len, &s.bav[at]);
+        // the transposed block's column r is the block's row r
+        if (s.jit) {
+          const int w = s.run[i + 1], c1 = c - s.run[i];
+          double* t = &s.bavt[s.blk_at[i / 2] + c1];
+          for (int r = 0; r < len; ++r) t[static_cast<size_t>(r) * w] = col[r];
+        }
       }
     }
   s.n_bav = at;
+}
+
+void assign_kernels(Stage& s, GemmKernels& kernels, bool make, const RiccatiLd& ld) {
+  const auto get = [&](const GemmShape& g) { return make ? kernels.make(g) : kernels.find(g); };
+  bool all = GemmKernels::enabled();
+  int b = 0, p = 0;
+  for_blocks(s, 0, s.nz, [&](int, int len, int c0, int w, size_t) {
+    // (P_{k+1} BA_block)^T = BA_block^T P_{k+1}.middleRows (P symmetric)
+    s.jit_pba[b] = get({w, s.nx1, len, w, ld.P, ld.PBAt});
+    all = all && s.jit_pba[b];
+    s.jit_m_at[b++] = p;
+    const int pw = jit_panel(w);
+    for (int c = c0; c < c0 + w; c += pw, ++p) {
+      s.jit_m[p] = get({s.nz - c, std::min(pw, c0 + w - c), len, ld.PBAt, len, ld.M});
+      all = all && s.jit_m[p];
+    }
+  });
+  s.jit = all;
+}
+
+void dense_groups(Stage& s) {
+  s.n_grp = 1;
+  s.grp_row[0] = 0;
+  s.grp_len[0] = s.nx1;
+  s.grp_run[0] = 0;
+  // the runs of B and of A (as detect_groups finds them: no run crosses nu)
+  int n = 0;
+  for (const auto& [c0, w] : {std::pair{0, s.nu}, std::pair{s.nu, s.nx}})
+    if (w > 0) {
+      s.run[2 * n] = c0;
+      s.run[2 * n + 1] = w;
+      ++n;
+    }
+  s.grp_nrun[0] = n;
 }
 
 // row-wise accumulation of CD z and CD^T v pays off when the rows (nnz
@@ -301,7 +342,10 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   // a declared structure sets it once, by its pattern
   if (!fixed) s.sparse_rows = rows_sparse(s, s.nnz);
   if (k < n_stages) {
-    if (!fixed && !same_ba_pattern(s)) detect_groups(s, row_runs, row_nrun);
+    if (!fixed && !same_ba_pattern(s)) {
+      detect_groups(s, row_runs, row_nrun);
+      if (k > 0) assign_kernels(s, kernels, false, riccati_ld());
+    }
     pack_blocks(s);
   }
   // rows dense enough for one product (a third of the columns or more)

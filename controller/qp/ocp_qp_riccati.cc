@@ -81,17 +81,10 @@ bool OcpQpSolver::Workspace::factor_stage(int k, bool x0_gain) {
   return riccati_stage(k, x0_gain);
 }
 
-bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
-  Stage& s = st[k];
+void OcpQpSolver::Workspace::riccati_products(int k, int ncol, int mcol) {
+  const Stage& s = st[k];
   auto M = this->M.topLeftCorner(s.nz, s.nz);
   const auto P1 = P(k + 1);
-  const int nu = s.nu, nx = s.nx;
-  // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, block by block
-  // (at k = 0 only the input columns unless the x_0 gain is wanted; the
-  // gain needs only the input columns of M, x rows included)
-  const bool with_x = k > 0 || x0_gain;
-  const int ncol = with_x ? s.nz : nu;
-  const int mcol = k > 0 ? s.nz : nu;
   auto PBA = this->PBA.topLeftCorner(s.nx1, s.nz);
   PBA.leftCols(ncol).setZero();
   for_blocks(s, 0, ncol, [&](int r0, int len, int c0, int w, size_t at) {
@@ -112,6 +105,41 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
       gemm_add(M.block(c0 + w, c0, below, w), PBA.block(r0, c0 + w, len, below).transpose(),
                ba_block(s, len, w, at));
   });
+}
+
+void OcpQpSolver::Workspace::riccati_products_jit(int k) {
+  const Stage& s = st[k];
+  auto M = this->M.topLeftCorner(s.nz, s.nz);
+  const auto P1 = P(k + 1);
+  // PBAt = (P_{k+1} BA)^T, block by block: BA_block^T P_{k+1}'s rows
+  auto PBAt = this->PBAt.topLeftCorner(s.nz, s.nx1);
+  PBAt.setZero();
+  int b = 0;
+  for_blocks(s, 0, s.nz, [&](int r0, int, int c0, int, size_t at) {
+    gemm_run(s.jit_pba[b++], &s.bavt[at], &P1(r0, 0), &PBAt(c0, 0));
+  });
+  // M[c.., c..c+pw) += PBAt[c.., rows] BA[rows, c..c+pw), a panel at a time
+  b = 0;
+  for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int w, size_t at) {
+    const int pw = jit_panel(w);
+    const void* const* kernel = &s.jit_m[s.jit_m_at[b++]];
+    for (int c = c0; c < c0 + w; c += pw)
+      gemm_run(*kernel++, &PBAt(c, r0), &s.bav[at + static_cast<size_t>(c - c0) * len], &M(c, c));
+  });
+}
+
+bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
+  Stage& s = st[k];
+  auto M = this->M.topLeftCorner(s.nz, s.nz);
+  const int nu = s.nu, nx = s.nx;
+  // PBA = P_{k+1} BA and the lower part of M += BA^T PBA, block by block
+  // (at k = 0 only the input columns unless the x_0 gain is wanted; the
+  // gain needs only the input columns of M, x rows included)
+  const bool with_x = k > 0 || x0_gain;
+  if (k > 0 && s.jit)
+    riccati_products_jit(k);
+  else
+    riccati_products(k, with_x ? s.nz : nu, k > 0 ? s.nz : nu);
   // the Cholesky factor of M_uu and the gain below it, in one pass
   const int rows = with_x ? s.nz : nu;
   auto Lf = s.Lf.topRows(rows);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "controller/qp/ocp_qp_data.h"
+#include "controller/qp/ocp_qp_kernels.h"
 
 namespace cablesim::qp::detail {
 
@@ -108,6 +109,16 @@ struct Stage {
   std::vector<double> bav;
   std::vector<size_t> blk_at;
   size_t n_bav = 0;
+  // generated kernels of the Riccati products (ocp_qp_kernels.h), at the
+  // stages 1 to N-1 when every block has its own (jit; else Eigen's
+  // products): per block, in the order of for_blocks, the product of its
+  // transpose with P_{k+1} (jit_pba) and the products of M's panels with
+  // it (jit_m, the block's first at jit_m_at). bavt: the blocks transposed
+  // (w x len each, at the offsets of bav), packed by load
+  bool jit = false;
+  std::vector<const void*> jit_pba, jit_m;
+  std::vector<int> jit_m_at;
+  std::vector<double> bavt;
   // constraint rows with many nonzeros: their curvature CD^T W CD is added
   // by one dense product (the others row by row)
   int n_dense = 0;
@@ -178,6 +189,16 @@ bool scan_hessian(Stage& s, const MatrixXd& R, const MatrixXd& S, const MatrixXd
 // on the diagonal whole, in one product with the rows below it
 constexpr int kWholeSquare = 16;
 
+// the panels of M's product with a block w columns wide, with generated
+// kernels: equal pieces of at most kJitPanel columns, each one product of
+// the rows from its first column down (the square above the diagonal is
+// computed too, and never read)
+constexpr int kJitPanel = 32;
+inline int jit_panel(int w) {
+  const int pieces = (w + kJitPanel - 1) / kJitPanel;
+  return (w + pieces - 1) / pieces;
+}
+
 // a block of [B A] (len rows, w columns) in the packed blocks, from offset at
 inline Eigen::Map<const MatrixXd> ba_block(const Stage& s, int len, int w, size_t at) {
   return Eigen::Map<const MatrixXd>(s.bav.data() + at, len, w);
@@ -234,6 +255,15 @@ void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_n
 // whether [B A] has the nonzero pattern that gave the groups
 bool same_ba_pattern(const Stage& s);
 void pack_blocks(Stage& s);
+// the stage's generated kernels for its groups (see Stage::jit): made (make,
+// configuration time) or found among those made; ld: the leading dimensions
+// of P_{k+1}, of (P_{k+1} [B A])^T and of M
+struct RiccatiLd {
+  int P = 0, PBAt = 0, M = 0;
+};
+void assign_kernels(Stage& s, GemmKernels& kernels, bool make, const RiccatiLd& ld);
+// the groups of a dense [B A]: one group, its runs B and A
+void dense_groups(Stage& s);
 bool rows_sparse(const Stage& s, const std::vector<int>& nnz);
 
 // the blocks and vectors of the data (and of the solution) have the sizes

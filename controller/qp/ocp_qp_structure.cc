@@ -60,6 +60,7 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
       s.A = &pattern.A[k];
       s.B = &pattern.B[k];
       detect_groups(s, w.row_runs, w.row_nrun);
+      if (k > 0) assign_kernels(s, w.kernels, true, w.riccati_ld());
       s.A = s.B = nullptr;
     }
   }

@@ -31,6 +31,10 @@ void Stage::allocate(int nx_, int nu_, int ng_, int nx1_) {
   run_tmp.assign(max_run, 0);
   ba_nz.assign(static_cast<size_t>((nx1 + 63) / 64) * nz, 0);
   ba_seen = false;
+  jit_pba.assign(blk_at.size(), nullptr);
+  jit_m_at.assign(blk_at.size(), 0);
+  jit_m.assign(blk_at.size() + static_cast<size_t>(nx1) * nz / kJitPanel + 1, nullptr);
+  if (GemmKernels::enabled()) bavt.assign(bav.size(), 0.0);
   dense_rows.assign(ng, 0);
   // room for the scanned hessian lists (load allocates nothing)
   const size_t cap = hess_list_cap(nz);
@@ -79,6 +83,17 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   ws_->PBA.setZero(nx1, nz);
   ws_->WCD.setZero(ng, nz);
   for (Eigen::MatrixXd& P : ws_->Pbuf) P.setZero(nx, nx);
+  // the kernels of dense dynamics (a scanned pattern finds those made)
+  if (detail::GemmKernels::enabled()) {
+    ws_->PBAt.setZero(nz, nx1);
+    for (int k = 1; k < N; ++k) {
+      detail::Stage& s = ws_->st[k];
+      detail::dense_groups(s);
+      detail::assign_kernels(s, ws_->kernels, true, ws_->riccati_ld());
+      s.n_grp = 0;
+      s.jit = false;
+    }
+  }
 }
 
 OcpQpSolver::~OcpQpSolver() = default;

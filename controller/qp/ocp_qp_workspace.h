@@ -40,6 +40,13 @@ struct OcpQpSolver::Workspace {
   // [D C] of the dense rows. shared by the stages: the per-stage storage is
   // smaller and these stay in cache from stage to stage
   Eigen::MatrixXd M, PBA, WCD;
+  // with generated kernels (Stage::jit) the transpose (P_{k+1} [B A])^T
+  // (nz x nx1) instead of PBA, and the solver's kernels
+  Eigen::MatrixXd PBAt;
+  detail::GemmKernels kernels;
+  detail::RiccatiLd riccati_ld() const {
+    return {static_cast<int>(Pbuf[0].rows()), static_cast<int>(PBAt.rows()), static_cast<int>(M.rows())};
+  }
   // cost-to-go hessians, symmetric and kept whole (the lower triangle is
   // computed, the upper one mirrored from it, so that P_{k+1}'s column
   // blocks are plain operands of the products with the row groups of [B A]
@@ -84,6 +91,10 @@ struct OcpQpSolver::Workspace {
   // Yt and P_k (false if M_uu is not positive definite)
   void stage_hessian(int k);
   bool riccati_stage(int k, bool x0_gain);
+  // its products PBA and M += BA^T PBA at a stage before N: by Eigen (at
+  // stage 0 on the columns given), or by the stage's generated kernels
+  void riccati_products(int k, int ncol, int mcol);
+  void riccati_products_jit(int k);
   // complementarity right-hand sides lam t - smu (smu = 0: affine predictor)
   void complementarity_stage(int k, double smu);
   // Mehrotra corrector: adds the second-order term of the affine step

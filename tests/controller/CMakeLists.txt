@@ -25,4 +25,3 @@ cablesim_test(test_cooperative_nomalloc SOURCES test_cooperative_nomalloc.cc
               ${CABLESIM_ROOT}/controller/allocation.cc ${CABLESIM_ROOT}/common/so3.cc LIBS Eigen3::Eigen)
 target_compile_definitions(test_cooperative_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_cooperative_nomalloc PRIVATE -UNDEBUG)
-cablesim_count_allocations(test_cooperative_nomalloc)

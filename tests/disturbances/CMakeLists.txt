@@ -5,4 +5,3 @@ cablesim_test(test_disturbances SOURCES test_aero.cc test_actuators.cc test_sens
               LIBS cablesim_sim cablesim_disturbances)
 cablesim_test(test_disturbed_runs SOURCES test_disturbed_runs.cc test_stress_scenarios.cc LIBS cablesim_sim)
 cablesim_test(test_disturbances_nomalloc SOURCES test_disturbances_nomalloc.cc LIBS cablesim_sim)
-cablesim_count_allocations(test_disturbances_nomalloc)

@@ -1,6 +1,5 @@
-// nothing allocates in a disturbed step: every malloc of the statically linked
-// code (our libraries, the Eigen and standard-library code they instantiate)
-// is counted through the linker's --wrap, and operator new is counted.
+// nothing allocates in a disturbed step: every malloc of the process is
+// counted (tests/alloc_counter.h), and operator new.
 #include <gtest/gtest.h>
 
 #include "bridge/bridge.h"

@@ -10,7 +10,6 @@ cablesim_test(test_model_vs_mujoco SOURCES test_model_vs_mujoco.cc LIBS cablesim
 cablesim_test(test_step_nomalloc SOURCES test_step_nomalloc.cc LIBS cablesim_sim)
 target_compile_definitions(test_step_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_step_nomalloc PRIVATE -UNDEBUG)
-cablesim_count_allocations(test_step_nomalloc)
 cablesim_test(test_paper_closed_loop SOURCES test_paper_closed_loop.cc LIBS cablesim_sim cablesim_campaign LABELS integration)
 cablesim_test(test_tracking SOURCES test_tracking.cc LIBS cablesim_sim LABELS integration)
 cablesim_test(test_geometric_closed_loop SOURCES test_geometric_closed_loop.cc LIBS cablesim_sim LABELS integration)
@@ -25,5 +24,4 @@ cablesim_test(test_backoff_plan SOURCES test_backoff_plan.cc LIBS cablesim_sim L
 # nmpc.constraints.tension_rate_max keeps the tension limit on elastic cables
 cablesim_test(test_tension_rate_closed_loop SOURCES test_tension_rate_closed_loop.cc LIBS cablesim_sim LABELS integration)
 cablesim_test(test_stepper SOURCES test_stepper.cc LIBS cablesim_sim)
-cablesim_count_allocations(test_stepper)
 cablesim_test(test_closed_loop_prediction SOURCES test_closed_loop_prediction.cc LIBS cablesim_sim cablesim_nmpc LABELS integration)

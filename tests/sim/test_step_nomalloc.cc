@@ -1,7 +1,7 @@
 // nothing allocates inside the simulation and control loop: every malloc of
-// the code linked statically into this test (our libraries, the Eigen code
-// they instantiate, the standard containers) is counted through the linker's
-// --wrap, operator new is counted, and Eigen's own check is armed too.
+// the process is counted (tests/alloc_counter.h: our libraries, the code
+// they instantiate or link, MuJoCo), operator new is counted, and Eigen's own
+// check is armed too.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -7,7 +7,7 @@ cablesim_test(test_nmpc_measured_state SOURCES test_nmpc_measured_state.cc LIBS 
 # control steps without heap allocation: the nmpc, qp and so3 sources are compiled
 # in with EIGEN_RUNTIME_NO_MALLOC and without NDEBUG (Eigen's check armed)
 cablesim_test(test_nmpc_nomalloc SOURCES test_nmpc_nomalloc.cc ${CABLESIM_NMPC_SOURCES}
-              ${CABLESIM_QP_SOURCES} ${CABLESIM_ROOT}/common/so3.cc LIBS Eigen3::Eigen)
+              ${CABLESIM_QP_SOURCES} ${CABLESIM_ROOT}/common/so3.cc LIBS Eigen3::Eigen cablesim_xsmm)
 target_compile_definitions(test_nmpc_nomalloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(test_nmpc_nomalloc PRIVATE -UNDEBUG)
 # the reference consistent with the model's dynamics along a trajectory

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "controller/qp/ocp_qp.h"
+#include "controller/qp/ocp_qp_kernels.h"
 #include "tests/controller/qp/ocp_qp_test_util.h"
 
 namespace cablesim::qp::test {
@@ -102,6 +103,33 @@ TEST(OcpQpFlops, RowGroupsFollowThePatternOfTheData) {
   EXPECT_LT(flops[0], flops[2]);
   EXPECT_LT(flops[2], flops[3]);
   EXPECT_EQ(flops[4], flops[0]);
+}
+
+// where the build generates kernels, the Riccati products of dense dynamics
+// and of a declared structure run on them at every stage but 0; a scanned
+// structure with other blocks takes Eigen's, and the declared solver solves
+// what it solves
+TEST(OcpQpFlops, GeneratedKernelsForDenseAndDeclaredBlocks) {
+  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
+  OcpQpData dense(d), arrow(d);
+  Rng r1(11), r2(11);
+  random_dynamics_cost(d, dense, r1, false, false);
+  random_dynamics_cost(d, arrow, r2, false, true);
+  const int every = detail::GemmKernels::enabled() ? d.N - 1 : 0;
+  OcpQpSolver full(d), scanned(d), declared(d);
+  declared.set_structure(arrow);
+  OcpQpSolution a(d), b(d), c(d);
+  ASSERT_EQ(full.solve(dense, a), OcpQpStatus::success);
+  ASSERT_EQ(scanned.solve(arrow, b), OcpQpStatus::success);
+  ASSERT_EQ(declared.solve(arrow, c), OcpQpStatus::success);
+  EXPECT_EQ(full.kernel_stages(), every);
+  EXPECT_EQ(scanned.kernel_stages(), 0);
+  EXPECT_EQ(declared.kernel_stages(), every);
+  expect_same_solution(d, b, c, 1e-8);
+  // a dense QP's load after the arrow's finds the kernels made for it
+  ASSERT_EQ(scanned.solve(dense, b), OcpQpStatus::success);
+  EXPECT_EQ(scanned.kernel_stages(), every);
+  expect_same_solution(d, a, b, 1e-12);
 }
 
 }  // namespace

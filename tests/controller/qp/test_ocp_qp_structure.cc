@@ -74,6 +74,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
   for (const Size& z : sizes)
     for (bool sparse : {false, true}) {
       const auto d = OcpQpDims::uniform(z.N, z.nx, z.nu, z.ng, z.ngN);
+      SCOPED_TRACE(testing::Message() << "nx " << z.nx << (sparse ? " sparse hessian" : " dense hessian"));
       Known kn = make_known(d, seed++, !sparse, true, true, true, sparse);
       OcpQpSolver scan(d, tight()), declared(d, tight());
       declared.set_structure(kn.qp);
@@ -85,7 +86,12 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       EXPECT_EQ(scan.stats().iterations, declared.stats().iterations);
       expect_matches_known(kn, b, 1e-6);
       expect_same_solution(d, a, b, 1e-6);
-      // a real-time step from the solution, fed back a moved x0
+      // a real-time step from the same solution, fed back a moved x0. the
+      // products may differ in rounding (generated kernels for the declared
+      // structure's blocks, Eigen's for the scanned ones), and a step from a
+      // converged iterate magnifies that: the weights lam / t of its active
+      // sides are large
+      b = a;
       Rng rng(seed);
       const VectorXd x0 = kn.qp.x0 + rng.vec(d.nx[0], 0.05);
       ASSERT_EQ(scan.prepare(kn.qp, a), OcpQpStatus::success);
@@ -93,7 +99,7 @@ TEST(OcpQp, DeclaredStructureGivesTheScannedResult) {
       EXPECT_EQ(scan.stats().step_length, declared.stats().step_length);
       ASSERT_EQ(scan.feedback(x0, a), OcpQpStatus::success);
       ASSERT_EQ(declared.feedback(x0, b), OcpQpStatus::success);
-      expect_same_solution(d, a, b, 1e-6);
+      expect_same_solution(d, a, b, 1e-5);
       expect_stage_gradients(kn, scan, declared, rng);
       // entries missing from the pattern are counted (a constraint entry, a
       // hessian entry below the diagonal)
