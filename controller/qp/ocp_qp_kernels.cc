@@ -12,7 +12,13 @@ namespace cablesim::qp::detail {
 
 bool GemmKernels::enabled() {
 #ifdef CABLESIM_HAVE_XSMM
-  return true;
+  // libxsmm generates code for the CPUs it knows: probed once, by a kernel
+  static const bool can = [] {
+    const double one = 1.0;
+    const int flags = LIBXSMM_GEMM_FLAG_NONE, prefetch = LIBXSMM_GEMM_PREFETCH_NONE;
+    return libxsmm_dmmdispatch(4, 4, 4, nullptr, nullptr, nullptr, &one, &one, &flags, &prefetch) != nullptr;
+  }();
+  return can;
 #else
   return false;
 #endif

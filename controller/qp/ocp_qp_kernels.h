@@ -20,7 +20,9 @@ struct GemmShape {
 // allocates), found by the loads (nothing allocated), run in the loop
 class GemmKernels {
  public:
-  // whether this build generates kernels (else make() and find() give none)
+  // whether this build generates kernels for this CPU (else make() and
+  // find() give none). the first call probes (configuration time: the
+  // solver's constructor calls it)
   static bool enabled();
   // the kernel of shape s, generated if new; nullptr where none can be made
   const void* make(const GemmShape& s);
