@@ -164,19 +164,25 @@ void pack_blocks(Stage& s) {
 void assign_kernels(Stage& s, GemmKernels& kernels, bool make, const RiccatiLd& ld) {
   const auto get = [&](const GemmShape& g) { return make ? kernels.make(g) : kernels.find(g); };
   bool all = GemmKernels::enabled();
-  int b = 0, p = 0;
-  for_blocks(s, 0, s.nz, [&](int, int len, int c0, int w, size_t) {
+  int p = 0;
+  for_each_block(s, [&](int b, int, int len, int c0, int w, size_t) {
     // (P_{k+1} BA_block)^T = BA_block^T P_{k+1}.middleRows (P symmetric)
     s.jit_pba[b] = get({w, s.nx1, len, w, ld.P, ld.PBAt});
     all = all && s.jit_pba[b];
-    s.jit_m_at[b++] = p;
+    s.jit_m_at[b] = p;
     const int pw = jit_panel(w);
     for (int c = c0; c < c0 + w; c += pw, ++p) {
       s.jit_m[p] = get({s.nz - c, std::min(pw, c0 + w - c), len, ld.PBAt, len, ld.M});
       all = all && s.jit_m[p];
     }
+    // the products with vectors, for the small blocks only
+    const bool small = len * w <= kJitVectorMax;
+    s.jit_bat[b] = small ? get({w, 1, len, w, len, w}) : nullptr;
+    s.jit_ba[b] = small ? get({len, 1, w, len, w, len}) : nullptr;
   });
-  s.jit = all;
+  // P_k's update M_xx += Yt (-Yt^T), the square whole (Yt in Lf, below M_uu's factor)
+  s.jit_p = get({s.nx, s.nx, s.nu, s.nz, ld.YtT, ld.M});
+  s.jit = all && s.jit_p;
 }
 
 void dense_groups(Stage& s) {
@@ -306,13 +312,24 @@ void load_rows(Stage& s, const OcpQpData& data, int k, bool fixed) {
 // when there are more
 bool scan_entries(const MatrixXd& m, bool lower, size_t cap, std::vector<Entry>& es,
                   std::vector<double>& hv) {
-  for (int j = 0; j < m.cols(); ++j)
-    for (int i = lower ? j : 0; i < m.rows(); ++i) {
-      if (m(i, j) == 0.0) continue;
-      if (hv.size() == cap) return false;
-      es.push_back({i, j});
-      hv.push_back(m(i, j));
-    }
+  const auto take = [&](int i, int j) {
+    if (m(i, j) == 0.0) return true;
+    if (hv.size() == cap) return false;
+    es.push_back({i, j});
+    hv.push_back(m(i, j));
+    return true;
+  };
+  for (int j = 0; j < m.cols(); ++j) {
+    int i = lower ? j : 0;
+    if (lower && i < m.rows() && !take(i, j)) return false;
+    i += lower;
+    // a sparse hessian's columns are mostly zero below their diagonal: one
+    // vectorised sum of magnitudes skips them (a NaN or any nonzero, however
+    // small, makes it nonzero)
+    if (i >= m.rows() || m.col(j).tail(m.rows() - i).cwiseAbs().sum() == 0.0) continue;
+    for (; i < m.rows(); ++i)
+      if (!take(i, j)) return false;
+  }
   return true;
 }
 

@@ -114,15 +114,13 @@ void OcpQpSolver::Workspace::riccati_products_jit(int k) {
   // PBAt = (P_{k+1} BA)^T, block by block: BA_block^T P_{k+1}'s rows
   auto PBAt = this->PBAt.topLeftCorner(s.nz, s.nx1);
   PBAt.setZero();
-  int b = 0;
-  for_blocks(s, 0, s.nz, [&](int r0, int, int c0, int, size_t at) {
-    gemm_run(s.jit_pba[b++], &s.bavt[at], &P1(r0, 0), &PBAt(c0, 0));
+  for_each_block(s, [&](int b, int r0, int, int c0, int, size_t at) {
+    gemm_run(s.jit_pba[b], &s.bavt[at], &P1(r0, 0), &PBAt(c0, 0));
   });
   // M[c.., c..c+pw) += PBAt[c.., rows] BA[rows, c..c+pw), a panel at a time
-  b = 0;
-  for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int w, size_t at) {
+  for_each_block(s, [&](int b, int r0, int len, int c0, int w, size_t at) {
     const int pw = jit_panel(w);
-    const void* const* kernel = &s.jit_m[s.jit_m_at[b++]];
+    const void* const* kernel = &s.jit_m[s.jit_m_at[b]];
     for (int c = c0; c < c0 + w; c += pw)
       gemm_run(*kernel++, &PBAt(c, r0), &s.bav[at + static_cast<size_t>(c - c0) * len], &M(c, c));
   });
@@ -146,9 +144,15 @@ bool OcpQpSolver::Workspace::riccati_stage(int k, bool x0_gain) {
   Lf = M.topLeftCorner(rows, nu);
   if (!panel_cholesky(Lf)) return false;
   if (k > 0) {
-    // P_k = M_xx - Yt Yt^T: the lower triangle in place in M, then P_k
-    // whole from it
-    lower_add(M.bottomRightCorner(nx, nx), s.Yt(), s.Yt().transpose(), true);
+    // P_k = M_xx - Yt Yt^T: the lower triangle in place in M (by a kernel
+    // the square whole, from -Yt^T), then P_k whole from it
+    if (s.jit) {
+      auto YtT = this->YtT.topLeftCorner(nu, nx);
+      YtT.noalias() = -s.Yt().transpose();
+      gemm_run(s.jit_p, &s.Lf(nu, 0), YtT.data(), &M(nu, nu));
+    } else {
+      lower_add(M.bottomRightCorner(nx, nx), s.Yt(), s.Yt().transpose(), true);
+    }
     symmetric_from_lower(P(k), M.bottomRightCorner(nx, nx));
   }
   return true;

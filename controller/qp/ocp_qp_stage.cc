@@ -72,17 +72,28 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
 }
 
 
-// out += BA z
+// out += BA z (a small block by its kernel where the stage has them)
 void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
-  for_blocks(s, 0, s.nz, [&](int r0, int len, int c0, int w, size_t at) {
-    out.segment(r0, len).noalias() += ba_block(s, len, w, at) * z.segment(c0, w);
+  for_each_block(s, [&](int b, int r0, int len, int c0, int w, size_t at) {
+    if (s.jit && s.jit_ba[b])
+      gemm_run(s.jit_ba[b], &s.bav[at], z.data() + c0, out.data() + r0);
+    else
+      out.segment(r0, len).noalias() += ba_block(s, len, w, at) * z.segment(c0, w);
   });
 }
 
-// out.segment(lo, hi - lo) += (BA^T v).segment(lo, hi - lo)
+// out.segment(lo, hi - lo) += (BA^T v).segment(lo, hi - lo) (a small block
+// inside the columns by its kernel on the transposed block)
 void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int lo, int hi) {
-  for_blocks(s, lo, hi, [&](int r0, int len, int c0, int w, size_t at) {
-    out.segment(c0, w).noalias() += ba_block(s, len, w, at).transpose() * v.segment(r0, len);
+  for_each_block(s, [&](int b, int r0, int len, int c0, int w, size_t at) {
+    if (s.jit && s.jit_bat[b] && c0 >= lo && c0 + w <= hi) {
+      gemm_run(s.jit_bat[b], &s.bavt[at], v.data() + r0, out.data() + c0);
+      return;
+    }
+    const auto [a0, wa] = clip_columns(c0, w, lo, hi);
+    if (wa > 0)
+      out.segment(a0, wa).noalias() +=
+          ba_block(s, len, wa, at + static_cast<size_t>(a0 - c0) * len).transpose() * v.segment(r0, len);
   });
 }
 

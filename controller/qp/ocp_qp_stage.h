@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "controller/qp/ocp_qp_data.h"
@@ -113,10 +114,15 @@ struct Stage {
   // stages 1 to N-1 when every block has its own (jit; else Eigen's
   // products): per block, in the order of for_blocks, the product of its
   // transpose with P_{k+1} (jit_pba) and the products of M's panels with
-  // it (jit_m, the block's first at jit_m_at). bavt: the blocks transposed
-  // (w x len each, at the offsets of bav), packed by load
+  // it (jit_m, the block's first at jit_m_at), and P_k's update by the
+  // gain (jit_p). bavt: the blocks transposed (w x len each, at the offsets
+  // of bav), packed by load
+  // jit_bat and jit_ba: the products of a small block's transpose and of
+  // the block with a vector (nullptr for a larger block, see
+  // kJitVectorMax), used where the stage has its kernels (jit)
   bool jit = false;
-  std::vector<const void*> jit_pba, jit_m;
+  const void* jit_p = nullptr;
+  std::vector<const void*> jit_pba, jit_m, jit_bat, jit_ba;
   std::vector<int> jit_m_at;
   std::vector<double> bavt;
   // constraint rows with many nonzeros: their curvature CD^T W CD is added
@@ -199,6 +205,11 @@ inline int jit_panel(int w) {
   return (w + pieces - 1) / pieces;
 }
 
+// the largest block (rows x columns) whose products with vectors run on
+// generated kernels: up to about 40 x 40 they are faster than Eigen's on the
+// development machine, from about 50 x 65 on slower (docs/speed.md)
+constexpr int kJitVectorMax = 1600;
+
 // a block of [B A] (len rows, w columns) in the packed blocks, from offset at
 inline Eigen::Map<const MatrixXd> ba_block(const Stage& s, int len, int w, size_t at) {
   return Eigen::Map<const MatrixXd>(s.bav.data() + at, len, w);
@@ -229,17 +240,33 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out);
 // out += CD^T v (v must vanish on rows without an active side)
 void cdt_add(const Stage& s, const VectorXd& v, VectorXd& out);
 
+// calls f(block, first row, rows, first column, width, offset in the packed
+// blocks) for every block of BA whole, in order (block: its index, the
+// run's, for the per-block arrays such as blk_at)
+template <class F>
+void for_each_block(const Stage& s, F&& f) {
+  for (int g = 0; g < s.n_grp; ++g)
+    for (int a = 0; a < s.grp_nrun[g]; ++a) {
+      const int i = s.grp_run[g] + 2 * a;
+      f(i / 2, s.grp_row[g], s.grp_len[g], s.run[i], s.run[i + 1], s.blk_at[i / 2]);
+    }
+}
+
+// the columns of a block (first c0, width w) inside [lo, hi): first and
+// width (not above 0: none)
+inline std::pair<int, int> clip_columns(int c0, int w, int lo, int hi) {
+  const int a0 = std::max(c0, lo);
+  return {a0, std::min(c0 + w, hi) - a0};
+}
+
 // calls f(first row, rows, first column, width, offset of the first column
 // in the packed blocks) for every block of BA, columns clipped to [lo, hi)
 template <class F>
 void for_blocks(const Stage& s, int lo, int hi, F&& f) {
-  for (int g = 0; g < s.n_grp; ++g)
-    for (int a = 0; a < s.grp_nrun[g]; ++a) {
-      const int i = s.grp_run[g] + 2 * a, len = s.grp_len[g];
-      const int* r = &s.run[i];
-      const int c0 = std::max(r[0], lo), w = std::min(r[0] + r[1], hi) - c0;
-      if (w > 0) f(s.grp_row[g], len, c0, w, s.blk_at[i / 2] + static_cast<size_t>(c0 - r[0]) * len);
-    }
+  for_each_block(s, [&](int, int r0, int len, int c0, int w, size_t at) {
+    const auto [a0, wa] = clip_columns(c0, w, lo, hi);
+    if (wa > 0) f(r0, len, a0, wa, at + static_cast<size_t>(a0 - c0) * len);
+  });
 }
 
 // out += BA z
@@ -257,9 +284,9 @@ bool same_ba_pattern(const Stage& s);
 void pack_blocks(Stage& s);
 // the stage's generated kernels for its groups (see Stage::jit): made (make,
 // configuration time) or found among those made; ld: the leading dimensions
-// of P_{k+1}, of (P_{k+1} [B A])^T and of M
+// of P_{k+1}, of (P_{k+1} [B A])^T, of M and of -Yt^T
 struct RiccatiLd {
-  int P = 0, PBAt = 0, M = 0;
+  int P = 0, PBAt = 0, M = 0, YtT = 0;
 };
 void assign_kernels(Stage& s, GemmKernels& kernels, bool make, const RiccatiLd& ld);
 // the groups of a dense [B A]: one group, its runs B and A

@@ -32,6 +32,8 @@ void Stage::allocate(int nx_, int nu_, int ng_, int nx1_) {
   ba_nz.assign(static_cast<size_t>((nx1 + 63) / 64) * nz, 0);
   ba_seen = false;
   jit_pba.assign(blk_at.size(), nullptr);
+  jit_bat.assign(blk_at.size(), nullptr);
+  jit_ba.assign(blk_at.size(), nullptr);
   jit_m_at.assign(blk_at.size(), 0);
   jit_m.assign(blk_at.size() + static_cast<size_t>(nx1) * nz / kJitPanel + 1, nullptr);
   if (GemmKernels::enabled()) bavt.assign(bav.size(), 0.0);
@@ -67,7 +69,7 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   ws_->st.resize(N + 1);
   ws_->dx0.setZero(dims_.nx[0]);
   size_t runs = 0;
-  int nz = 0, nx1 = 0, ng = 0, nx = 0;
+  int nz = 0, nx1 = 0, ng = 0, nx = 0, nu = 0;
   for (int k = 0; k <= N; ++k) {
     detail::Stage& s = ws_->st[k];
     s.allocate(dims_.nx[k], dims_.nu[k], dims_.ng[k], k < N ? dims_.nx[k + 1] : 0);
@@ -76,6 +78,7 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
     nx1 = std::max(nx1, s.nx1);
     ng = std::max(ng, s.ng);
     nx = std::max(nx, s.nx);
+    nu = std::max(nu, s.nu);
   }
   ws_->row_runs.assign(runs, 0);
   ws_->row_nrun.assign(nx1, 0);
@@ -86,6 +89,7 @@ OcpQpSolver::OcpQpSolver(const OcpQpDims& dims, const OcpQpOptions& options)
   // the kernels of dense dynamics (a scanned pattern finds those made)
   if (detail::GemmKernels::enabled()) {
     ws_->PBAt.setZero(nz, nx1);
+    ws_->YtT.setZero(nu, nx);
     for (int k = 1; k < N; ++k) {
       detail::Stage& s = ws_->st[k];
       detail::dense_groups(s);

@@ -41,11 +41,12 @@ struct OcpQpSolver::Workspace {
   // smaller and these stay in cache from stage to stage
   Eigen::MatrixXd M, PBA, WCD;
   // with generated kernels (Stage::jit) the transpose (P_{k+1} [B A])^T
-  // (nz x nx1) instead of PBA, and the solver's kernels
-  Eigen::MatrixXd PBAt;
+  // (nz x nx1) instead of PBA, -Yt^T (nu x nx), and the solver's kernels
+  Eigen::MatrixXd PBAt, YtT;
   detail::GemmKernels kernels;
   detail::RiccatiLd riccati_ld() const {
-    return {static_cast<int>(Pbuf[0].rows()), static_cast<int>(PBAt.rows()), static_cast<int>(M.rows())};
+    return {static_cast<int>(Pbuf[0].rows()), static_cast<int>(PBAt.rows()), static_cast<int>(M.rows()),
+            static_cast<int>(YtT.rows())};
   }
   // cost-to-go hessians, symmetric and kept whole (the lower triangle is
   // computed, the upper one mirrored from it, so that P_{k+1}'s column
