@@ -1,7 +1,8 @@
 // products of small column-major blocks by machine code generated for their
-// shapes (libxsmm, in a native build that finds it; see CMakeLists.txt).
-// at these sizes the generated kernels run about twice as fast as Eigen's
-// generic ones (docs/speed.md). internal, not part of the interface.
+// shapes (libxsmm, in a native build that finds it; see CMakeLists.txt):
+// the Riccati step's matrix products, about twice as fast as Eigen's at the
+// NMPC's sizes, and the small blocks' products with vectors
+// (docs/speed.md). internal, not part of the interface.
 #pragma once
 
 #include <utility>

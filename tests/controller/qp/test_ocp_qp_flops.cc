@@ -38,13 +38,23 @@ TEST(OcpQpFlops, DenseRiccatiMatchesTheClosedForm) {
   EXPECT_DOUBLE_EQ(f.total(), f.factorization + f.sweeps + f.residuals);
 }
 
+// one QP's cost and constraints with dense dynamics and with the arrow
+// structure of the load-cable model
+struct TwoDynamics {
+  OcpQpDims d = OcpQpDims::uniform(6, 31, 12, 10, 3);
+  OcpQpData dense{d}, arrow{d};
+  TwoDynamics() {
+    Rng r1(11), r2(11);
+    random_dynamics_cost(d, dense, r1, false, false);
+    random_dynamics_cost(d, arrow, r2, false, true);
+  }
+};
+
 // the arrow structure of the load-cable model cuts the Riccati products
 TEST(OcpQpFlops, StructuredDynamicsCountFewerFlops) {
-  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
-  OcpQpData dense(d), arrow(d);
-  Rng r1(11), r2(11);
-  random_dynamics_cost(d, dense, r1, false, false);
-  random_dynamics_cost(d, arrow, r2, false, true);
+  const TwoDynamics t;
+  const OcpQpDims& d = t.d;
+  const OcpQpData &dense = t.dense, &arrow = t.arrow;
   OcpQpSolver a(d), b(d);
   OcpQpSolution sa(d), sb(d);
   ASSERT_EQ(a.solve(dense, sa), OcpQpStatus::success);
@@ -77,11 +87,9 @@ TEST(OcpQpFlops, ScannedSparseHessianCountsItsEntries) {
 // structure made nonzero, the arrow made dense, and back): each solve
 // counts and solves what a new solver does with the same data
 TEST(OcpQpFlops, RowGroupsFollowThePatternOfTheData) {
-  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
-  OcpQpData dense(d), arrow(d);
-  Rng r1(11), r2(11);
-  random_dynamics_cost(d, dense, r1, false, false);
-  random_dynamics_cost(d, arrow, r2, false, true);
+  const TwoDynamics t;
+  const OcpQpDims& d = t.d;
+  const OcpQpData &dense = t.dense, &arrow = t.arrow;
   OcpQpData filled = arrow;
   // in A_2's last row, far from its cable's columns
   const Eigen::Index i = filled.A[2].rows() - 1, j = filled.A[2].cols() / 3;
@@ -90,7 +98,8 @@ TEST(OcpQpFlops, RowGroupsFollowThePatternOfTheData) {
   OcpQpSolver kept(d);
   OcpQpSolution a(d), b(d);
   std::vector<double> flops;
-  for (const OcpQpData* qp : {&arrow, &arrow, &filled, &dense, &arrow}) {
+  const OcpQpData* const sequence[] = {&arrow, &arrow, &filled, &dense, &arrow};
+  for (const OcpQpData* qp : sequence) {
     OcpQpSolver fresh(d);
     ASSERT_EQ(kept.solve(*qp, a), OcpQpStatus::success);
     ASSERT_EQ(fresh.solve(*qp, b), OcpQpStatus::success);
@@ -110,11 +119,9 @@ TEST(OcpQpFlops, RowGroupsFollowThePatternOfTheData) {
 // structure with other blocks takes Eigen's, and the declared solver solves
 // what it solves
 TEST(OcpQpFlops, GeneratedKernelsForDenseAndDeclaredBlocks) {
-  const auto d = OcpQpDims::uniform(6, 31, 12, 10, 3);
-  OcpQpData dense(d), arrow(d);
-  Rng r1(11), r2(11);
-  random_dynamics_cost(d, dense, r1, false, false);
-  random_dynamics_cost(d, arrow, r2, false, true);
+  const TwoDynamics t;
+  const OcpQpDims& d = t.d;
+  const OcpQpData &dense = t.dense, &arrow = t.arrow;
   const int every = detail::GemmKernels::enabled() ? d.N - 1 : 0;
   OcpQpSolver full(d), scanned(d), declared(d);
   declared.set_structure(arrow);
