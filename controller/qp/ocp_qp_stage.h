@@ -110,16 +110,14 @@ struct Stage {
   std::vector<double> bav;
   std::vector<size_t> blk_at;
   size_t n_bav = 0;
-  // generated kernels of the Riccati products (ocp_qp_kernels.h), at the
-  // stages 1 to N-1 when every block has its own (jit; else Eigen's
-  // products): per block, in the order of for_blocks, the product of its
-  // transpose with P_{k+1} (jit_pba) and the products of M's panels with
-  // it (jit_m, the block's first at jit_m_at), and P_k's update by the
-  // gain (jit_p). bavt: the blocks transposed (w x len each, at the offsets
-  // of bav), packed by load
-  // jit_bat and jit_ba: the products of a small block's transpose and of
-  // the block with a vector (nullptr for a larger block, see
-  // kJitVectorMax), used where the stage has its kernels (jit)
+  // generated kernels (ocp_qp_kernels.h), at the stages 1 to N-1 when
+  // every block has its own (jit; else Eigen's products). per block (by its
+  // index, see for_each_block): the product of its transpose with P_{k+1}
+  // (jit_pba), the products of M's panels with it (jit_m, the block's first
+  // at jit_m_at), and the products of its transpose and of itself with a
+  // vector (jit_bat, jit_ba; nullptr for a block above kJitVectorMax).
+  // jit_p: P_k's update by the gain. bavt: the blocks transposed (w x len
+  // each, at the offsets of bav), packed by load
   bool jit = false;
   const void* jit_p = nullptr;
   std::vector<const void*> jit_pba, jit_m, jit_bat, jit_ba;
