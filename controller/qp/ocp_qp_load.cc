@@ -52,23 +52,6 @@ int run_union(const int* a, int na, const int* b, int nb, int nu, int* out) {
 // column j of [B A]
 const double* ba_column(const Stage& s, int j) { return j < s.nu ? &(*s.B)(0, j) : &(*s.A)(0, j - s.nu); }
 
-// the nonzero pattern of [B A], 64 rows of a column to a word: written to
-// out (if not null); returns the bits that differ from ref (if not null)
-uint64_t ba_pattern(const Stage& s, uint64_t* out, const uint64_t* ref = nullptr) {
-  uint64_t diff = 0;
-  for (int j = 0; j < s.nz; ++j) {
-    const double* col = ba_column(s, j);
-    for (int r0 = 0; r0 < s.nx1; r0 += 64) {
-      const int n = std::min(64, s.nx1 - r0);
-      uint64_t w = 0;
-      for (int r = 0; r < n; ++r) w |= static_cast<uint64_t>(col[r0 + r] != 0.0) << r;
-      if (out) *out++ = w;
-      if (ref) diff |= w ^ *ref++;
-    }
-  }
-  return diff;
-}
-
 int run_width(const int* runs, int n) {
   int w = 0;
   for (int a = 0; a < n; ++a) w += runs[2 * a + 1];
@@ -81,8 +64,7 @@ int run_width(const int* runs, int n) {
 // consecutive rows share a group (on the union of their column runs) while
 // that costs less than a separate group: len rows on width W cost len W
 // products plus kGroupCost for every group (the call overhead of its block
-// products, which for single rows of a few nonzeros dominates). the pattern
-// is kept in s.ba_nz
+// products, which for single rows of a few nonzeros dominates)
 void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_nrun) {
   // column runs of the nonzeros of every row (joined as by joins_run); one
   // pass over the columns (column-major)
@@ -131,13 +113,25 @@ void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_n
     for (int a = 0; a < 2 * m; ++a) s.run[used + a] = row[a];
     used += 2 * m;
   }
-  ba_pattern(s, s.ba_nz.data());
-  s.ba_seen = true;
 }
 
-bool same_ba_pattern(const Stage& s) {
-  if (!s.ba_seen) return false;
-  return ba_pattern(s, nullptr, s.ba_nz.data()) == 0;
+bool new_ba_pattern(Stage& s) {
+  // 64 rows of a column to a word, compared and recorded in one pass
+  uint64_t diff = 0;
+  uint64_t* word = s.ba_nz.data();
+  for (int j = 0; j < s.nz; ++j) {
+    const double* col = ba_column(s, j);
+    for (int r0 = 0; r0 < s.nx1; r0 += 64, ++word) {
+      const int n = std::min(64, s.nx1 - r0);
+      uint64_t w = 0;
+      for (int r = 0; r < n; ++r) w |= static_cast<uint64_t>(col[r0 + r] != 0.0) << r;
+      diff |= w ^ *word;
+      *word = w;
+    }
+  }
+  const bool seen = s.ba_seen;
+  s.ba_seen = true;
+  return !seen || diff != 0;
 }
 
 // the blocks of BA packed (see Stage::bav), from the data
@@ -163,7 +157,7 @@ void pack_blocks(Stage& s) {
 
 void assign_kernels(Stage& s, GemmKernels& kernels, bool make, const RiccatiLd& ld) {
   const auto get = [&](const GemmShape& g) { return make ? kernels.make(g) : kernels.find(g); };
-  bool all = GemmKernels::enabled();
+  bool all = true;
   int p = 0;
   for_each_block(s, [&](int b, int, int len, int c0, int w, size_t) {
     // (P_{k+1} BA_block)^T = BA_block^T P_{k+1}.middleRows (P symmetric)
@@ -320,9 +314,12 @@ bool scan_entries(const MatrixXd& m, bool lower, size_t cap, std::vector<Entry>&
     return true;
   };
   for (int j = 0; j < m.cols(); ++j) {
-    int i = lower ? j : 0;
-    if (lower && i < m.rows() && !take(i, j)) return false;
-    i += lower;
+    // a lower triangle (of a square) starts at the diagonal entry
+    int i = 0;
+    if (lower) {
+      if (!take(j, j)) return false;
+      i = j + 1;
+    }
     // a sparse hessian's columns are mostly zero below their diagonal: one
     // vectorised sum of magnitudes skips them (a NaN or any nonzero, however
     // small, makes it nonzero)
@@ -359,7 +356,7 @@ OcpQpStatus OcpQpSolver::Workspace::load_stage(const OcpQpOptions& o, const OcpQ
   // a declared structure sets it once, by its pattern
   if (!fixed) s.sparse_rows = rows_sparse(s, s.nnz);
   if (k < n_stages) {
-    if (!fixed && !same_ba_pattern(s)) {
+    if (!fixed && new_ba_pattern(s)) {
       detect_groups(s, row_runs, row_nrun);
       if (k > 0) assign_kernels(s, kernels, false, riccati_ld());
     }

@@ -99,7 +99,7 @@ struct Stage {
   std::vector<int> run;      // (first column, width) pairs of all groups
   std::vector<int> run_tmp;  // runs of a union (scratch)
   // the nonzero pattern of [B A] that gave the groups (a bit per entry, 64
-  // rows of a column to a word), once detect_groups has run: a load whose
+  // rows of a column to a word; ba_seen once one is recorded): a load whose
   // data has the same pattern keeps them
   std::vector<uint64_t> ba_nz;
   bool ba_seen = false;
@@ -277,8 +277,10 @@ void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int lo, int hi);
 // packed from the data, and whether rows with nnz entries each are sparse
 // enough for the row-by-row products
 void detect_groups(Stage& s, std::vector<int>& row_runs, std::vector<int>& row_nrun);
-// whether [B A] has the nonzero pattern that gave the groups
-bool same_ba_pattern(const Stage& s);
+// records the nonzero pattern of the stage's [B A] (Stage::ba_nz); true if
+// it is not the one recorded before (or none was): its groups are to be
+// detected anew
+bool new_ba_pattern(Stage& s);
 void pack_blocks(Stage& s);
 // the stage's generated kernels for its groups (see Stage::jit): made (make,
 // configuration time) or found among those made; ld: the leading dimensions

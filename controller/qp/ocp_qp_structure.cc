@@ -59,6 +59,7 @@ void OcpQpSolver::set_structure(const OcpQpData& pattern) {
     if (k < N) {
       s.A = &pattern.A[k];
       s.B = &pattern.B[k];
+      new_ba_pattern(s);
       detect_groups(s, w.row_runs, w.row_nrun);
       if (k > 0) assign_kernels(s, w.kernels, true, w.riccati_ld());
       s.A = s.B = nullptr;
