@@ -1,7 +1,7 @@
 // products of small column-major blocks by machine code generated for their
 // shapes (libxsmm, in a native build that finds it; see CMakeLists.txt):
 // the Riccati step's matrix products, about twice as fast as Eigen's at the
-// NMPC's sizes, and the small blocks' products with vectors
+// NMPC's sizes, and the blocks' products with vectors
 // (docs/speed.md). internal, not part of the interface.
 #pragma once
 

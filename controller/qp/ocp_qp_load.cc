@@ -169,10 +169,10 @@ void assign_kernels(Stage& s, GemmKernels& kernels, bool make, const RiccatiLd& 
       s.jit_m[p] = get({s.nz - c, std::min(pw, c0 + w - c), len, ld.PBAt, len, ld.M});
       all = all && s.jit_m[p];
     }
-    // the products with vectors, for the small blocks only
-    const bool small = len * w <= kJitVectorMax;
-    s.jit_bat[b] = small ? get({w, 1, len, w, len, w}) : nullptr;
-    s.jit_ba[b] = small ? get({len, 1, w, len, w, len}) : nullptr;
+    // its products with vectors
+    s.jit_bat[b] = get({w, 1, len, w, len, w});
+    s.jit_ba[b] = get({len, 1, w, len, w, len});
+    all = all && s.jit_bat[b] && s.jit_ba[b];
   });
   // P_k's update M_xx += Yt (-Yt^T), the square whole (Yt in Lf, below M_uu's factor)
   s.jit_p = get({s.nx, s.nx, s.nu, s.nz, ld.YtT, ld.M});

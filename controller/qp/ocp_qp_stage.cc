@@ -72,21 +72,21 @@ void cd_mul(const Stage& s, const VectorXd& z, VectorXd& out) {
 }
 
 
-// out += BA z (a small block by its kernel where the stage has them)
+// out += BA z (by the blocks' kernels where the stage has them)
 void ba_mul_add(const Stage& s, const VectorXd& z, Eigen::Ref<VectorXd> out) {
   for_each_block(s, [&](int b, int r0, int len, int c0, int w, size_t at) {
-    if (s.jit && s.jit_ba[b])
+    if (s.jit)
       gemm_run(s.jit_ba[b], &s.bav[at], z.data() + c0, out.data() + r0);
     else
       out.segment(r0, len).noalias() += ba_block(s, len, w, at) * z.segment(c0, w);
   });
 }
 
-// out.segment(lo, hi - lo) += (BA^T v).segment(lo, hi - lo) (a small block
-// inside the columns by its kernel on the transposed block)
+// out.segment(lo, hi - lo) += (BA^T v).segment(lo, hi - lo) (a block inside
+// the columns by its kernel on the transposed block where the stage has them)
 void bat_add(const Stage& s, const VectorXd& v, VectorXd& out, int lo, int hi) {
   for_each_block(s, [&](int b, int r0, int len, int c0, int w, size_t at) {
-    if (s.jit && s.jit_bat[b] && c0 >= lo && c0 + w <= hi) {
+    if (s.jit && c0 >= lo && c0 + w <= hi) {
       gemm_run(s.jit_bat[b], &s.bavt[at], v.data() + r0, out.data() + c0);
       return;
     }

@@ -115,7 +115,7 @@ struct Stage {
   // index, see for_each_block): the product of its transpose with P_{k+1}
   // (jit_pba), the products of M's panels with it (jit_m, the block's first
   // at jit_m_at), and the products of its transpose and of itself with a
-  // vector (jit_bat, jit_ba; nullptr for a block above kJitVectorMax).
+  // vector (jit_bat, jit_ba).
   // jit_p: P_k's update by the gain. bavt: the blocks transposed (w x len
   // each, at the offsets of bav), packed by load
   bool jit = false;
@@ -202,11 +202,6 @@ inline int jit_panel(int w) {
   const int pieces = (w + kJitPanel - 1) / kJitPanel;
   return (w + pieces - 1) / pieces;
 }
-
-// the largest block (rows x columns) whose products with vectors run on
-// generated kernels: up to about 40 x 40 they are faster than Eigen's on the
-// development machine, from about 50 x 65 on slower (docs/speed.md)
-constexpr int kJitVectorMax = 1600;
 
 // a block of [B A] (len rows, w columns) in the packed blocks, from offset at
 inline Eigen::Map<const MatrixXd> ba_block(const Stage& s, int len, int w, size_t at) {
